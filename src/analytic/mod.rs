@@ -1,0 +1,4 @@
+//! Closed forms: the Euler elastica, and (errata.md) the cylindrical deformations
+//! of helices.
+
+pub mod elastica;

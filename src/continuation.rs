@@ -1,0 +1,305 @@
+//! Continuation in the load parameter lambda from 0 to 1.
+//!
+//! lambda advances in `steps` equal increments; a failed step is retried with
+//! half the increment (down to 1/1024 of it), and the increment grows back after
+//! a success, always landing on the grid k/steps. Each step starts from a
+//! predictor: the secant through the last two converged states (positions,
+//! angles, body rotations, multipliers), or, on the first step, the prescribed
+//! end moves interpolated linearly in arc length along each rod.
+//!
+//! Straight rods under prescribed shortening: the straight state is singular
+//! (lateral motion changes lengths only at second order), so on the first step a
+//! rod that is straight and whose fixed ends approach each other gets a seed
+//! w(s) = A sin^2(pi s/L) along its first edge's d1, with A = (2/pi) sqrt(Delta L),
+//! the amplitude whose shortening equals the step's Delta (a documented rule).
+//!
+//! `on_saddle: leave`: a converged state with negative eigenvalues is left along
+//! its lowest mode (inverse iteration from a fixed start vector), scaled to a
+//! largest displacement of 1e-2 L, with the sign that lowers the energy (plus if
+//! equal), and re-converged at the same lambda by descent; the saddle is recorded.
+
+use crate::geometry::rotation::log_map;
+use crate::response::{self, Reaction};
+use crate::solver::{Mode, NewtonOptions, System};
+use crate::structure::{State, Structure};
+use crate::system::Order;
+use std::time::Instant;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnSaddle {
+    Stay,
+    Leave,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Predictor {
+    Secant,
+    None,
+}
+
+#[derive(Clone, Debug)]
+pub struct ContinuationOptions {
+    pub steps: usize,
+    pub newton: NewtonOptions,
+    pub on_saddle: OnSaddle,
+    pub predictor: Predictor,
+    pub min_eigenvalue: bool,
+    /// Halvings allowed before giving up.
+    pub max_halvings: u32,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LeftSaddle {
+    pub negative_eigenvalues: usize,
+    pub energy: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct StepRecord {
+    pub lambda: f64,
+    pub energy: f64,
+    pub iterations: usize,
+    pub residual: f64,
+    pub residual_history: Vec<f64>,
+    pub constraint_violation: f64,
+    pub negative_eigenvalues: usize,
+    pub zero_eigenvalues: usize,
+    pub min_eigenvalue: Option<f64>,
+    pub reactions: Vec<Reaction>,
+    pub force: Option<f64>,
+    pub end_forces: Vec<[f64; 3]>,
+    pub left_saddle: Option<LeftSaddle>,
+    pub seconds: f64,
+}
+
+pub struct Outcome {
+    pub steps: Vec<StepRecord>,
+    pub state: State,
+    pub failure: Option<String>,
+    pub symbolic_factorizations: usize,
+}
+
+/// Post-processing of a converged state.
+pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepRecord {
+    let s = sys.s;
+    let ev = sys.evaluate(st, Order::Hessian);
+    let g = ev.lagrangian_gradient(&st.multipliers);
+    let reactions = response::reactions(s, st, &g);
+    let force = response::move_force(s, &reactions);
+    let (neg, zero) = sys.inertia(&ev, &st.multipliers);
+    let min_eigenvalue = if opts.min_eigenvalue { sys.min_eigenvalue(&ev, &st.multipliers) } else { None };
+    let r = sys.residual(&ev, &st.multipliers);
+    StepRecord {
+        lambda: st.lambda,
+        energy: ev.energy,
+        iterations: 0,
+        residual: r.iter().fold(0.0, |a: f64, v| a.max(v.abs())),
+        residual_history: vec![],
+        constraint_violation: response::inextensibility_violation(s, st),
+        negative_eigenvalues: neg,
+        zero_eigenvalues: zero,
+        min_eigenvalue,
+        reactions,
+        force,
+        end_forces: response::end_forces(s, st, &ev, &sys.layout),
+        left_saddle: None,
+        seconds: 0.0,
+    }
+}
+
+/// Full-DOF secant increment from `prev` to `cur`, times `ratio`; multipliers too.
+fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Vec<f64>) {
+    let d = &s.dofs;
+    let mut dq = vec![0.0; d.n_full()];
+    for p in 0..s.n_points {
+        for k in 0..3 {
+            dq[d.pos(p, k)] = ratio * (cur.x[p][k] - prev.x[p][k]);
+        }
+    }
+    for e in 0..s.edges.len() {
+        dq[d.theta(e)] = ratio * (cur.theta[e] - prev.theta[e]);
+    }
+    for b in 0..s.bodies.len() {
+        let f = cur.body_frames[b];
+        let w = log_map(&(f * prev.body_frames[b].transpose()));
+        let wb = f.transpose() * w;
+        for k in 0..3 {
+            dq[d.body(b, k)] = ratio * wb[k];
+        }
+        dq[d.body(b, 3)] = ratio * (cur.pin_angles[b] - prev.pin_angles[b]);
+    }
+    let dm = cur.multipliers.iter().zip(&prev.multipliers).map(|(c, p)| ratio * (c - p)).collect();
+    (dq, dm)
+}
+
+/// First-step predictor: prescribed end moves interpolated along each rod, plus
+/// the seed for straight rods under shortening.
+fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
+    let d = &s.dofs;
+    let mut dq = vec![0.0; d.n_full()];
+    let dl = lambda - st.lambda;
+    let delta_of = |point: usize| -> nalgebra::Vector3<f64> {
+        let mut v = nalgebra::Vector3::zeros();
+        for p in &s.prescribed {
+            if p.dof / 3 == point {
+                v[p.dof % 3] = dl * p.delta;
+            }
+        }
+        v
+    };
+    for (r, rod) in s.rods.iter().enumerate() {
+        let (p0, p1) = (rod.points[0], *rod.points.last().unwrap());
+        let (u0, u1) = (delta_of(p0), delta_of(p1));
+        let len = rod.length;
+        for (i, &p) in rod.points.iter().enumerate() {
+            let t = rod.s_nodes[i] / len;
+            let u = u0 * (1.0 - t) + u1 * t;
+            for k in 0..3 {
+                if d.unknown[d.pos(p, k)].is_some() {
+                    dq[d.pos(p, k)] += u[k];
+                }
+            }
+        }
+        // seed for a straight rod whose fixed ends approach each other
+        let straight = s
+            .stencils
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| x.rod == r)
+            .all(|(i, _)| {
+                let k = st.strains(s, i);
+                k[0].abs() + k[1].abs() < 1e-12 / len
+            });
+        let fixed = |p: usize| (0..3).all(|k| d.unknown[d.pos(p, k)].is_none());
+        if straight && fixed(p0) && fixed(p1) {
+            let before = (st.x[p1] - st.x[p0]).norm();
+            let after = (st.x[p1] + u1 - st.x[p0] - u0).norm();
+            let shortening = before - after;
+            if shortening > 0.0 {
+                let amp = 2.0 / std::f64::consts::PI * (shortening * len).sqrt();
+                let e0 = rod.edges[0];
+                let dir = st.u_ref[e0] * st.theta[e0].cos() + st.t_ref[e0].cross(&st.u_ref[e0]) * st.theta[e0].sin();
+                for (i, &p) in rod.points.iter().enumerate() {
+                    let w = amp * (std::f64::consts::PI * rod.s_nodes[i] / len).sin().powi(2);
+                    for k in 0..3 {
+                        if d.unknown[d.pos(p, k)].is_some() {
+                            dq[d.pos(p, k)] += w * dir[k];
+                        }
+                    }
+                }
+            }
+        }
+    }
+    dq
+}
+
+/// Leave a saddle along its lowest mode and descend to a state of lower energy.
+fn leave_saddle(sys: &mut System, st: &State, opts: &ContinuationOptions) -> Option<State> {
+    let s = sys.s;
+    let ev = sys.evaluate(st, Order::Hessian);
+    let lmin = sys.min_eigenvalue(&ev, &st.multipliers)?;
+    let sigma = lmin - 1e-3 * lmin.abs().max(1e-6);
+    let v = sys.lowest_mode(&ev, &st.multipliers, sigma)?;
+    let dq = sys.to_full(&v);
+    let maxpos = (0..s.n_points)
+        .map(|p| (dq[3 * p].powi(2) + dq[3 * p + 1].powi(2) + dq[3 * p + 2].powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    let scale = if maxpos > 0.0 { 1e-2 * s.reference_length / maxpos } else { 1e-2 };
+    let energy = |x: &State| {
+        let e = sys.evaluate(x, Order::Energy);
+        e.energy + e.load_potential
+    };
+    let plus = st.apply(s, &dq.iter().map(|v| v * scale).collect::<Vec<_>>());
+    let minus = st.apply(s, &dq.iter().map(|v| -v * scale).collect::<Vec<_>>());
+    let start = if energy(&minus) < energy(&plus) { minus } else { plus };
+    let (out, rep) = sys.solve(start, &opts.newton, Mode::Descent);
+    rep.converged.then_some(out)
+}
+
+/// Run the continuation; `on_step` sees every accepted step (for incremental output).
+pub fn run(
+    sys: &mut System,
+    mut st: State,
+    opts: &ContinuationOptions,
+    mut on_step: impl FnMut(&State, &StepRecord, &[StepRecord]) -> bool,
+) -> Outcome {
+    let s = sys.s;
+    let dl0 = 1.0 / opts.steps as f64;
+    let mut dl = dl0;
+    let mut prev: Option<State> = None;
+    let mut steps: Vec<StepRecord> = Vec::new();
+    let mut failure = None;
+    let mut halvings = 0u32;
+    while st.lambda < 1.0 - 1e-14 {
+        let t0 = Instant::now();
+        // next target: not past the next grid point
+        let next_grid = ((st.lambda / dl0 + 1e-9).floor() + 1.0) * dl0;
+        let target = (st.lambda + dl).min(next_grid).min(1.0);
+        let mut trial = st.clone();
+        if opts.predictor == Predictor::Secant {
+            match &prev {
+                Some(p) => {
+                    let ratio = (target - st.lambda) / (st.lambda - p.lambda);
+                    let (dq, dm) = secant(s, p, &st, ratio);
+                    trial = st.apply(s, &dq);
+                    for (m, d) in trial.multipliers.iter_mut().zip(dm) {
+                        *m += d;
+                    }
+                }
+                None => trial = st.apply(s, &first_predictor(s, &st, target)),
+            }
+        } else if prev.is_none() && steps.is_empty() {
+            // even without a predictor the straight-rod seed is needed
+            trial = st.apply(s, &first_predictor(s, &st, target));
+        }
+        trial.set_lambda(s, target);
+        let (sol, rep) = sys.solve(trial, &opts.newton, Mode::Equilibrium);
+        if !rep.converged {
+            if halvings >= opts.max_halvings {
+                failure = Some(format!(
+                    "step to lambda = {target:.6} failed after {halvings} halvings: {}",
+                    rep.message
+                ));
+                break;
+            }
+            halvings += 1;
+            dl *= 0.5;
+            continue;
+        }
+        halvings = 0;
+        let mut sol = sol;
+        let mut rec = record(sys, &sol, opts);
+        let mut iterations = rep.iterations;
+        let mut history = rep.residuals.clone();
+        if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
+            let saddle = LeftSaddle { negative_eigenvalues: rec.negative_eigenvalues, energy: rec.energy };
+            if let Some(left) = leave_saddle(sys, &sol, opts) {
+                sol = left;
+                rec = record(sys, &sol, opts);
+                rec.left_saddle = Some(saddle);
+                iterations += 1;
+                history.push(rec.residual);
+                // the secant through a jump is meaningless: restart the predictor here
+                prev = None;
+            }
+        }
+        rec.iterations = iterations;
+        rec.residual_history = history;
+        rec.seconds = t0.elapsed().as_secs_f64();
+        let jumped = rec.left_saddle.is_some();
+        if !jumped {
+            prev = Some(st.clone());
+        }
+        st = sol;
+        steps.push(rec);
+        if !on_step(&st, steps.last().unwrap(), &steps) {
+            failure = Some("interrupted".into());
+            break;
+        }
+        if jumped {
+            prev = None;
+        }
+        dl = (dl * 2.0).min(dl0);
+    }
+    Outcome { steps, state: st, failure, symbolic_factorizations: sys.fact.symbolic_count }
+}

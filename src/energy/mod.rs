@@ -1,0 +1,6 @@
+//! Elastic energies: the material models (energy densities in the paper's
+//! curvatures) and the discrete bending-twist stencil between two frames.
+
+pub mod model;
+pub mod scalar;
+pub mod stencil;

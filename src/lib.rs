@@ -1,0 +1,24 @@
+//! rodnet: static equilibria of networks of elastic rods with Discrete Elastic Rods.
+//!
+//! Architecture (one concept per module):
+//! - [`geometry`]: vectors for differentiated stencils, parallel transport, rotations, curves.
+//! - [`energy`]: material models (energy densities), the bending-twist stencil, exact derivatives.
+//! - [`structure`]: points, edges, bodies (supports, joints), constraints, DOF numbering, state.
+//! - [`system`]: assembly of energy, gradient and Hessian.
+//! - [`solver`]: sparse Newton-KKT with LDL^T and inertia; L-BFGS.
+//! - [`continuation`]: load stepping with predictors, step halving, saddle policy.
+//! - [`response`]: reactions, forces, strains of converged states.
+//! - [`analytic`]: closed forms used by tests and the report.
+//! - [`scene`]: the scene JSON format, validation, and building a structure from it.
+//! - [`results`]: results.json.
+
+pub mod analytic;
+pub mod continuation;
+pub mod energy;
+pub mod geometry;
+pub mod response;
+pub mod results;
+pub mod scene;
+pub mod solver;
+pub mod structure;
+pub mod system;

@@ -1,0 +1,126 @@
+//! What a converged state exerts and carries: support reactions (the force and
+//! moment the support exerts on the rod: R = dL/dx_p on a prescribed coordinate,
+//! M = sum_k dL/dw_k f_k on a body), the generalized force conjugate to the
+//! prescribed moves, the per-rod end force, and the strains along each rod.
+
+use crate::structure::{State, Structure};
+use crate::system::Evaluation;
+use nalgebra::Vector3;
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Reaction {
+    pub rod: String,
+    pub end: &'static str,
+    pub force: [f64; 3],
+    pub moment: [f64; 3],
+}
+
+/// Reactions at every support, from the Lagrangian gradient on the full DOFs.
+pub fn reactions(s: &Structure, st: &State, g: &[f64]) -> Vec<Reaction> {
+    s.supports
+        .iter()
+        .map(|sp| {
+            let mut f = [0.0; 3];
+            for (k, fk) in f.iter_mut().enumerate() {
+                let dof = s.dofs.pos(sp.point, k);
+                if s.dofs.unknown[dof].is_none() {
+                    *fk = g[dof];
+                }
+            }
+            let mut m = Vector3::zeros();
+            if let Some(b) = sp.body {
+                let fr = st.body_frames[b];
+                for k in 0..3 {
+                    let dof = s.dofs.body(b, k);
+                    if s.dofs.unknown[dof].is_none() {
+                        m += fr.column(k) * g[dof];
+                    }
+                }
+            }
+            Reaction { rod: s.rods[sp.rod].name.clone(), end: if sp.at_end { "end" } else { "start" }, force: f, moment: [m[0], m[1], m[2]] }
+        })
+        .collect()
+}
+
+/// sum over supports with a move of (reaction . move)/max|move|; None if nothing moves.
+pub fn move_force(s: &Structure, reactions: &[Reaction]) -> Option<f64> {
+    let maxmove = s.supports.iter().map(|sp| sp.moves.norm()).fold(0.0, f64::max);
+    if maxmove == 0.0 {
+        return None;
+    }
+    Some(
+        s.supports
+            .iter()
+            .zip(reactions)
+            .map(|(sp, r)| Vector3::from(r.force).dot(&sp.moves) / maxmove)
+            .sum(),
+    )
+}
+
+/// Internal force of each rod in its last cell: the gradient of the rod's own
+/// terms (its stencils and edge multipliers) on its end point, i.e. the force
+/// an outside agent (support, joint, load) must apply to that rod there.
+pub fn end_forces(s: &Structure, st: &State, ev: &Evaluation, layout: &crate::system::Layout) -> Vec<[f64; 3]> {
+    s.rods
+        .iter()
+        .enumerate()
+        .map(|(r, rod)| {
+            let p = *rod.points.last().unwrap();
+            let mut f = Vector3::zeros();
+            let g = rod_gradient(s, st, layout, r);
+            for k in 0..3 {
+                f[k] = g[s.dofs.pos(p, k)];
+            }
+            for (c, (cev, &mu)) in s.constraints.iter().zip(ev.constraints.iter().zip(&st.multipliers)) {
+                if let crate::structure::Constraint::Inextensible { edge } = c {
+                    if s.edges[*edge].rod != r {
+                        continue;
+                    }
+                    for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
+                        if d / 3 == p && d < 3 * s.n_points {
+                            f[d % 3] += mu * a;
+                        }
+                    }
+                }
+            }
+            [f[0], f[1], f[2]]
+        })
+        .collect()
+}
+
+fn rod_gradient(s: &Structure, st: &State, layout: &crate::system::Layout, r: usize) -> Vec<f64> {
+    use crate::energy::scalar::Dual1;
+    let mut g = vec![0.0; s.dofs.n_full()];
+    for (i, stc) in s.stencils.iter().enumerate() {
+        if stc.rod != r {
+            continue;
+        }
+        let inp = st.stencil_input(s, i);
+        let v = inp.values();
+        let vars: [Dual1<8>; 8] = std::array::from_fn(|k| Dual1::var(v[k], k));
+        let e = inp.energy_of(&vars);
+        let map = &layout.stencils[i];
+        for &(k, p, c) in &map.terms {
+            g[map.dofs[p]] += c * e.g[k];
+        }
+    }
+    g
+}
+
+/// Strain samples of one rod: (s, kappa1, kappa2, Omega) at each stencil.
+pub fn rod_strains(s: &Structure, st: &State, r: usize) -> Vec<(f64, [f64; 3])> {
+    s.stencils
+        .iter()
+        .enumerate()
+        .filter(|(_, x)| x.rod == r)
+        .map(|(i, x)| (x.s, st.strains(s, i)))
+        .collect()
+}
+
+/// Largest relative edge-length error max |(|e| - l)/l|.
+pub fn inextensibility_violation(s: &Structure, st: &State) -> f64 {
+    s.edges
+        .iter()
+        .map(|e| ((st.x[e.head] - st.x[e.tail]).norm() - e.rest_length).abs() / e.rest_length)
+        .fold(0.0, f64::max)
+}

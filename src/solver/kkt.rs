@@ -1,0 +1,251 @@
+//! The sparse Newton-KKT system and its factorization.
+//!
+//!   [ K   A^T ] [dy]     [ -(g + rho A^T c) ]
+//!   [ A   0   ] [dmu]  = [ -c               ],   K = H + sum_j mu_j Hess c_j + rho A^T A - sigma D
+//!
+//! (H: Hessian of the potential on the unknowns, A: constraint Jacobian.) The rho
+//! terms do not change the solution (A dy = -c makes rho A^T A dy = -rho A^T c)
+//! but make K positive definite whenever the reduced Hessian is (Debreu), so the
+//! LDL^T without pivoting is stable. The elimination order is an AMD ordering of
+//! the unknowns with each multiplier placed right after the last unknown it
+//! touches, so every multiplier pivot is a negative Schur complement.
+//! sigma D (D the metric of `DofMap::weight`) shifts the reduced Hessian: by
+//! Sylvester's law and the KKT inertia theorem, the number of negative pivots
+//! minus the number of constraints is the number of eigenvalues of the reduced
+//! Hessian Z^T H Z below sigma (generalized eigenproblem with Z^T D Z).
+//!
+//! The symbolic analysis is done once per pattern (`symbolic_count` counts it);
+//! each Newton iteration refactors numerically into preallocated storage.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, supernodal::SupernodalLdltRef, CholeskySymbolicParams, SymbolicCholesky,
+    SymbolicCholeskyRaw, SymmetricOrdering,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side};
+
+/// Upper-triangular CSC pattern of the KKT matrix, with slot lookup.
+pub struct Pattern {
+    pub dim: usize,
+    pub n_primal: usize,
+    pub col_ptr: Vec<usize>,
+    pub row_idx: Vec<usize>,
+}
+
+impl Pattern {
+    /// From a list of (row, col) entries (any triangle; stored upper).
+    pub fn new(dim: usize, n_primal: usize, entries: impl Iterator<Item = (usize, usize)>) -> Self {
+        let mut cols: Vec<Vec<usize>> = vec![Vec::new(); dim];
+        for (i, j) in entries {
+            let (r, c) = if i <= j { (i, j) } else { (j, i) };
+            cols[c].push(r);
+        }
+        for (j, c) in cols.iter_mut().enumerate() {
+            c.push(j);
+            c.sort_unstable();
+            c.dedup();
+        }
+        let mut col_ptr = vec![0];
+        let mut row_idx = Vec::new();
+        for c in &cols {
+            row_idx.extend_from_slice(c);
+            col_ptr.push(row_idx.len());
+        }
+        Pattern { dim, n_primal, col_ptr, row_idx }
+    }
+
+    /// Storage slot of entry (i, j) (either triangle).
+    #[inline]
+    pub fn slot(&self, i: usize, j: usize) -> usize {
+        let (r, c) = if i <= j { (i, j) } else { (j, i) };
+        let rows = &self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]];
+        self.col_ptr[c] + rows.binary_search(&r).expect("entry not in pattern")
+    }
+
+    /// y = M v for the symmetric matrix whose upper triangle is `vals`.
+    pub fn sym_matvec(&self, vals: &[f64], v: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.dim];
+        for j in 0..self.dim {
+            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[p];
+                y[i] += vals[p] * v[j];
+                if i != j {
+                    y[j] += vals[p] * v[i];
+                }
+            }
+        }
+        y
+    }
+}
+
+/// Why a factorization failed.
+#[derive(Debug)]
+pub struct Singular;
+
+pub struct Factorization {
+    pub pattern: Pattern,
+    symbolic: SymbolicCholesky<usize>,
+    symbolic_matrix: SymbolicSparseColMat<usize>,
+    l_values: Vec<f64>,
+    fmem: MemBuffer,
+    smem: MemBuffer,
+    factored: bool,
+    /// Number of symbolic analyses done (one per pattern).
+    pub symbolic_count: usize,
+    /// Number of numeric factorizations done.
+    pub numeric_count: usize,
+}
+
+impl Factorization {
+    pub fn new(pattern: Pattern) -> Self {
+        let perm = kkt_ordering(&pattern);
+        let mut inv = vec![0usize; perm.len()];
+        for (k, &p) in perm.iter().enumerate() {
+            inv[p] = k;
+        }
+        let symbolic_matrix = SymbolicSparseColMat::new_checked(
+            pattern.dim,
+            pattern.dim,
+            pattern.col_ptr.clone(),
+            None,
+            pattern.row_idx.clone(),
+        );
+        let pref = faer::perm::PermRef::new_checked(&perm, &inv, pattern.dim);
+        let symbolic = factorize_symbolic_cholesky(
+            symbolic_matrix.as_ref(),
+            Side::Upper,
+            SymmetricOrdering::Custom(pref),
+            CholeskySymbolicParams::default(),
+        )
+        .expect("symbolic factorization");
+        let par = Par::Seq;
+        let fmem = MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()));
+        let smem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, par));
+        let l_values = vec![0.0; symbolic.len_val()];
+        Factorization { pattern, symbolic, symbolic_matrix, l_values, fmem, smem, factored: false, symbolic_count: 1, numeric_count: 0 }
+    }
+
+    /// Numeric LDL^T of the matrix with upper-triangle values `vals`.
+    pub fn factor(&mut self, vals: &[f64]) -> Result<(), Singular> {
+        self.numeric_count += 1;
+        self.factored = false;
+        let a = SparseColMatRef::new(self.symbolic_matrix.as_ref(), vals);
+        let r = self.symbolic.factorize_numeric_ldlt(
+            &mut self.l_values,
+            a,
+            Side::Upper,
+            LdltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut self.fmem),
+            Default::default(),
+        );
+        match r {
+            Ok(_) if self.l_values.iter().all(|v| v.is_finite()) => {
+                self.factored = true;
+                Ok(())
+            }
+            _ => Err(Singular),
+        }
+    }
+
+    /// Solve with the last factorization, plus one step of iterative refinement.
+    pub fn solve(&mut self, vals: &[f64], rhs: &[f64]) -> Vec<f64> {
+        let mut x = self.solve_raw(rhs);
+        let ax = self.pattern.sym_matvec(vals, &x);
+        let r: Vec<f64> = rhs.iter().zip(&ax).map(|(b, a)| b - a).collect();
+        let dx = self.solve_raw(&r);
+        for (xi, d) in x.iter_mut().zip(dx) {
+            *xi += d;
+        }
+        x
+    }
+
+    fn solve_raw(&mut self, rhs: &[f64]) -> Vec<f64> {
+        assert!(self.factored);
+        let mut x = rhs.to_vec();
+        let ldlt = faer::sparse::linalg::cholesky::LdltRef::new(&self.symbolic, &self.l_values);
+        let mat = MatMut::from_column_major_slice_mut(&mut x, self.pattern.dim, 1);
+        ldlt.solve_in_place_with_conj(Conj::No, mat, Par::Seq, MemStack::new(&mut self.smem));
+        x
+    }
+
+    /// Number of negative pivots of the last factorization.
+    pub fn negative_pivots(&self) -> usize {
+        let l = &self.l_values;
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => (0..s.ncols()).filter(|&j| l[s.col_ptr()[j]] < 0.0).count(),
+            SymbolicCholeskyRaw::Supernodal(s) => {
+                let f = SupernodalLdltRef::new(s, l);
+                (0..s.n_supernodes())
+                    .map(|k| {
+                        let m = f.supernode(k).val();
+                        (0..m.ncols()).filter(|&j| m[(j, j)] < 0.0).count()
+                    })
+                    .sum()
+            }
+        }
+    }
+}
+
+/// AMD order of the primal unknowns, each multiplier right after its last unknown.
+fn kkt_ordering(p: &Pattern) -> Vec<usize> {
+    let n = p.n_primal;
+    // primal-only upper pattern
+    let mut cp = vec![0usize];
+    let mut ri = Vec::new();
+    let mut last_of_constraint = vec![None::<usize>; p.dim - n];
+    for j in 0..p.dim {
+        for q in p.col_ptr[j]..p.col_ptr[j + 1] {
+            let i = p.row_idx[q];
+            if j < n {
+                ri.push(i);
+            }
+        }
+        if j < n {
+            cp.push(ri.len());
+        }
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    if n > 0 {
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &cp, None, &ri);
+        let mut perm = vec![0usize; n];
+        let mut perm_inv = vec![0usize; n];
+        let req = faer::sparse::linalg::amd::order_scratch::<usize>(n, ri.len());
+        let mut mem = MemBuffer::new(req);
+        if faer::sparse::linalg::amd::order(&mut perm, &mut perm_inv, sym, Default::default(), MemStack::new(&mut mem)).is_ok() {
+            order = perm;
+        }
+    }
+    let mut rank = vec![0usize; n];
+    for (k, &v) in order.iter().enumerate() {
+        rank[v] = k;
+    }
+    // for each multiplier column j >= n, the primal rows it touches
+    for j in n..p.dim {
+        for q in p.col_ptr[j]..p.col_ptr[j + 1] {
+            let i = p.row_idx[q];
+            if i < n {
+                let r = rank[i];
+                let e = &mut last_of_constraint[j - n];
+                *e = Some(e.map_or(r, |x: usize| x.max(r)));
+            }
+        }
+    }
+    let mut after: Vec<Vec<usize>> = vec![Vec::new(); n.max(1)];
+    let mut orphans = Vec::new();
+    for (c, l) in last_of_constraint.iter().enumerate() {
+        match l {
+            Some(r) => after[*r].push(n + c),
+            None => orphans.push(n + c),
+        }
+    }
+    let mut out = Vec::with_capacity(p.dim);
+    for (k, &v) in order.iter().enumerate() {
+        out.push(v);
+        out.extend_from_slice(&after[k]);
+    }
+    out.extend(orphans);
+    out
+}

@@ -1,0 +1,9 @@
+//! Solvers: the sparse Newton-KKT method with its factorization and inertia,
+//! and an L-BFGS alternative on an augmented Lagrangian.
+
+pub mod inertia;
+pub mod kkt;
+pub mod lbfgs;
+pub mod newton;
+
+pub use newton::{Mode, NewtonOptions, NewtonReport, System};

@@ -1,0 +1,353 @@
+//! Newton's method on the equilibrium equations of the constrained potential,
+//!   grad Pi(y) + A(y)^T mu = 0,   c(y) = 0,
+//! with the exact Hessian of the Lagrangian and a backtracking line search.
+//!
+//! Two globalizations:
+//! - [`Mode::Equilibrium`]: merit = norm of the scaled residual. Newton converges
+//!   to the nearby equilibrium whatever its stability (`on_saddle: stay`); shifts
+//!   sigma D are added only when the factorization breaks down.
+//! - [`Mode::Descent`]: the reduced Hessian is shifted until positive definite and
+//!   the merit is the augmented Lagrangian Pi + mu.c + rho/2 |c|^2, so iterates go
+//!   downhill towards a minimum (used to leave a saddle); it ends with plain
+//!   Newton iterations once the shift is no longer needed.
+//!
+//! The scaled residual: forces times L^2/B, moments times L/B, constraint values
+//! divided by L (B the reference stiffness, L the reference length).
+
+use super::kkt::{Factorization, Pattern};
+use crate::structure::constraints::constraint_dofs;
+use crate::structure::{DofKind, State, Structure};
+use crate::system::{evaluate, Evaluation, Layout, Order};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Equilibrium,
+    Descent,
+}
+
+#[derive(Clone, Debug)]
+pub struct NewtonOptions {
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct NewtonReport {
+    pub iterations: usize,
+    /// Scaled residual (max norm) of every iterate, the last one converged.
+    pub residuals: Vec<f64>,
+    pub converged: bool,
+    pub message: String,
+}
+
+/// The system of one structure: layout, KKT pattern with slot maps, factorization.
+pub struct System<'a> {
+    pub s: &'a Structure,
+    pub layout: Layout,
+    pub fact: Factorization,
+    /// Per stencil: (index into its local Hessian, slot) for stored entries.
+    stencil_slots: Vec<Vec<(usize, usize)>>,
+    /// Per constraint: (local index p, slot of (unknown, multiplier)) and
+    /// (local index p*n+q, slot) for its Hessian / rho terms.
+    cons_a_slots: Vec<Vec<(usize, usize)>>,
+    cons_h_slots: Vec<Vec<(usize, usize, usize)>>,
+    diag_slots: Vec<usize>,
+    /// Residual scale and metric of each unknown.
+    pub scale: Vec<f64>,
+    pub metric: Vec<f64>,
+    pub rho: f64,
+}
+
+impl<'a> System<'a> {
+    pub fn new(s: &'a Structure) -> Self {
+        let layout = Layout::new(s);
+        let d = &s.dofs;
+        let n = d.n_unknowns();
+        let m = s.constraints.len();
+        let mut entries: Vec<(usize, usize)> = Vec::new();
+        for st in &layout.stencils {
+            let us: Vec<usize> = st.dofs.iter().filter_map(|&x| d.unknown[x]).collect();
+            for &a in &us {
+                for &b in &us {
+                    if a <= b {
+                        entries.push((a, b));
+                    }
+                }
+            }
+        }
+        let cons_dofs: Vec<Vec<usize>> = s.constraints.iter().map(|c| constraint_dofs(c, s)).collect();
+        for (j, cd) in cons_dofs.iter().enumerate() {
+            let us: Vec<usize> = cd.iter().filter_map(|&x| d.unknown[x]).collect();
+            for &a in &us {
+                entries.push((a, n + j));
+                for &b in &us {
+                    entries.push((a, b));
+                }
+            }
+        }
+        let pattern = Pattern::new(n + m, n, entries.into_iter());
+        let stencil_slots = layout
+            .stencils
+            .iter()
+            .map(|st| {
+                let k = st.dofs.len();
+                let mut v = Vec::new();
+                for p in 0..k {
+                    for q in 0..k {
+                        if let (Some(a), Some(b)) = (d.unknown[st.dofs[p]], d.unknown[st.dofs[q]]) {
+                            if a <= b {
+                                v.push((p * k + q, pattern.slot(a, b)));
+                            }
+                        }
+                    }
+                }
+                v
+            })
+            .collect();
+        let mut cons_a_slots = Vec::new();
+        let mut cons_h_slots = Vec::new();
+        for (j, cd) in cons_dofs.iter().enumerate() {
+            let k = cd.len();
+            let mut a = Vec::new();
+            let mut h = Vec::new();
+            for p in 0..k {
+                if let Some(u) = d.unknown[cd[p]] {
+                    a.push((p, pattern.slot(u, n + j)));
+                    for q in 0..k {
+                        if let Some(w) = d.unknown[cd[q]] {
+                            if u <= w {
+                                h.push((p, q, pattern.slot(u, w)));
+                            }
+                        }
+                    }
+                }
+            }
+            cons_a_slots.push(a);
+            cons_h_slots.push(h);
+        }
+        let diag_slots = (0..n + m).map(|i| pattern.slot(i, i)).collect();
+        let (b, l) = (s.reference_stiffness, s.reference_length);
+        let scale = d
+            .free
+            .iter()
+            .map(|&f| match d.kind(f) {
+                DofKind::Position => l * l / b,
+                DofKind::Angle => l / b,
+            })
+            .collect();
+        let metric = d
+            .free
+            .iter()
+            .map(|&f| match d.kind(f) {
+                DofKind::Position => b / l * d.weight[f] / (l * l),
+                DofKind::Angle => b / l * d.weight[f],
+            })
+            .collect();
+        let lmin = s.edges.iter().map(|e| e.rest_length).fold(f64::INFINITY, f64::min);
+        let rho = b / lmin.powi(3);
+        System {
+            s,
+            layout,
+            fact: Factorization::new(pattern),
+            stencil_slots,
+            cons_a_slots,
+            cons_h_slots,
+            diag_slots,
+            scale,
+            metric,
+            rho,
+        }
+    }
+
+    pub fn n_unknowns(&self) -> usize {
+        self.s.dofs.n_unknowns()
+    }
+
+    pub fn evaluate(&self, st: &State, order: Order) -> Evaluation {
+        evaluate(self.s, &self.layout, st, order)
+    }
+
+    /// Scaled residual [grad L on unknowns * scale; c / L].
+    pub fn residual(&self, ev: &Evaluation, mult: &[f64]) -> Vec<f64> {
+        let g = ev.lagrangian_gradient(mult);
+        let mut r: Vec<f64> = self.s.dofs.free.iter().zip(&self.scale).map(|(&f, &sc)| g[f] * sc).collect();
+        r.extend(ev.constraints.iter().map(|c| c.value / self.s.reference_length));
+        r
+    }
+
+    /// Values of the KKT matrix (upper triangle) at an evaluation with Hessians,
+    /// with the reduced Hessian shifted by -sigma D.
+    pub fn kkt_values(&self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Vec<f64> {
+        let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
+        for (i, slots) in self.stencil_slots.iter().enumerate() {
+            let h = &ev.hessians[i];
+            for &(k, sl) in slots {
+                v[sl] += h[k];
+            }
+        }
+        for (j, c) in ev.constraints.iter().enumerate() {
+            for &(p, sl) in &self.cons_a_slots[j] {
+                v[sl] += c.grad[p];
+            }
+            let k = c.dofs.len();
+            for &(p, q, sl) in &self.cons_h_slots[j] {
+                let mut x = self.rho * c.grad[p] * c.grad[q];
+                if let Some(h) = &c.hess {
+                    x += mult[j] * h[p * k + q];
+                }
+                v[sl] += x;
+            }
+        }
+        for (i, &m) in self.metric.iter().enumerate() {
+            v[self.diag_slots[i]] -= sigma * m;
+        }
+        v
+    }
+
+    /// Right-hand side -(g + rho A^T c ; c) in unscaled units.
+    fn rhs(&self, ev: &Evaluation, mult: &[f64]) -> Vec<f64> {
+        let d = &self.s.dofs;
+        let n = d.n_unknowns();
+        let mut g = ev.lagrangian_gradient(mult);
+        for c in &ev.constraints {
+            for (&dof, &a) in c.dofs.iter().zip(&c.grad) {
+                g[dof] += self.rho * a * c.value;
+            }
+        }
+        let mut r: Vec<f64> = d.free.iter().map(|&f| -g[f]).collect();
+        r.extend(ev.constraints.iter().map(|c| -c.value));
+        debug_assert_eq!(r.len(), n + ev.constraints.len());
+        r
+    }
+
+    /// Full-DOF increment from an unknown-space vector.
+    pub fn to_full(&self, dy: &[f64]) -> Vec<f64> {
+        let mut dq = vec![0.0; self.s.dofs.n_full()];
+        for (u, &f) in self.s.dofs.free.iter().enumerate() {
+            dq[f] = dy[u];
+        }
+        dq
+    }
+
+    fn trial(&self, st: &State, dz: &[f64], alpha: f64) -> State {
+        let n = self.n_unknowns();
+        let dy: Vec<f64> = dz[..n].iter().map(|v| alpha * v).collect();
+        let mut t = st.apply(self.s, &self.to_full(&dy));
+        for (m, d) in t.multipliers.iter_mut().zip(&dz[n..]) {
+            *m += alpha * d;
+        }
+        t
+    }
+
+    /// Augmented Lagrangian merit Pi + mu.c + rho/2 |c|^2.
+    fn augmented(&self, st: &State) -> f64 {
+        let ev = self.evaluate(st, Order::Energy);
+        let mut v = ev.energy + ev.load_potential;
+        for (c, &mu) in ev.constraints.iter().zip(&st.multipliers) {
+            v += mu * c.value + 0.5 * self.rho * c.value * c.value;
+        }
+        v
+    }
+
+    /// Factor the KKT matrix, shifting by sigma D until it succeeds (and, in
+    /// descent mode, until the reduced Hessian is positive definite).
+    fn factor_with_shift(&mut self, ev: &Evaluation, mult: &[f64], mode: Mode) -> Option<Vec<f64>> {
+        let m = self.s.constraints.len();
+        let mut sigma = 0.0;
+        let base = 1e-8;
+        for _ in 0..60 {
+            let vals = self.kkt_values(ev, mult, sigma);
+            let ok = self.fact.factor(&vals).is_ok();
+            if ok && (mode == Mode::Equilibrium || self.fact.negative_pivots() == m) {
+                return Some(vals);
+            }
+            sigma = if sigma == 0.0 { -base } else { sigma * 4.0 };
+        }
+        None
+    }
+
+    /// Newton iterations from `st` (lambda and prescribed values already set).
+    pub fn solve(&mut self, mut st: State, opts: &NewtonOptions, mode: Mode) -> (State, NewtonReport) {
+        let mut rep = NewtonReport::default();
+        let mut max_it = opts.max_iterations;
+        if mode == Mode::Descent {
+            max_it *= 10;
+        }
+        loop {
+            let ev = self.evaluate(&st, Order::Hessian);
+            let r = self.residual(&ev, &st.multipliers);
+            let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            rep.residuals.push(rn);
+            if !rn.is_finite() {
+                rep.message = "the residual is not finite".into();
+                return (st, rep);
+            }
+            if rn <= opts.tolerance {
+                rep.converged = true;
+                return (st, rep);
+            }
+            if rep.iterations >= max_it {
+                rep.message = format!("no convergence in {} iterations (scaled residual {rn:.3e})", rep.iterations);
+                return (st, rep);
+            }
+            rep.iterations += 1;
+            let Some(vals) = self.factor_with_shift(&ev, &st.multipliers, mode) else {
+                rep.message = "the Newton system is singular".into();
+                return (st, rep);
+            };
+            let rhs = self.rhs(&ev, &st.multipliers);
+            let dz = self.fact.solve(&vals, &rhs);
+            if dz.iter().any(|v| !v.is_finite()) {
+                rep.message = "the Newton step is not finite".into();
+                return (st, rep);
+            }
+            let merit0 = match mode {
+                Mode::Equilibrium => norm2(&r),
+                Mode::Descent => self.augmented(&st),
+            };
+            let mut alpha = 1.0;
+            let mut accepted = None;
+            let mut best: Option<(f64, State)> = None;
+            for _ in 0..30 {
+                let t = self.trial(&st, &dz, alpha);
+                let merit = match mode {
+                    Mode::Equilibrium => {
+                        let evt = self.evaluate(&t, Order::Gradient);
+                        norm2(&self.residual(&evt, &t.multipliers))
+                    }
+                    Mode::Descent => self.augmented(&t),
+                };
+                let ok = match mode {
+                    Mode::Equilibrium => merit <= (1.0 - 1e-4 * alpha) * merit0,
+                    Mode::Descent => merit <= merit0,
+                };
+                if ok && merit.is_finite() {
+                    accepted = Some(t);
+                    break;
+                }
+                if merit.is_finite() && best.as_ref().is_none_or(|b| merit < b.0) {
+                    best = Some((merit, t));
+                }
+                alpha *= 0.5;
+            }
+            st = match accepted {
+                Some(t) => t,
+                None => match best {
+                    Some((mer, t)) if mer < merit0 => t,
+                    _ if mode == Mode::Descent => {
+                        // Downhill progress has stalled (round-off in the merit): finish with Newton.
+                        return self.solve(st, opts, Mode::Equilibrium);
+                    }
+                    _ => {
+                        rep.message = "the line search found no decrease of the residual".into();
+                        return (st, rep);
+                    }
+                },
+            };
+        }
+    }
+}
+
+pub fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
