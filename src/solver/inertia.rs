@@ -37,7 +37,7 @@ impl System<'_> {
 
     /// The smallest eigenvalue of the reduced Hessian (bisection to relative 1e-7).
     pub fn min_eigenvalue(&mut self, ev: &Evaluation, mult: &[f64]) -> Option<f64> {
-        let mut count = |s: &mut Self, x: f64| -> usize {
+        let count = |s: &mut Self, x: f64| -> usize {
             s.count_below(ev, mult, x).or_else(|| s.count_below(ev, mult, x * (1.0 + 1e-9) + 1e-14)).unwrap_or(0)
         };
         let (mut lo, mut hi);

@@ -141,12 +141,12 @@ impl Factorization {
             MemStack::new(&mut self.fmem),
             Default::default(),
         );
-        match r {
-            Ok(_) if self.l_values.iter().all(|v| v.is_finite()) => {
-                self.factored = true;
-                Ok(())
-            }
-            _ => Err(Singular),
+        let ok = r.is_ok();
+        if ok && self.l_values.iter().all(|v| v.is_finite()) {
+            self.factored = true;
+            Ok(())
+        } else {
+            Err(Singular)
         }
     }
 

@@ -13,6 +13,14 @@
 //!
 //! The scaled residual: forces times L^2/B, moments times L/B, constraint values
 //! divided by L (B the reference stiffness, L the reference length).
+//!
+//! Stopping rule: the scaled residual (max norm) is at most the tolerance, or
+//! Newton has stagnated (less than a halving in one iteration) below the
+//! round-off floor of the residual, eps sum_j |J_ij| |q_j| (scaled like the
+//! residual): one unit in the last place of the positions changes a nodal force
+//! by about B/l^3 ulp(x), so the floor grows like N^3 (about 1e-9 B/L^2 at 128
+//! edges per unit length). Such a step is accepted and its `residual` says what
+//! was reached.
 
 use super::kkt::{Factorization, Pattern};
 use crate::structure::constraints::constraint_dofs;
@@ -36,6 +44,8 @@ pub struct NewtonReport {
     pub iterations: usize,
     /// Scaled residual (max norm) of every iterate, the last one converged.
     pub residuals: Vec<f64>,
+    /// Estimated round-off floor of the scaled residual at the last iterate (see [`System::residual_floor`]).
+    pub floor: f64,
     pub converged: bool,
     pub message: String,
 }
@@ -178,6 +188,10 @@ impl<'a> System<'a> {
     /// Values of the KKT matrix (upper triangle) at an evaluation with Hessians,
     /// with the reduced Hessian shifted by -sigma D.
     pub fn kkt_values(&self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Vec<f64> {
+        self.kkt_values_with(ev, mult, sigma, self.rho)
+    }
+
+    fn kkt_values_with(&self, ev: &Evaluation, mult: &[f64], sigma: f64, rho: f64) -> Vec<f64> {
         let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
         for (i, slots) in self.stencil_slots.iter().enumerate() {
             let h = &ev.hessians[i];
@@ -191,7 +205,7 @@ impl<'a> System<'a> {
             }
             let k = c.dofs.len();
             for &(p, q, sl) in &self.cons_h_slots[j] {
-                let mut x = self.rho * c.grad[p] * c.grad[q];
+                let mut x = rho * c.grad[p] * c.grad[q];
                 if let Some(h) = &c.hess {
                     x += mult[j] * h[p * k + q];
                 }
@@ -204,8 +218,41 @@ impl<'a> System<'a> {
         v
     }
 
+    /// Round-off floor of the scaled residual: max_i scale_i eps sum_j |J_ij| |q_j|,
+    /// J the Jacobian of the equilibrium equations (Hessian of the Lagrangian and
+    /// constraint Jacobian), |q_j| the magnitude of unknown j (at least L for
+    /// positions and 1 for angles) or of multiplier j.
+    pub fn residual_floor(&self, st: &State, ev: &Evaluation) -> f64 {
+        let d = &self.s.dofs;
+        let n = d.n_unknowns();
+        let l = self.s.reference_length;
+        let vals = self.kkt_values_with(ev, &st.multipliers, 0.0, 0.0);
+        let mag: Vec<f64> = d
+            .free
+            .iter()
+            .map(|&f| match d.kind(f) {
+                DofKind::Position => st.q(self.s, f).abs().max(l),
+                DofKind::Angle => st.q(self.s, f).abs().max(1.0),
+            })
+            .chain(st.multipliers.iter().map(|m| m.abs()))
+            .collect();
+        let p = &self.fact.pattern;
+        let mut acc = vec![0.0; p.dim];
+        for j in 0..p.dim {
+            for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+                let i = p.row_idx[k];
+                acc[i] += vals[k].abs() * mag[j];
+                if i != j {
+                    acc[j] += vals[k].abs() * mag[i];
+                }
+            }
+        }
+        let floor = (0..n).map(|i| acc[i] * self.scale[i]).fold(0.0, f64::max);
+        floor * f64::EPSILON
+    }
+
     /// Right-hand side -(g + rho A^T c ; c) in unscaled units.
-    fn rhs(&self, ev: &Evaluation, mult: &[f64]) -> Vec<f64> {
+    pub fn rhs(&self, ev: &Evaluation, mult: &[f64]) -> Vec<f64> {
         let d = &self.s.dofs;
         let n = d.n_unknowns();
         let mut g = ev.lagrangian_gradient(mult);
@@ -285,6 +332,14 @@ impl<'a> System<'a> {
             if rn <= opts.tolerance {
                 rep.converged = true;
                 return (st, rep);
+            }
+            let k = rep.residuals.len();
+            if k >= 2 && rn > 0.5 * rep.residuals[k - 2] {
+                rep.floor = self.residual_floor(&st, &ev);
+                if rn <= rep.floor {
+                    rep.converged = true;
+                    return (st, rep);
+                }
             }
             if rep.iterations >= max_it {
                 rep.message = format!("no convergence in {} iterations (scaled residual {rn:.3e})", rep.iterations);

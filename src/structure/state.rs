@@ -9,7 +9,7 @@
 //! so that each stencil's twist angle changes continuously.
 
 use super::{Side, Structure};
-use crate::energy::stencil::{strains, FrameData, StencilInput};
+use crate::energy::stencil::{FrameData, StencilInput};
 use crate::geometry::curves::transport_f64;
 use crate::geometry::rotation::{exp_map, orthonormalize};
 use nalgebra::{Matrix3, Rotation3, Vector3};

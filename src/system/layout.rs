@@ -25,7 +25,7 @@ impl Layout {
             .iter()
             .map(|st| {
                 let mut map = StencilMap { dofs: vec![], terms: vec![] };
-                let mut add = |local: usize, dof: usize, coef: f64, m: &mut StencilMap| {
+                let add = |local: usize, dof: usize, coef: f64, m: &mut StencilMap| {
                     let pos = match m.dofs.iter().position(|&x| x == dof) {
                         Some(p) => p,
                         None => {
