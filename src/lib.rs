@@ -22,3 +22,5 @@ pub mod scene;
 pub mod solver;
 pub mod structure;
 pub mod system;
+#[doc(hidden)]
+pub mod testing;

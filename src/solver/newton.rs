@@ -191,7 +191,7 @@ impl<'a> System<'a> {
         self.kkt_values_with(ev, mult, sigma, self.rho)
     }
 
-    fn kkt_values_with(&self, ev: &Evaluation, mult: &[f64], sigma: f64, rho: f64) -> Vec<f64> {
+    pub(crate) fn kkt_values_with(&self, ev: &Evaluation, mult: &[f64], sigma: f64, rho: f64) -> Vec<f64> {
         let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
         for (i, slots) in self.stencil_slots.iter().enumerate() {
             let h = &ev.hessians[i];
@@ -405,4 +405,120 @@ impl<'a> System<'a> {
 
 pub fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::energy::model::Material;
+    use crate::geometry::curves::Curve;
+    use crate::structure::build::{build, LoadSpec, Rest, RodSpec, RotationBc, SupportSpec};
+    use crate::testing::{derivative, SplitMix64};
+    use nalgebra::Vector3;
+
+    /// A strongly bent, twisted polyline rod, clamped at its start, its end free to
+    /// slide in e1 and turn about its d2, loaded there, and moved far from its rest state.
+    fn sample() -> (Structure, State) {
+        let mut rng = SplitMix64(3);
+        let mut pts = vec![Vector3::zeros()];
+        let mut dir = Vector3::x();
+        for k in 0..6 {
+            let turn = if k == 2 { 1e-6 } else { 1.3 };
+            dir = (crate::geometry::rotation::exp_map(&(rng.vector(1.0).normalize() * turn)) * dir).normalize();
+            pts.push(pts.last().unwrap() + dir * rng.uniform(0.1, 0.25));
+        }
+        let d2: Vec<Vector3<f64>> = (0..6).map(|_| rng.vector(1.0)).collect();
+        let rods = vec![RodSpec { name: "A".into(), curve: Curve::Polyline { points: pts, d2: Some(d2) }, n_edges: 6 }];
+        let sup = vec![
+            SupportSpec { rod: 0, at_end: false, fixed: [true; 3], rotation: RotationBc::Clamped, moves: Vector3::zeros(), rotate: Vector3::zeros() },
+            SupportSpec { rod: 0, at_end: true, fixed: [false, true, true], rotation: RotationBc::AboutD2, moves: Vector3::zeros(), rotate: Vector3::zeros() },
+        ];
+        let loads = vec![LoadSpec { rod: 0, at_end: true, force: Vector3::new(0.3, -0.2, 0.5) }];
+        let (s, st) = build(&rods, &sup, &loads, Material::Kirchhoff { b1: 1.0, b2: 1.7, b3: 0.6 }, Rest::Initial).unwrap();
+        let mut st = st;
+        st.lambda = 0.7;
+        let dq: Vec<f64> = (0..s.dofs.n_full()).map(|i| if s.dofs.unknown[i].is_some() { rng.uniform(-0.3, 0.3) } else { 0.0 }).collect();
+        let st = st.apply(&s, &dq);
+        (s, st)
+    }
+
+    #[test]
+    fn assembled_derivatives_match_finite_differences() {
+        let (s, st) = sample();
+        let sys = System::new(&s);
+        let ev = sys.evaluate(&st, Order::Hessian);
+        let n = sys.n_unknowns();
+        let pot = |dy: &[f64]| {
+            let e = sys.evaluate(&st.apply(&s, &sys.to_full(dy)), Order::Energy);
+            e.energy + e.load_potential
+        };
+        let h = 1e-3;
+        let gmax = s.dofs.free.iter().map(|&f| ev.grad[f].abs()).fold(0.0, f64::max);
+        for i in 0..n {
+            let fd = derivative(
+                |d| {
+                    let mut dy = vec![0.0; n];
+                    dy[i] = d;
+                    pot(&dy)
+                },
+                h,
+            );
+            let g = ev.grad[s.dofs.free[i]];
+            assert!((fd - g).abs() <= 1e-6 * gmax.max(g.abs()), "gradient {i}: {g} vs {fd}");
+        }
+        let vals = sys.kkt_values_with(&ev, &vec![0.0; s.constraints.len()], 0.0, 0.0);
+        let hmax = vals.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for i in 0..n {
+            for j in 0..=i {
+                // d^2 E / dy_i dy_j by differences of the first derivative along y_i
+                let fd = derivative(
+                    |dj| {
+                        derivative(
+                            |di| {
+                                let mut dy = vec![0.0; n];
+                                dy[i] += di;
+                                dy[j] += dj;
+                                pot(&dy)
+                            },
+                            h,
+                        )
+                    },
+                    h,
+                );
+                let pat = &sys.fact.pattern;
+                let (r, c) = (j.min(i), i.max(j));
+                let rows = &pat.row_idx[pat.col_ptr[c]..pat.col_ptr[c + 1]];
+                let hv = rows.binary_search(&r).map(|k| vals[pat.col_ptr[c] + k]).unwrap_or(0.0);
+                assert!((fd - hv).abs() <= 1e-6 * hmax.max(hv.abs()), "Hessian ({i},{j}): {hv} vs {fd}");
+            }
+        }
+    }
+
+    #[test]
+    fn constraint_derivatives_match_finite_differences() {
+        let (s, st) = sample();
+        let sys = System::new(&s);
+        let ev = sys.evaluate(&st, Order::Hessian);
+        for (j, c) in ev.constraints.iter().enumerate() {
+            let k = c.dofs.len();
+            for p in 0..k {
+                let val = |d: f64, q: Option<(usize, f64)>| {
+                    let mut dq = vec![0.0; s.dofs.n_full()];
+                    dq[c.dofs[p]] += d;
+                    if let Some((q, e)) = q {
+                        dq[c.dofs[q]] += e;
+                    }
+                    let t = st.apply(&s, &dq);
+                    crate::structure::constraints::evaluate(&s.constraints[j], &s, &t.x, |x| t.q(&s, x)).value
+                };
+                let fd = derivative(|d| val(d, None), 1e-4);
+                assert!((fd - c.grad[p]).abs() < 1e-8, "constraint {j} gradient {p}");
+                let hess = c.hess.as_ref().unwrap();
+                for q in 0..k {
+                    let fd = derivative(|e| derivative(|d| val(d, Some((q, e))), 1e-3), 1e-3);
+                    assert!((fd - hess[p * k + q]).abs() < 1e-6 * hess.iter().fold(0.0f64, |a, b| a.max(b.abs())), "constraint {j} Hessian ({p},{q})");
+                }
+            }
+        }
+    }
 }

@@ -49,7 +49,7 @@ impl State {
                 } else {
                     f * attach
                 };
-                FrameData::Body { basis: f, frame }
+                FrameData::Body { basis: f, frame, pinned: *pinned }
             }
         }
     }
