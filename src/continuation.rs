@@ -46,6 +46,8 @@ pub struct ContinuationOptions {
     pub min_eigenvalue: bool,
     /// Halvings allowed before giving up.
     pub max_halvings: u32,
+    /// Newton (default) or L-BFGS for each step's equilibrium.
+    pub method: crate::scene::format::Method,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -61,6 +63,8 @@ pub struct StepRecord {
     pub iterations: usize,
     pub residual: f64,
     pub residual_history: Vec<f64>,
+    /// The residual's round-off floor, when Newton stopped on it above the tolerance.
+    pub residual_floor: Option<f64>,
     pub constraint_violation: f64,
     pub negative_eigenvalues: usize,
     pub zero_eigenvalues: usize,
@@ -95,6 +99,7 @@ pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepR
         iterations: 0,
         residual: r.iter().fold(0.0, |a: f64, v| a.max(v.abs())),
         residual_history: vec![],
+        residual_floor: None,
         constraint_violation: response::inextensibility_violation(s, st),
         negative_eigenvalues: neg,
         zero_eigenvalues: zero,
@@ -107,7 +112,8 @@ pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepR
     }
 }
 
-/// Full-DOF secant increment from `prev` to `cur`, times `ratio`; multipliers too.
+/// Full-DOF secant increment from `prev` to `cur`, times `ratio`, on the unknowns
+/// (prescribed coordinates and rotations are set by `State::set_lambda`); multipliers too.
 fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Vec<f64>) {
     let d = &s.dofs;
     let mut dq = vec![0.0; d.n_full()];
@@ -123,8 +129,11 @@ fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Ve
         let f = cur.body_frames[b];
         let w = log_map(&(f * prev.body_frames[b].transpose()));
         let wb = f.transpose() * w;
+        // only free rotation components: prescribed ones follow `set_lambda`
         for k in 0..3 {
-            dq[d.body(b, k)] = ratio * wb[k];
+            if d.unknown[d.body(b, k)].is_some() {
+                dq[d.body(b, k)] = ratio * wb[k];
+            }
         }
         dq[d.body(b, 3)] = ratio * (cur.pin_angles[b] - prev.pin_angles[b]);
     }
@@ -284,6 +293,9 @@ pub fn run(
             }
         }
         rec.iterations = iterations;
+        if rec.residual > opts.newton.tolerance {
+            rec.residual_floor = Some(rep.floor.max(sys.residual_floor(&sol, &sys.evaluate(&sol, Order::Hessian))));
+        }
         rec.residual_history = history;
         rec.seconds = t0.elapsed().as_secs_f64();
         let jumped = rec.left_saddle.is_some();

@@ -14,9 +14,12 @@
 
 pub mod analytic;
 pub mod continuation;
+pub mod driver;
+pub mod cli;
 pub mod energy;
 pub mod geometry;
 pub mod response;
+pub mod report;
 pub mod results;
 pub mod scene;
 pub mod solver;

@@ -1,1 +1,158 @@
-//! results
+//! results.json: the record of a continuation (interface page), rewritten
+//! atomically (temporary file + rename) after every accepted step.
+
+use crate::continuation::{LeftSaddle, StepRecord};
+use crate::response::{self, Reaction};
+use crate::scene::Scene;
+use crate::structure::{State, Structure};
+use serde::Serialize;
+use std::path::Path;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Results {
+    pub status: &'static str,
+    pub failure: Option<String>,
+    pub scene: Scene,
+    pub rod_count: usize,
+    pub length: f64,
+    pub reference_stiffness: f64,
+    pub steps: Vec<StepOut>,
+    #[serde(rename = "final")]
+    pub final_state: FinalOut,
+    /// Solver statistics of the run (symbolic and numeric factorizations, wall time).
+    pub statistics: Statistics,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Statistics {
+    pub symbolic_factorizations: usize,
+    pub numeric_factorizations: usize,
+    pub unknowns: usize,
+    pub constraints: usize,
+    pub seconds: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct StepOut {
+    pub lambda: f64,
+    pub height: Option<f64>,
+    pub strain: Option<f64>,
+    pub force: Option<f64>,
+    pub force_hat: Option<f64>,
+    pub energy: f64,
+    pub iterations: usize,
+    pub residual: f64,
+    /// Estimated round-off floor of the scaled residual when Newton stopped on it (else null).
+    pub residual_floor: Option<f64>,
+    pub constraint_violation: f64,
+    pub negative_eigenvalues: usize,
+    pub zero_eigenvalues: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_eigenvalue: Option<f64>,
+    pub reactions: Vec<Reaction>,
+    /// Per rod: the internal force in its last cell.
+    pub end_force: Vec<NamedVector>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub left_saddle: Option<LeftSaddle>,
+    pub seconds: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct NamedVector {
+    pub rod: String,
+    pub force: [f64; 3],
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct FinalOut {
+    pub rods: Vec<RodOut>,
+    pub joints: Vec<serde_json::Value>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct RodOut {
+    pub name: String,
+    pub s: Vec<f64>,
+    pub positions: Vec<[f64; 3]>,
+    pub s_curv: Vec<f64>,
+    pub kappa1: Vec<f64>,
+    pub kappa2: Vec<f64>,
+    pub omega: Vec<f64>,
+    pub end_force: [f64; 3],
+}
+
+/// How the continuation parameter maps to a height (assemblies) or not (explicit rods).
+#[derive(Clone, Copy, Debug)]
+pub enum Drive {
+    Rods,
+    Height { h0: f64, h1: f64 },
+}
+
+/// One step's output record.
+pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
+    let (height, strain) = match drive {
+        Drive::Rods => (None, None),
+        Drive::Height { h0, h1 } => {
+            let h = h0 + rec.lambda * (h1 - h0);
+            (Some(h), Some(h / h0 - 1.0))
+        }
+    };
+    let l = s.reference_length;
+    StepOut {
+        lambda: rec.lambda,
+        height,
+        strain,
+        force: rec.force,
+        force_hat: rec.force.map(|f| l * l * f / (s.rods.len() as f64 * s.reference_stiffness)),
+        energy: rec.energy,
+        iterations: rec.iterations,
+        residual: rec.residual,
+        residual_floor: rec.residual_floor,
+        constraint_violation: rec.constraint_violation,
+        negative_eigenvalues: rec.negative_eigenvalues,
+        zero_eigenvalues: rec.zero_eigenvalues,
+        min_eigenvalue: rec.min_eigenvalue,
+        reactions: rec.reactions.clone(),
+        end_force: s.rods.iter().zip(&rec.end_forces).map(|(r, f)| NamedVector { rod: r.name.clone(), force: *f }).collect(),
+        left_saddle: rec.left_saddle.clone(),
+        seconds: rec.seconds,
+    }
+}
+
+/// The configuration and strains of every rod in a state.
+pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]]) -> FinalOut {
+    let rods = s
+        .rods
+        .iter()
+        .enumerate()
+        .map(|(r, rod)| {
+            let strains = response::rod_strains(s, st, r);
+            RodOut {
+                name: rod.name.clone(),
+                s: rod.s_nodes.clone(),
+                positions: rod.points.iter().map(|&p| [st.x[p][0], st.x[p][1], st.x[p][2]]).collect(),
+                s_curv: strains.iter().map(|x| x.0).collect(),
+                kappa1: strains.iter().map(|x| x.1[0]).collect(),
+                kappa2: strains.iter().map(|x| x.1[1]).collect(),
+                omega: strains.iter().map(|x| x.1[2]).collect(),
+                end_force: end_forces.get(r).copied().unwrap_or([0.0; 3]),
+            }
+        })
+        .collect();
+    FinalOut { rods, joints: vec![] }
+}
+
+/// Write `value` as JSON to `path` atomically: a temporary file in the same
+/// directory, flushed, then renamed over the target.
+pub fn write_atomic<T: Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
+    use std::io::Write;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(".{}.tmp", path.file_name().and_then(|n| n.to_str()).unwrap_or("results.json")));
+    {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        serde_json::to_writer_pretty(&mut f, value).map_err(std::io::Error::other)?;
+        f.write_all(b"\n")?;
+        f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+    }
+    std::fs::rename(&tmp, path)
+}

@@ -1,1 +1,10 @@
-//! scene
+//! The scene: its JSON format, reading with precise errors, semantic checks,
+//! and the construction of the discrete structure it describes.
+
+pub mod build;
+pub mod format;
+pub mod load;
+pub mod validate;
+
+pub use format::Scene;
+pub use load::{load, parse, InputError, SceneError};

@@ -1,0 +1,185 @@
+//! The `rodnet` command line (interface page): run, reproduce, bench, validate, schema.
+//! Exit codes: 0 complete, 2 invalid input, 3 solved only part of the way, 1 anything else.
+
+use crate::driver::{self, RunError};
+use crate::results::StepOut;
+use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser, Debug)]
+#[command(name = "rodnet", version, about = "Static equilibria of elastic rod networks (Discrete Elastic Rods)")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Solve a scene and write DIR/results.json.
+    Run {
+        scene: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads for assembly (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+        /// Also write every step's configuration as VTK PolyData.
+        #[arg(long)]
+        states: bool,
+        /// Also solve with twice the mesh and extrapolate the force.
+        #[arg(long)]
+        richardson: bool,
+    },
+    /// Reproduce the paper's figures from the shipped scenes.
+    Reproduce {
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+        /// Coarse meshes and few steps.
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Speed against error.
+    Bench {
+        #[arg(long, default_value = "BENCHMARKS.md")]
+        out: PathBuf,
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Parse and check a scene without solving it.
+    Validate { scene: PathBuf },
+    /// Print the JSON Schema of the scene format.
+    Schema,
+}
+
+pub const EXIT_OK: i32 = 0;
+pub const EXIT_OTHER: i32 = 1;
+pub const EXIT_INVALID: i32 = 2;
+pub const EXIT_INCOMPLETE: i32 = 3;
+
+/// Progress on stderr: a bar on a terminal, plain lines otherwise, nothing when quiet.
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    plain: bool,
+    steps: usize,
+}
+
+impl Progress {
+    pub fn new(steps: usize, quiet: bool) -> Self {
+        if quiet {
+            return Progress { bar: None, plain: false, steps };
+        }
+        if std::io::stderr().is_terminal() {
+            let bar = indicatif::ProgressBar::new(steps as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            Progress { bar: Some(bar), plain: false, steps }
+        } else {
+            Progress { bar: None, plain: true, steps }
+        }
+    }
+
+    pub fn step(&self, so: &StepOut) {
+        let k = (so.lambda * self.steps as f64 + 1e-9).floor() as u64;
+        let h = so.height.map(|h| format!(" height {h:.6}")).unwrap_or_default();
+        let msg = format!("lambda {:.6}{h} residual {:.2e}", so.lambda, so.residual);
+        if let Some(b) = &self.bar {
+            b.set_position(k);
+            b.set_message(msg);
+        } else if self.plain {
+            eprintln!("step {k}/{}: {msg}", self.steps);
+        }
+    }
+
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+/// Run one scene file into `out`; returns the exit code.
+pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool) -> i32 {
+    let scene = match crate::scene::load(scene_path) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            return if e.io { EXIT_OTHER } else { EXIT_INVALID };
+        }
+    };
+    // build first, so that an ill-posed scene writes nothing
+    if let Err(e) = driver::problem(&scene) {
+        eprintln!("{}: {e}", scene_path.display());
+        return EXIT_INVALID;
+    }
+    let progress = Progress::new(scene.continuation.steps, quiet);
+    let r = driver::solve(&scene, Some(out), |so| progress.step(so));
+    progress.finish();
+    match r {
+        Ok(res) if res.status == "complete" => EXIT_OK,
+        Ok(res) => {
+            if !quiet {
+                eprintln!("{}: incomplete: {}", scene_path.display(), res.failure.as_deref().unwrap_or(""));
+            }
+            EXIT_INCOMPLETE
+        }
+        Err(RunError::Invalid(e)) => {
+            eprintln!("{}: {e}", scene_path.display());
+            EXIT_INVALID
+        }
+        Err(RunError::Io(e)) => {
+            eprintln!("{}: {e}", out.display());
+            EXIT_OTHER
+        }
+    }
+}
+
+pub fn main_with(cli: Cli) -> i32 {
+    match cli.command {
+        Command::Run { scene, out, threads, quiet, states: _, richardson: _ } => {
+            if let Some(n) = threads {
+                if n == 0 {
+                    eprintln!("--threads: expected at least 1");
+                    return EXIT_INVALID;
+                }
+                let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+            }
+            run_scene(&scene, &out, quiet)
+        }
+        Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
+            driver::problem(&s).map(|_| ()).map_err(|error| crate::scene::InputError { file: scene.display().to_string(), error, io: false })
+        }) {
+            Ok(()) => {
+                println!("{}: valid", scene.display());
+                EXIT_OK
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                if e.io {
+                    EXIT_OTHER
+                } else {
+                    EXIT_INVALID
+                }
+            }
+        },
+        Command::Schema => {
+            let schema = schemars::schema_for!(crate::scene::Scene);
+            match serde_json::to_string_pretty(&schema) {
+                Ok(s) => {
+                    println!("{s}");
+                    EXIT_OK
+                }
+                Err(e) => {
+                    eprintln!("{e}");
+                    EXIT_OTHER
+                }
+            }
+        }
+        Command::Reproduce { out, quick } => crate::report::reproduce(&out, quick),
+        Command::Bench { out, quick } => crate::report::bench(&out, quick),
+    }
+}

@@ -1,0 +1,115 @@
+//! Solving a scene end to end: build the structure, run the continuation,
+//! write results.json after every accepted step.
+
+use crate::continuation::{self, ContinuationOptions, OnSaddle, Predictor};
+use crate::results::{self, Drive, Results, Statistics, StepOut};
+use crate::scene::format::{OnSaddleDef, PredictorDef};
+use crate::scene::{Scene, SceneError};
+use crate::solver::{NewtonOptions, System};
+use crate::structure::{State, Structure};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Set by a signal handler (SIGINT/SIGTERM): the run stops after the current step.
+pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// A scene made discrete: structure, initial state, and what lambda drives.
+pub struct Problem {
+    pub structure: Structure,
+    pub state: State,
+    pub drive: Drive,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    Invalid(SceneError),
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// The discrete problem of a scene.
+pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
+    let (structure, state) = crate::scene::build::structure(scene)?;
+    Ok(Problem { structure, state, drive: Drive::Rods })
+}
+
+/// Continuation options from the scene's `continuation` and `solver` blocks.
+pub fn options(scene: &Scene) -> ContinuationOptions {
+    let sv = &scene.solver;
+    ContinuationOptions {
+        steps: scene.continuation.steps,
+        newton: NewtonOptions { tolerance: sv.tolerance, max_iterations: sv.max_iterations },
+        on_saddle: match sv.on_saddle {
+            OnSaddleDef::Stay => OnSaddle::Stay,
+            OnSaddleDef::Leave => OnSaddle::Leave,
+        },
+        predictor: match sv.predictor {
+            PredictorDef::Secant => Predictor::Secant,
+            PredictorDef::None => Predictor::None,
+        },
+        min_eigenvalue: sv.min_eigenvalue,
+        max_halvings: 10,
+        method: sv.method,
+    }
+}
+
+/// Solve a scene; `out` (a directory) receives results.json after every step;
+/// `observer` sees each accepted step (for progress display).
+pub fn solve(scene: &Scene, out: Option<&Path>, mut observer: impl FnMut(&StepOut)) -> Result<Results, RunError> {
+    let t0 = Instant::now();
+    let pb = problem(scene).map_err(RunError::Invalid)?;
+    let s = &pb.structure;
+    let opts = options(scene);
+    let mut sys = System::new(s);
+    let mut results = Results {
+        status: "incomplete",
+        failure: Some("in progress".into()),
+        scene: scene.clone(),
+        rod_count: s.rods.len(),
+        length: s.reference_length,
+        reference_stiffness: s.reference_stiffness,
+        steps: vec![],
+        final_state: results::final_out(s, &pb.state, &[]),
+        statistics: Statistics { unknowns: sys.n_unknowns(), constraints: s.constraints.len(), ..Default::default() },
+    };
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir)?;
+    }
+    let mut io_error: Option<std::io::Error> = None;
+    let outcome = continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
+        let so = results::step_out(s, pb.drive, rec);
+        observer(&so);
+        results.steps.push(so);
+        results.final_state = results::final_out(s, st, &rec.end_forces);
+        results.statistics.seconds = t0.elapsed().as_secs_f64();
+        if let Some(dir) = out {
+            if let Err(e) = results::write_atomic(&dir.join("results.json"), &results) {
+                io_error = Some(e);
+                return false;
+            }
+        }
+        !INTERRUPTED.load(Ordering::SeqCst)
+    });
+    if let Some(e) = io_error {
+        return Err(RunError::Io(e));
+    }
+    results.statistics.symbolic_factorizations = outcome.symbolic_factorizations;
+    results.statistics.numeric_factorizations = sys.fact.numeric_count;
+    results.statistics.seconds = t0.elapsed().as_secs_f64();
+    match outcome.failure {
+        None => {
+            results.status = "complete";
+            results.failure = None;
+        }
+        Some(f) => {
+            results.status = "incomplete";
+            results.failure = Some(f);
+        }
+    }
+    if let Some(dir) = out {
+        results::write_atomic(&dir.join("results.json"), &results)?;
+    }
+    Ok(results)
+}

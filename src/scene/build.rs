@@ -1,0 +1,128 @@
+//! From a checked scene to the discrete structure and its initial state.
+
+use super::format::*;
+use super::load::SceneError;
+use crate::energy::model::Material;
+use crate::geometry::curves::Curve;
+use crate::structure::build::{build, LoadSpec, Rest, RodSpec, RotationBc, SupportSpec};
+use crate::structure::{State, Structure};
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+fn v3(a: &[f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+/// The material model of a scene.
+pub fn material(m: &Model) -> (Material, Rest) {
+    match m {
+        Model::Kirchhoff(k) => (
+            Material::Kirchhoff { b1: k.b1, b2: k.b2, b3: k.b3 },
+            match k.rest {
+                RestDef::Initial => Rest::Initial,
+                RestDef::Straight => Rest::Straight,
+            },
+        ),
+    }
+}
+
+/// The centre line of an explicit rod.
+pub fn curve(r: &RodDef) -> Curve {
+    match &r.shape {
+        Shape::Helix(h) => {
+            let b = h.pitch / (2.0 * PI);
+            let c = (h.radius * h.radius + b * b).sqrt();
+            Curve::Helix {
+                a: h.radius,
+                b,
+                phase: h.phase,
+                chi: if h.handedness == Handedness::Right { 1.0 } else { -1.0 },
+                length: 2.0 * PI * h.turns * c,
+                base: h.base.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
+            }
+        }
+        Shape::Straight(s) => Curve::Straight { from: v3(&s.from), to: v3(&s.to) },
+        Shape::Polyline(p) => Curve::Polyline {
+            points: p.iter().map(v3).collect(),
+            d2: r.d2.as_ref().map(|d| d.iter().map(v3).collect()),
+        },
+    }
+}
+
+/// Build the structure of a scene.
+pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
+    let Some(rods) = &scene.rods else {
+        return Err(SceneError::new("assembly", "assembly scenes are built by `scene::assembly`"));
+    };
+    if !scene.joints.is_empty() {
+        return Err(SceneError::new("joints", "joints between explicit rods are not available in this version"));
+    }
+    let index = |name: &str| rods.iter().position(|r| r.name == name).expect("validated");
+    let n_edges = scene.mesh.edges.unwrap_or(1);
+    let specs: Vec<RodSpec> = rods.iter().map(|r| RodSpec { name: r.name.clone(), curve: curve(r), n_edges }).collect();
+    let supports: Vec<SupportSpec> = scene
+        .supports
+        .iter()
+        .map(|sp| SupportSpec {
+            rod: index(&sp.rod),
+            at_end: sp.end == End::End,
+            fixed: sp.translation.fixed(),
+            rotation: match sp.rotation {
+                RotationDef::Clamped => RotationBc::Clamped,
+                RotationDef::AboutD2 => RotationBc::AboutD2,
+                RotationDef::Free => RotationBc::Free,
+            },
+            moves: sp.moves.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
+            rotate: sp.rotate.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
+        })
+        .collect();
+    check_end_distances(&specs, &supports)?;
+    let loads: Vec<LoadSpec> = scene
+        .loads
+        .iter()
+        .map(|l| LoadSpec { rod: index(&l.rod), at_end: l.end == End::End, force: v3(&l.force) })
+        .collect();
+    let (mat, rest) = material(&scene.model);
+    build(&specs, &supports, &loads, mat, rest).map_err(|e| SceneError::new("supports", e.to_string()))
+}
+
+/// A rod whose two ends are both fixed in some components cannot have them
+/// farther apart (in those components) than its length; at exactly its length
+/// the rod is straight between them and the inextensibility constraints are
+/// redundant with the supports (a singular system), so that is rejected too.
+fn check_end_distances(rods: &[RodSpec], sup: &[SupportSpec]) -> Result<(), SceneError> {
+    for (r, spec) in rods.iter().enumerate() {
+        let at = |end: bool| sup.iter().position(|s| s.rod == r && s.at_end == end);
+        let (Some(i0), Some(i1)) = (at(false), at(true)) else { continue };
+        let (a, b) = (&sup[i0], &sup[i1]);
+        let common: Vec<usize> = (0..3).filter(|&k| a.fixed[k] && b.fixed[k]).collect();
+        if common.is_empty() {
+            continue;
+        }
+        let len = spec.curve.length();
+        let ends = spec.curve.sample(&[0.0, len]);
+        let (p0, p1) = (ends[0], *ends.last().unwrap());
+        let dist = |lambda: f64| {
+            let d = (p1 + b.moves * lambda) - (p0 + a.moves * lambda);
+            common.iter().map(|&k| d[k] * d[k]).sum::<f64>().sqrt()
+        };
+        let d1 = dist(1.0);
+        let mover = if b.moves.norm() > 0.0 { i1 } else { i0 };
+        if d1 > len * (1.0 + 1e-9) {
+            return Err(SceneError::new(
+                format!("supports[{mover}].move"),
+                format!("the final distance between rod {:?}'s fixed ends, {d1}, exceeds its length {len}", spec.name),
+            ));
+        }
+        if d1 >= len * (1.0 - 1e-9) {
+            return Err(SceneError::new(
+                format!("supports[{mover}]"),
+                format!(
+                    "rod {:?} would be straight between fixed ends at distance equal to its length {len}: the supports and the inextensibility are redundant; leave the axial translation of one end free",
+                    spec.name
+                ),
+            ));
+        }
+    }
+    Ok(())
+}

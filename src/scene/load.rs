@@ -1,0 +1,80 @@
+//! Reading a scene: size limit, JSON syntax (line:column), field types with the
+//! JSON path of the bad field (serde_path_to_error), then semantic checks.
+
+use super::format::Scene;
+use std::fmt;
+use std::path::Path;
+
+/// Largest scene file accepted.
+pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
+
+/// An invalid input: where (JSON path or line:column) and what.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneError {
+    /// JSON path of the bad field (e.g. `boundary.case`, `rods[1].shape`), or
+    /// `line L, column C` for a syntax error; empty for the whole document.
+    pub at: String,
+    pub message: String,
+}
+
+impl SceneError {
+    pub fn new(at: impl Into<String>, message: impl Into<String>) -> Self {
+        SceneError { at: at.into(), message: message.into() }
+    }
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.at.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.at, self.message)
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// An invalid scene file: the file name and the error in it.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {error}")]
+pub struct InputError {
+    pub file: String,
+    pub error: SceneError,
+    /// The file could not be read (exit 1) rather than being invalid (exit 2).
+    pub io: bool,
+}
+
+/// Parse and check a scene from its bytes.
+pub fn parse(bytes: &[u8]) -> Result<Scene, SceneError> {
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let inner = e.inner();
+        let path = e.path().to_string();
+        let loc = format!("line {}, column {}", inner.line(), inner.column());
+        let msg = inner.to_string();
+        // serde_json appends " at line L column C"; keep the message alone.
+        let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
+        if inner.is_syntax() || inner.is_eof() || path == "." {
+            SceneError::new(loc, msg)
+        } else {
+            SceneError::new(path, format!("{msg} ({loc})"))
+        }
+    })?;
+    de.end().map_err(|e| SceneError::new(format!("line {}, column {}", e.line(), e.column()), "trailing characters after the scene"))?;
+    super::validate::validate(&scene)?;
+    Ok(scene)
+}
+
+/// Read, parse and check a scene file.
+pub fn load(path: &Path) -> Result<Scene, InputError> {
+    let file = path.display().to_string();
+    let fail = |error: SceneError| InputError { file: file.clone(), error, io: false };
+    let io = |e: std::io::Error| InputError { file: file.clone(), error: SceneError::new("", format!("cannot read: {e}")), io: true };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if meta.len() > MAX_SCENE_BYTES {
+        return Err(fail(SceneError::new("", format!("file of {} bytes is over the limit of {} bytes (64 MiB)", meta.len(), MAX_SCENE_BYTES))));
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    parse(&bytes).map_err(fail)
+}

@@ -1,0 +1,76 @@
+//! The clamped-clamped Euler elastica against its closed form
+//! P L^2/B = 16 K(k)^2, Delta/L = 2 (1 - E(k)/K(k)) (K, E by the AGM).
+
+mod common;
+use common::*;
+use rodnet::analytic::elastica::force_for_shortening;
+
+fn elastica(edges: usize, shortening: f64, steps: usize, solver: &str) -> String {
+    straight_rod(
+        [1.0, 0.0, 0.0],
+        &format!(
+            r#"{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+               {{"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [{}, 0, 0]}}"#,
+            -shortening
+        ),
+        &format!(r#""solver": {solver},"#),
+        edges,
+        steps,
+    )
+}
+
+/// Relative force errors at Delta/L = 0.01, 0.1, 0.3 (steps 1, 10, 30 of 30).
+fn errors(edges: usize) -> [f64; 3] {
+    let r = solve(&elastica(edges, 0.3, 30, "{}"));
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    [0usize, 9, 29].map(|k| {
+        let s = &r.steps[k];
+        let delta = 0.3 * s.lambda;
+        let exact = force_for_shortening(delta);
+        // on the branch: stable, with the one zero mode of the turning bending plane (B1 = B2)
+        assert_eq!((s.negative_eigenvalues, s.zero_eigenvalues), (0, 1), "step {k} at {edges} edges");
+        assert!(s.constraint_violation <= 1e-9);
+        (s.force.unwrap() - exact).abs() / exact
+    })
+}
+
+#[test]
+fn force_is_second_order_accurate() {
+    let e32 = errors(32);
+    let e64 = errors(64);
+    let e128 = errors(128);
+    eprintln!("errors at 32: {e32:?}\nerrors at 64: {e64:?}\nerrors at 128: {e128:?}");
+    for e in e64 {
+        assert!(e < 5e-3, "error at 64 edges: {e}");
+    }
+    let m = |e: [f64; 3]| e.iter().fold(0.0f64, |a, b| a.max(*b));
+    let (p1, p2) = (order(m(e32), m(e64)), order(m(e64), m(e128)));
+    eprintln!("orders {p1:.3} {p2:.3}");
+    for p in [p1, p2] {
+        assert!((1.8..=2.2).contains(&p), "observed order {p}");
+    }
+}
+
+#[test]
+fn newton_converges_quadratically_in_few_iterations() {
+    let r = solve(&elastica(64, 0.1, 10, "{}"));
+    assert_eq!(r.status, "complete");
+    for s in &r.steps {
+        assert!(s.iterations <= 8, "step at lambda {} took {} iterations", s.lambda, s.iterations);
+    }
+    assert_eq!(r.statistics.symbolic_factorizations, 1);
+    // one step without the predictor: the residual history shows quadratic convergence
+    let scene = rodnet::scene::parse(elastica(64, 0.1, 10, r#"{"predictor": "none"}"#).as_bytes()).unwrap();
+    let pb = rodnet::driver::problem(&scene).unwrap();
+    let mut sys = rodnet::solver::System::new(&pb.structure);
+    let mut opts = rodnet::driver::options(&scene);
+    opts.steps = 10;
+    let out = rodnet::continuation::run(&mut sys, pb.state, &opts, |_, rec, _| rec.lambda < 0.55);
+    let h = &out.steps.last().unwrap().residual_history;
+    eprintln!("residual history {h:?}");
+    let big: Vec<f64> = h.iter().copied().filter(|&r| r > 1e-13).collect();
+    assert!(big.len() >= 3, "too few iterates to judge: {h:?}");
+    let (a, b) = (big[big.len() - 2], big[big.len() - 1]);
+    assert!(b <= 10.0 * a * a, "not quadratic: {a:e} -> {b:e}");
+    assert_eq!(out.symbolic_factorizations, 1);
+}
