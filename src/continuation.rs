@@ -1,8 +1,8 @@
 //! Continuation in the load parameter lambda from 0 to 1.
 //!
 //! lambda advances in `steps` equal increments; a failed step is retried with
-//! half the increment (down to 1/1024 of it), and the increment grows back after
-//! a success, always landing on the grid k/steps. Each step starts from a
+//! half the increment (down to 2^-max_halvings of it, 1/1024 by default), and
+//! the increment doubles back after a success, always landing on the grid k/steps. Each step starts from a
 //! predictor: the secant through the last two converged states (positions,
 //! angles, body rotations, multipliers), or, on the first step, the prescribed
 //! end moves interpolated linearly in arc length along each rod.
@@ -264,9 +264,10 @@ pub fn run(
         trial.set_lambda(s, target);
         let (sol, rep) = sys.solve(trial, &opts.newton, Mode::Equilibrium);
         if !rep.converged {
-            if halvings >= opts.max_halvings {
+            // the smallest step is the grid step / 2^max_halvings
+            if dl <= dl0 / f64::powi(2.0, opts.max_halvings as i32) * (1.0 + 1e-9) {
                 failure = Some(format!(
-                    "step to lambda = {target:.6} failed after {halvings} halvings: {}",
+                    "step to lambda = {target:.6} failed at the minimum step {dl:.3e} ({halvings} consecutive failures): {}",
                     rep.message
                 ));
                 break;

@@ -137,7 +137,10 @@ macro_rules! dual_common {
             type Output = Self;
             #[inline]
             fn div(self, b: f64) -> Self {
-                self * (1.0 / b)
+                // the value exactly as f64 division, so all three evaluations agree bit for bit
+                let mut q = self * (1.0 / b);
+                q.v = self.v / b;
+                q
             }
         }
         impl<const N: usize> Sub for $T<N> {
@@ -151,7 +154,10 @@ macro_rules! dual_common {
             type Output = Self;
             #[inline]
             fn div(self, b: Self) -> Self {
-                self * b.recip()
+                let v = self.v / b.v;
+                let mut q = self * b.recip();
+                q.v = v;
+                q
             }
         }
     };

@@ -394,7 +394,13 @@ impl<'a> System<'a> {
                         return self.solve(st, opts, Mode::Equilibrium);
                     }
                     _ => {
-                        rep.message = "the line search found no decrease of the residual".into();
+                        // no decrease: converged if the residual is already at its round-off floor
+                        rep.floor = self.residual_floor(&st, &ev);
+                        if rn <= rep.floor {
+                            rep.converged = true;
+                        } else {
+                            rep.message = format!("the line search found no decrease of the residual ({rn:.3e})");
+                        }
                         return (st, rep);
                     }
                 },

@@ -1,0 +1,66 @@
+//! Euler buckling under a dead load with `on_saddle: leave`: the straight state
+//! becomes a saddle past the discrete Euler load, is left along its lowest mode,
+//! and the buckled state's end shortening gives back the applied load through
+//! the elastica's closed form.
+
+mod common;
+use common::*;
+use rodnet::analytic::elastica::{force_for_shortening, modulus_for_shortening};
+use std::f64::consts::PI;
+
+const STEPS: usize = 15;
+
+fn buckling(edges: usize) -> String {
+    let p = 1.2 * 4.0 * PI * PI;
+    straight_rod(
+        [1.0, 0.0, 0.0],
+        r#"{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
+           {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "clamped"}"#,
+        &format!(r#""loads": [{{"rod": "A", "end": "end", "force": [{}, 0, 0]}}], "solver": {{"on_saddle": "leave"}},"#, -p),
+        edges,
+        STEPS,
+    )
+}
+
+/// Relative error of the load recovered from the end shortening.
+fn load_error(edges: usize) -> f64 {
+    let r = solve(&buckling(edges));
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    let euler = 4.0 * PI * PI;
+    let mut first_left = None;
+    for (k, s) in r.steps.iter().enumerate() {
+        let load = 1.2 * euler * s.lambda;
+        if load < 0.97 * euler {
+            assert!(s.left_saddle.is_none(), "left a saddle below the Euler load at step {k}");
+            assert_eq!(s.negative_eigenvalues, 0);
+        }
+        if s.left_saddle.is_some() && first_left.is_none() {
+            first_left = Some(k);
+        }
+    }
+    let k = first_left.expect("no saddle was left");
+    let s = &r.steps[k];
+    assert!(1.2 * euler * s.lambda > euler, "left at a load below 4 pi^2");
+    // B1 = B2: both bending planes buckle at once
+    assert_eq!(s.left_saddle.as_ref().unwrap().negative_eigenvalues, 2);
+    let last = r.steps.last().unwrap();
+    assert_eq!((last.negative_eigenvalues, last.zero_eigenvalues), (0, 1));
+    let pos = &r.final_state.rods[0].positions;
+    let shortening = 1.0 - (pos.last().unwrap()[0] - pos[0][0]);
+    let k_h = modulus_for_shortening(shortening);
+    let p = force_for_shortening(shortening);
+    let applied = 1.2 * euler;
+    eprintln!("{edges} edges: shortening {shortening:.6}, k {k_h:.5}, load {p:.6} vs {applied:.6}");
+    (p - applied).abs() / applied
+}
+
+#[test]
+fn dead_load_buckling_leaves_the_saddle_and_matches_the_elastica() {
+    let e: Vec<f64> = [32, 64, 128].iter().map(|&n| load_error(n)).collect();
+    eprintln!("load errors {e:?}");
+    assert!(e[1] < 5e-3, "error at 64 edges {}", e[1]);
+    for w in e.windows(2) {
+        let p = order(w[0], w[1]);
+        assert!((1.8..=2.2).contains(&p), "order {p}");
+    }
+}

@@ -1,0 +1,73 @@
+//! Pure twist (exact for every mesh with clamped end half-cells) and the
+//! stress-free helix (zero residual before any move).
+
+mod common;
+use common::*;
+
+fn twist(edges: usize, phi: f64) -> String {
+    straight_rod(
+        [0.0, 0.0, 1.0],
+        &format!(
+            r#"{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+               {{"rod": "A", "end": "end", "translation": ["x", "y"], "rotation": "clamped", "rotate": [0, 0, {phi}]}}"#
+        ),
+        "",
+        edges,
+        4,
+    )
+}
+
+#[test]
+fn pure_twist_energy_and_reactions_are_exact() {
+    let (b3, l) = (0.77, 1.0);
+    for edges in [4, 16, 64] {
+        for phi in [1.0f64, 3.0] {
+            let r = solve(&twist(edges, phi));
+            assert_eq!(r.status, "complete");
+            let s = r.steps.last().unwrap();
+            let exact = b3 * phi * phi / (2.0 * l);
+            assert!((s.energy - exact).abs() <= 1e-10 * exact, "N={edges} phi={phi}: {} vs {exact}", s.energy);
+            assert_eq!(s.negative_eigenvalues, 0);
+            let m = b3 * phi / l;
+            for re in &s.reactions {
+                for f in re.force {
+                    assert!(f.abs() < 1e-10, "reaction force {:?}", re.force);
+                }
+                let sign = if re.end == "end" { 1.0 } else { -1.0 };
+                assert!((re.moment[2] - sign * m).abs() < 1e-10 * m && re.moment[0].abs() < 1e-10 && re.moment[1].abs() < 1e-10, "{re:?}");
+            }
+        }
+    }
+}
+
+fn helix(edges: usize) -> String {
+    format!(
+        r#"{{"rods": [{{"name": "H", "shape": {{"helix": {{"radius": 0.15, "pitch": 0.4, "turns": 1.5, "phase": 0.3, "handedness": "left"}}}}}}],
+  "supports": [{{"rod": "H", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+               {{"rod": "H", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [0, 0, -0.05]}}],
+  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.3, "B3": 0.769, "rest": "initial"}},
+  "mesh": {{"edges": {edges}}}, "continuation": {{"steps": 2}}}}"#
+    )
+}
+
+#[test]
+fn stress_free_helix_is_in_equilibrium_before_any_move() {
+    for edges in [64, 1024] {
+        let scene = rodnet::scene::parse(helix(edges).as_bytes()).unwrap();
+        let pb = rodnet::driver::problem(&scene).unwrap();
+        let sys = rodnet::solver::System::new(&pb.structure);
+        let ev = sys.evaluate(&pb.state, rodnet::system::Order::Gradient);
+        let r = sys.residual(&ev, &pb.state.multipliers);
+        let rn = r.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        assert!(rn <= 1e-12, "residual {rn:e} at {edges} edges");
+        assert!(ev.energy.abs() <= 1e-24, "energy {}", ev.energy);
+        let g = ev.lagrangian_gradient(&pb.state.multipliers);
+        let re = rodnet::response::reactions(&pb.structure, &pb.state, &g);
+        let f = rodnet::response::move_force(&pb.structure, &re).unwrap();
+        assert!(f.abs() <= 1e-12, "force {f:e}");
+    }
+    // and the move then loads it: the force is positive (the helix resists)
+    let r = solve(&helix(64));
+    assert_eq!(r.status, "complete");
+    assert!(r.steps[0].force.unwrap() > 0.0);
+}
