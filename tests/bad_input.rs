@@ -1,0 +1,78 @@
+//! Malformed scenes: exit 2, a message naming the file and the JSON path (or
+//! line:column), no panic, nothing written.
+
+use std::process::Command;
+
+const GOOD: &str = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1,0,0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.1, 0, 0]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "mesh": {"edges": 8}, "continuation": {"steps": 2}}"#;
+
+fn run(name: &str, text: &str) -> (i32, String, bool) {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join(format!("{name}.json"));
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_rodnet")).arg("run").arg(&scene).arg("--out").arg(&out).arg("--quiet").output().unwrap();
+    let msg = String::from_utf8_lossy(&o.stderr).to_string();
+    (o.status.code().unwrap_or(-1), msg, out.exists())
+}
+
+#[test]
+fn the_good_scene_runs() {
+    let (code, msg, written) = run("good", GOOD);
+    assert_eq!(code, 0, "{msg}");
+    assert!(written);
+}
+
+#[test]
+fn malformed_scenes_are_rejected_with_their_path() {
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("not-json", "this is not json".into(), "line 1, column"),
+        ("truncated", GOOD[..GOOD.len() - 10].into(), "line"),
+        ("unknown-key", GOOD.replace("\"mesh\"", "\"colour\": 1, \"mesh\""), "colour"),
+        ("unknown-nested-key", GOOD.replace("\"B3\": 0.77", "\"B3\": 0.77, \"B4\": 2"), "model"),
+        ("negative-stiffness", GOOD.replace("\"B1\": 1.0", "\"B1\": -1.0"), "model.B1"),
+        ("zero-stiffness", GOOD.replace("\"B3\": 0.77", "\"B3\": 0"), "model.B3"),
+        ("zero-edges", GOOD.replace("\"edges\": 8", "\"edges\": 0"), "mesh.edges"),
+        ("nan", GOOD.replace("-0.1, 0, 0", "NaN, 0, 0"), "line 3"),
+        ("overflow", GOOD.replace("-0.1, 0, 0", "-1e999, 0, 0"), "line 3"),
+        ("missing-field", GOOD.replacen(", \"rotation\": \"clamped\"}", "}", 1), "supports[0]"),
+        ("wrong-type", GOOD.replace("\"edges\": 8", "\"edges\": \"eight\""), "mesh.edges"),
+        ("stretching-move", GOOD.replace("-0.1, 0, 0", "0.5, 0, 0"), "supports[1].move"),
+        ("redundant-supports", GOOD.replace(", \"move\": [-0.1, 0, 0]", ""), "redundant"),
+        ("unknown-rod", GOOD.replace("{\"rod\": \"A\", \"end\": \"end\"", "{\"rod\": \"B\", \"end\": \"end\""), "supports[1].rod"),
+        ("duplicate-name", GOOD.replace("}}}],", "}}}, {\"name\": \"A\", \"shape\": {\"straight\": {\"from\": [0,1,0], \"to\": [1,1,0]}}}],"), "rods[1].name"),
+        ("bad-enum", GOOD.replace("\"rotation\": \"clamped\"}", "\"rotation\": \"wobbly\"}"), "supports[0].rotation"),
+        ("bad-translation", GOOD.replace("\"translation\": \"fixed\", \"rotation\": \"clamped\"}", "\"translation\": [\"w\"], \"rotation\": \"clamped\"}"), "supports[0].translation"),
+        ("free-floating", GOOD.replace("\"translation\": \"fixed\"", "\"translation\": \"free\"").replace("\"rotation\": \"clamped\"", "\"rotation\": \"free\""), "rigidly"),
+        ("both-assembly-and-rods", GOOD.replace("\"mesh\"", "\"assembly\": {\"pairs\": 1, \"turns\": 1, \"length\": 1, \"height\": 0.5}, \"mesh\""), "exactly one"),
+        ("target-height-for-rods", GOOD.replace("\"steps\": 2", "\"steps\": 2, \"to_height\": 0.5"), "continuation.to_height"),
+        ("negative-tolerance", GOOD.replace("\"mesh\"", "\"solver\": {\"tolerance\": -1}, \"mesh\""), "solver.tolerance"),
+        ("zero-length-rod", GOOD.replace("\"to\": [1,0,0]", "\"to\": [0,0,0]"), "rods[0].shape.straight"),
+        ("empty-file", String::new(), "line 1"),
+    ];
+    assert!(cases.len() >= 12);
+    for (name, text, needle) in cases {
+        let (code, msg, written) = run(name, &text);
+        assert_eq!(code, 2, "{name}: exit {code}, message {msg}");
+        assert!(msg.contains(&format!("{name}.json")), "{name}: message without the file name: {msg}");
+        assert!(msg.contains(needle), "{name}: message without {needle:?}: {msg}");
+        assert!(!msg.contains("panicked"), "{name}: {msg}");
+        assert!(!written, "{name}: output written");
+    }
+}
+
+#[test]
+fn validate_and_schema_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("good.json");
+    std::fs::write(&scene, GOOD).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rodnet")).arg("validate").arg(&scene).output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let o = Command::new(env!("CARGO_BIN_EXE_rodnet")).arg("schema").output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let schema: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(schema["properties"]["rods"].is_object());
+}
