@@ -20,6 +20,7 @@
 
 use crate::geometry::rotation::log_map;
 use crate::response::{self, Reaction};
+use crate::scene::format::Method;
 use crate::solver::{Mode, NewtonOptions, System};
 use crate::structure::{State, Structure};
 use crate::system::Order;
@@ -262,7 +263,10 @@ pub fn run(
             trial = st.apply(s, &first_predictor(s, &st, target));
         }
         trial.set_lambda(s, target);
-        let (sol, rep) = sys.solve(trial, &opts.newton, Mode::Equilibrium);
+        let (sol, rep) = match opts.method {
+            Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
+            Method::Lbfgs => crate::solver::lbfgs::solve(sys, trial, &opts.newton),
+        };
         if !rep.converged {
             // the smallest step is the grid step / 2^max_halvings
             if dl <= dl0 / f64::powi(2.0, opts.max_halvings as i32) * (1.0 + 1e-9) {

@@ -74,3 +74,28 @@ fn newton_converges_quadratically_in_few_iterations() {
     assert!(b <= 10.0 * a * a, "not quadratic: {a:e} -> {b:e}");
     assert_eq!(out.symbolic_factorizations, 1);
 }
+
+/// L-BFGS on the augmented Lagrangian reaches the same equilibria as Newton, to
+/// the precision of minimization by function values: its scaled residual stops
+/// at the documented floor (`residual_floor`, about 5e-5 B/L^2 at 64 edges), which
+/// bounds the force difference at about 1e-5 relative (the measured differences
+/// are 1e-7 to 3e-6).
+#[test]
+fn lbfgs_reaches_newtons_equilibrium() {
+    let newton = solve(&elastica(64, 0.1, 10, "{}"));
+    let lbfgs = solve(&elastica(64, 0.1, 10, r#"{"method": "lbfgs"}"#));
+    assert_eq!(lbfgs.status, "complete", "{:?}", lbfgs.failure);
+    let (a, b) = (newton.steps.last().unwrap(), lbfgs.steps.last().unwrap());
+    let rel = (a.force.unwrap() - b.force.unwrap()).abs() / a.force.unwrap();
+    eprintln!(
+        "force Newton {} L-BFGS {} relative difference {rel:e}; time ratio L-BFGS/Newton {:.1}; L-BFGS residual {:e} (floor {:?})",
+        a.force.unwrap(),
+        b.force.unwrap(),
+        lbfgs.statistics.seconds / newton.statistics.seconds,
+        b.residual,
+        b.residual_floor
+    );
+    assert!(rel <= 1e-5, "relative force difference {rel:e}");
+    assert!(b.residual <= b.residual_floor.unwrap_or(0.0).max(1e-10));
+    assert_eq!(b.negative_eigenvalues, 0);
+}

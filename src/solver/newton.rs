@@ -218,6 +218,46 @@ impl<'a> System<'a> {
         v
     }
 
+    /// Least-squares multipliers at a state: mu minimizing |grad Pi + A^T mu| in
+    /// the inverse metric, from the KKT system [[D, A^T], [A, 0]] [v; mu] = [-g; 0]
+    /// on the same pattern (D the metric diagonal, with a small -eps I in the
+    /// multiplier block). At an equilibrium these are its multipliers (to
+    /// O(eps)); elsewhere a first-order estimate.
+    pub fn multiplier_estimate(&mut self, st: &State, ev: &Evaluation) -> Option<Vec<f64>> {
+        let n = self.n_unknowns();
+        let v = self.metric_kkt_values(ev)?;
+        let zero = vec![0.0; st.multipliers.len()];
+        let g = ev.lagrangian_gradient(&zero);
+        let mut rhs: Vec<f64> = self.s.dofs.free.iter().map(|&f| -g[f]).collect();
+        rhs.extend(std::iter::repeat_n(0.0, st.multipliers.len()));
+        let z = self.fact.solve(&v, &rhs);
+        let mu = z[n..].to_vec();
+        mu.iter().all(|x| x.is_finite()).then_some(mu)
+    }
+
+    /// Factor [[D, A^T], [A, -eps I]] and return its values.
+    fn metric_kkt_values(&mut self, ev: &Evaluation) -> Option<Vec<f64>> {
+        let n = self.n_unknowns();
+        let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
+        for (j, c) in ev.constraints.iter().enumerate() {
+            for &(p, sl) in &self.cons_a_slots[j] {
+                v[sl] += c.grad[p];
+            }
+        }
+        for (i, &m) in self.metric.iter().enumerate() {
+            v[self.diag_slots[i]] += m;
+        }
+        // Tikhonov term -eps I on the multipliers: a minimum-norm estimate where the
+        // constraints are (nearly) redundant, e.g. a straight rod between fixed ends
+        let dmin = self.metric.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        let eps = 1e-8 / dmin.max(1e-300);
+        for j in 0..ev.constraints.len() {
+            v[self.diag_slots[n + j]] -= eps;
+        }
+        self.fact.factor(&v).ok()?;
+        Some(v)
+    }
+
     /// Round-off floor of the scaled residual: max_i scale_i eps sum_j |J_ij| |q_j|,
     /// J the Jacobian of the equilibrium equations (Hessian of the Lagrangian and
     /// constraint Jacobian), |q_j| the magnitude of unknown j (at least L for
