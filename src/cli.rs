@@ -8,7 +8,11 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 #[derive(Parser, Debug)]
-#[command(name = "rodnet", version, about = "Static equilibria of elastic rod networks (Discrete Elastic Rods)")]
+#[command(
+    name = "rodnet",
+    version,
+    about = "Static equilibria of elastic rod networks (Discrete Elastic Rods)"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -70,22 +74,38 @@ pub struct Progress {
 impl Progress {
     pub fn new(steps: usize, quiet: bool) -> Self {
         if quiet {
-            return Progress { bar: None, plain: false, steps };
+            return Progress {
+                bar: None,
+                plain: false,
+                steps,
+            };
         }
         if std::io::stderr().is_terminal() {
             let bar = indicatif::ProgressBar::new(steps as u64);
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
-            Progress { bar: Some(bar), plain: false, steps }
+            Progress {
+                bar: Some(bar),
+                plain: false,
+                steps,
+            }
         } else {
-            Progress { bar: None, plain: true, steps }
+            Progress {
+                bar: None,
+                plain: true,
+                steps,
+            }
         }
     }
 
     pub fn step(&self, so: &StepOut) {
         let k = (so.lambda * self.steps as f64 + 1e-9).floor() as u64;
-        let h = so.height.map(|h| format!(" height {h:.6}")).unwrap_or_default();
+        let h = so
+            .height
+            .map(|h| format!(" height {h:.6}"))
+            .unwrap_or_default();
         let msg = format!("lambda {:.6}{h} residual {:.2e}", so.lambda, so.residual);
         if let Some(b) = &self.bar {
             b.set_position(k);
@@ -123,7 +143,11 @@ pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool) -> i32 {
         Ok(res) if res.status == "complete" => EXIT_OK,
         Ok(res) => {
             if !quiet {
-                eprintln!("{}: incomplete: {}", scene_path.display(), res.failure.as_deref().unwrap_or(""));
+                eprintln!(
+                    "{}: incomplete: {}",
+                    scene_path.display(),
+                    res.failure.as_deref().unwrap_or("")
+                );
             }
             EXIT_INCOMPLETE
         }
@@ -140,18 +164,33 @@ pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool) -> i32 {
 
 pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
-        Command::Run { scene, out, threads, quiet, states: _, richardson: _ } => {
+        Command::Run {
+            scene,
+            out,
+            threads,
+            quiet,
+            states: _,
+            richardson: _,
+        } => {
             if let Some(n) = threads {
                 if n == 0 {
                     eprintln!("--threads: expected at least 1");
                     return EXIT_INVALID;
                 }
-                let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+                let _ = rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build_global();
             }
             run_scene(&scene, &out, quiet)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
-            driver::problem(&s).map(|_| ()).map_err(|error| crate::scene::InputError { file: scene.display().to_string(), error, io: false })
+            driver::problem(&s)
+                .map(|_| ())
+                .map_err(|error| crate::scene::InputError {
+                    file: scene.display().to_string(),
+                    error,
+                    io: false,
+                })
         }) {
             Ok(()) => {
                 println!("{}: valid", scene.display());

@@ -92,7 +92,11 @@ pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepR
     let reactions = response::reactions(s, st, &g);
     let force = response::move_force(s, &reactions);
     let (neg, zero) = sys.inertia(&ev, &st.multipliers);
-    let min_eigenvalue = if opts.min_eigenvalue { sys.min_eigenvalue(&ev, &st.multipliers) } else { None };
+    let min_eigenvalue = if opts.min_eigenvalue {
+        sys.min_eigenvalue(&ev, &st.multipliers)
+    } else {
+        None
+    };
     let r = sys.residual(&ev, &st.multipliers);
     StepRecord {
         lambda: st.lambda,
@@ -138,7 +142,12 @@ fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Ve
         }
         dq[d.body(b, 3)] = ratio * (cur.pin_angles[b] - prev.pin_angles[b]);
     }
-    let dm = cur.multipliers.iter().zip(&prev.multipliers).map(|(c, p)| ratio * (c - p)).collect();
+    let dm = cur
+        .multipliers
+        .iter()
+        .zip(&prev.multipliers)
+        .map(|(c, p)| ratio * (c - p))
+        .collect();
     (dq, dm)
 }
 
@@ -188,7 +197,8 @@ fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
             if shortening > 0.0 {
                 let amp = 2.0 / std::f64::consts::PI * (shortening * len).sqrt();
                 let e0 = rod.edges[0];
-                let dir = st.u_ref[e0] * st.theta[e0].cos() + st.t_ref[e0].cross(&st.u_ref[e0]) * st.theta[e0].sin();
+                let dir = st.u_ref[e0] * st.theta[e0].cos()
+                    + st.t_ref[e0].cross(&st.u_ref[e0]) * st.theta[e0].sin();
                 for (i, &p) in rod.points.iter().enumerate() {
                     let w = amp * (std::f64::consts::PI * rod.s_nodes[i] / len).sin().powi(2);
                     for k in 0..3 {
@@ -214,14 +224,22 @@ fn leave_saddle(sys: &mut System, st: &State, opts: &ContinuationOptions) -> Opt
     let maxpos = (0..s.n_points)
         .map(|p| (dq[3 * p].powi(2) + dq[3 * p + 1].powi(2) + dq[3 * p + 2].powi(2)).sqrt())
         .fold(0.0, f64::max);
-    let scale = if maxpos > 0.0 { 1e-2 * s.reference_length / maxpos } else { 1e-2 };
+    let scale = if maxpos > 0.0 {
+        1e-2 * s.reference_length / maxpos
+    } else {
+        1e-2
+    };
     let energy = |x: &State| {
         let e = sys.evaluate(x, Order::Energy);
         e.energy + e.load_potential
     };
     let plus = st.apply(s, &dq.iter().map(|v| v * scale).collect::<Vec<_>>());
     let minus = st.apply(s, &dq.iter().map(|v| -v * scale).collect::<Vec<_>>());
-    let start = if energy(&minus) < energy(&plus) { minus } else { plus };
+    let start = if energy(&minus) < energy(&plus) {
+        minus
+    } else {
+        plus
+    };
     let (out, rep) = sys.solve(start, &opts.newton, Mode::Descent);
     rep.converged.then_some(out)
 }
@@ -286,7 +304,10 @@ pub fn run(
         let mut iterations = rep.iterations;
         let mut history = rep.residuals.clone();
         if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
-            let saddle = LeftSaddle { negative_eigenvalues: rec.negative_eigenvalues, energy: rec.energy };
+            let saddle = LeftSaddle {
+                negative_eigenvalues: rec.negative_eigenvalues,
+                energy: rec.energy,
+            };
             if let Some(left) = leave_saddle(sys, &sol, opts) {
                 sol = left;
                 rec = record(sys, &sol, opts);
@@ -299,7 +320,10 @@ pub fn run(
         }
         rec.iterations = iterations;
         if rec.residual > opts.newton.tolerance {
-            rec.residual_floor = Some(rep.floor.max(sys.residual_floor(&sol, &sys.evaluate(&sol, Order::Hessian))));
+            rec.residual_floor = Some(
+                rep.floor
+                    .max(sys.residual_floor(&sol, &sys.evaluate(&sol, Order::Hessian))),
+            );
         }
         rec.residual_history = history;
         rec.seconds = t0.elapsed().as_secs_f64();
@@ -318,5 +342,10 @@ pub fn run(
         }
         dl = (dl * 2.0).min(dl0);
     }
-    Outcome { steps, state: st, failure, symbolic_factorizations: sys.fact.symbolic_count }
+    Outcome {
+        steps,
+        state: st,
+        failure,
+        symbolic_factorizations: sys.fact.symbolic_count,
+    }
 }

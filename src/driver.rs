@@ -32,7 +32,11 @@ pub enum RunError {
 /// The discrete problem of a scene.
 pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
     let (structure, state) = crate::scene::build::structure(scene)?;
-    Ok(Problem { structure, state, drive: Drive::Rods })
+    Ok(Problem {
+        structure,
+        state,
+        drive: Drive::Rods,
+    })
 }
 
 /// Continuation options from the scene's `continuation` and `solver` blocks.
@@ -40,7 +44,10 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
     let sv = &scene.solver;
     ContinuationOptions {
         steps: scene.continuation.steps,
-        newton: NewtonOptions { tolerance: sv.tolerance, max_iterations: sv.max_iterations },
+        newton: NewtonOptions {
+            tolerance: sv.tolerance,
+            max_iterations: sv.max_iterations,
+        },
         on_saddle: match sv.on_saddle {
             OnSaddleDef::Stay => OnSaddle::Stay,
             OnSaddleDef::Leave => OnSaddle::Leave,
@@ -57,7 +64,11 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
 
 /// Solve a scene; `out` (a directory) receives results.json after every step;
 /// `observer` sees each accepted step (for progress display).
-pub fn solve(scene: &Scene, out: Option<&Path>, mut observer: impl FnMut(&StepOut)) -> Result<Results, RunError> {
+pub fn solve(
+    scene: &Scene,
+    out: Option<&Path>,
+    mut observer: impl FnMut(&StepOut),
+) -> Result<Results, RunError> {
     let t0 = Instant::now();
     let pb = problem(scene).map_err(RunError::Invalid)?;
     let s = &pb.structure;
@@ -72,7 +83,11 @@ pub fn solve(scene: &Scene, out: Option<&Path>, mut observer: impl FnMut(&StepOu
         reference_stiffness: s.reference_stiffness,
         steps: vec![],
         final_state: results::final_out(s, &pb.state, &[]),
-        statistics: Statistics { unknowns: sys.n_unknowns(), constraints: s.constraints.len(), ..Default::default() },
+        statistics: Statistics {
+            unknowns: sys.n_unknowns(),
+            constraints: s.constraints.len(),
+            ..Default::default()
+        },
     };
     if let Some(dir) = out {
         std::fs::create_dir_all(dir)?;

@@ -10,16 +10,21 @@
 //! - [`response`]: reactions, forces, strains of converged states.
 //! - [`analytic`]: closed forms used by tests and the report.
 //! - [`scene`]: the scene JSON format, validation, and building a structure from it.
-//! - [`results`]: results.json.
+//! - [`results`]: the results.json record.
+//! - [`driver`]: solving a scene end to end; [`cli`]: the command line; [`report`]: `reproduce` and `bench`.
+
+// Index loops over small fixed-size stencils and sparse patterns read more
+// clearly than iterator chains in this numerical code.
+#![allow(clippy::needless_range_loop)]
 
 pub mod analytic;
+pub mod cli;
 pub mod continuation;
 pub mod driver;
-pub mod cli;
 pub mod energy;
 pub mod geometry;
-pub mod response;
 pub mod report;
+pub mod response;
 pub mod results;
 pub mod scene;
 pub mod solver;

@@ -37,14 +37,23 @@ pub fn reactions(s: &Structure, st: &State, g: &[f64]) -> Vec<Reaction> {
                     }
                 }
             }
-            Reaction { rod: s.rods[sp.rod].name.clone(), end: if sp.at_end { "end" } else { "start" }, force: f, moment: [m[0], m[1], m[2]] }
+            Reaction {
+                rod: s.rods[sp.rod].name.clone(),
+                end: if sp.at_end { "end" } else { "start" },
+                force: f,
+                moment: [m[0], m[1], m[2]],
+            }
         })
         .collect()
 }
 
 /// sum over supports with a move of (reaction . move)/max|move|; None if nothing moves.
 pub fn move_force(s: &Structure, reactions: &[Reaction]) -> Option<f64> {
-    let maxmove = s.supports.iter().map(|sp| sp.moves.norm()).fold(0.0, f64::max);
+    let maxmove = s
+        .supports
+        .iter()
+        .map(|sp| sp.moves.norm())
+        .fold(0.0, f64::max);
     if maxmove == 0.0 {
         return None;
     }
@@ -60,7 +69,12 @@ pub fn move_force(s: &Structure, reactions: &[Reaction]) -> Option<f64> {
 /// Internal force of each rod in its last cell: the gradient of the rod's own
 /// terms (its stencils and edge multipliers) on its end point, i.e. the force
 /// an outside agent (support, joint, load) must apply to that rod there.
-pub fn end_forces(s: &Structure, st: &State, ev: &Evaluation, layout: &crate::system::Layout) -> Vec<[f64; 3]> {
+pub fn end_forces(
+    s: &Structure,
+    st: &State,
+    ev: &Evaluation,
+    layout: &crate::system::Layout,
+) -> Vec<[f64; 3]> {
     s.rods
         .iter()
         .enumerate()
@@ -71,7 +85,11 @@ pub fn end_forces(s: &Structure, st: &State, ev: &Evaluation, layout: &crate::sy
             for k in 0..3 {
                 f[k] = g[s.dofs.pos(p, k)];
             }
-            for (c, (cev, &mu)) in s.constraints.iter().zip(ev.constraints.iter().zip(&st.multipliers)) {
+            for (c, (cev, &mu)) in s
+                .constraints
+                .iter()
+                .zip(ev.constraints.iter().zip(&st.multipliers))
+            {
                 if let crate::structure::Constraint::Inextensible { edge } = c {
                     if s.edges[*edge].rod != r {
                         continue;

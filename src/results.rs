@@ -103,7 +103,9 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
         height,
         strain,
         force: rec.force,
-        force_hat: rec.force.map(|f| l * l * f / (s.rods.len() as f64 * s.reference_stiffness)),
+        force_hat: rec
+            .force
+            .map(|f| l * l * f / (s.rods.len() as f64 * s.reference_stiffness)),
         energy: rec.energy,
         iterations: rec.iterations,
         residual: rec.residual,
@@ -113,7 +115,15 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
         zero_eigenvalues: rec.zero_eigenvalues,
         min_eigenvalue: rec.min_eigenvalue,
         reactions: rec.reactions.clone(),
-        end_force: s.rods.iter().zip(&rec.end_forces).map(|(r, f)| NamedVector { rod: r.name.clone(), force: *f }).collect(),
+        end_force: s
+            .rods
+            .iter()
+            .zip(&rec.end_forces)
+            .map(|(r, f)| NamedVector {
+                rod: r.name.clone(),
+                force: *f,
+            })
+            .collect(),
         left_saddle: rec.left_saddle.clone(),
         seconds: rec.seconds,
     }
@@ -130,7 +140,11 @@ pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]]) -> FinalOut
             RodOut {
                 name: rod.name.clone(),
                 s: rod.s_nodes.clone(),
-                positions: rod.points.iter().map(|&p| [st.x[p][0], st.x[p][1], st.x[p][2]]).collect(),
+                positions: rod
+                    .points
+                    .iter()
+                    .map(|&p| [st.x[p][0], st.x[p][1], st.x[p][2]])
+                    .collect(),
                 s_curv: strains.iter().map(|x| x.0).collect(),
                 kappa1: strains.iter().map(|x| x.1[0]).collect(),
                 kappa2: strains.iter().map(|x| x.1[1]).collect(),
@@ -139,7 +153,10 @@ pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]]) -> FinalOut
             }
         })
         .collect();
-    FinalOut { rods, joints: vec![] }
+    FinalOut {
+        rods,
+        joints: vec![],
+    }
 }
 
 /// Write `value` as JSON to `path` atomically: a temporary file in the same
@@ -147,7 +164,12 @@ pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]]) -> FinalOut
 pub fn write_atomic<T: Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
     use std::io::Write;
     let dir = path.parent().unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(".{}.tmp", path.file_name().and_then(|n| n.to_str()).unwrap_or("results.json")));
+    let tmp = dir.join(format!(
+        ".{}.tmp",
+        path.file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("results.json")
+    ));
     {
         let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
         serde_json::to_writer_pretty(&mut f, value).map_err(std::io::Error::other)?;

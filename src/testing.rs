@@ -16,7 +16,11 @@ impl SplitMix64 {
         lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
     }
     pub fn vector(&mut self, r: f64) -> nalgebra::Vector3<f64> {
-        nalgebra::Vector3::new(self.uniform(-r, r), self.uniform(-r, r), self.uniform(-r, r))
+        nalgebra::Vector3::new(
+            self.uniform(-r, r),
+            self.uniform(-r, r),
+            self.uniform(-r, r),
+        )
     }
 }
 

@@ -14,7 +14,14 @@ fn run(name: &str, text: &str) -> (i32, String, bool) {
     let scene = dir.path().join(format!("{name}.json"));
     std::fs::write(&scene, text).unwrap();
     let out = dir.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_rodnet")).arg("run").arg(&scene).arg("--out").arg(&out).arg("--quiet").output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .arg("run")
+        .arg(&scene)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .unwrap();
     let msg = String::from_utf8_lossy(&o.stderr).to_string();
     (o.status.code().unwrap_or(-1), msg, out.exists())
 }
@@ -57,8 +64,14 @@ fn malformed_scenes_are_rejected_with_their_path() {
     for (name, text, needle) in cases {
         let (code, msg, written) = run(name, &text);
         assert_eq!(code, 2, "{name}: exit {code}, message {msg}");
-        assert!(msg.contains(&format!("{name}.json")), "{name}: message without the file name: {msg}");
-        assert!(msg.contains(needle), "{name}: message without {needle:?}: {msg}");
+        assert!(
+            msg.contains(&format!("{name}.json")),
+            "{name}: message without the file name: {msg}"
+        );
+        assert!(
+            msg.contains(needle),
+            "{name}: message without {needle:?}: {msg}"
+        );
         assert!(!msg.contains("panicked"), "{name}: {msg}");
         assert!(!written, "{name}: output written");
     }
@@ -69,9 +82,16 @@ fn validate_and_schema_work() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("good.json");
     std::fs::write(&scene, GOOD).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_rodnet")).arg("validate").arg(&scene).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .arg("validate")
+        .arg(&scene)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(0));
-    let o = Command::new(env!("CARGO_BIN_EXE_rodnet")).arg("schema").output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .arg("schema")
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(0));
     let schema: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(schema["properties"]["rods"].is_object());

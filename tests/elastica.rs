@@ -28,7 +28,11 @@ fn errors(edges: usize) -> [f64; 3] {
         let delta = 0.3 * s.lambda;
         let exact = force_for_shortening(delta);
         // on the branch: stable, with the one zero mode of the turning bending plane (B1 = B2)
-        assert_eq!((s.negative_eigenvalues, s.zero_eigenvalues), (0, 1), "step {k} at {edges} edges");
+        assert_eq!(
+            (s.negative_eigenvalues, s.zero_eigenvalues),
+            (0, 1),
+            "step {k} at {edges} edges"
+        );
         assert!(s.constraint_violation <= 1e-9);
         (s.force.unwrap() - exact).abs() / exact
     })
@@ -56,11 +60,17 @@ fn newton_converges_quadratically_in_few_iterations() {
     let r = solve(&elastica(64, 0.1, 10, "{}"));
     assert_eq!(r.status, "complete");
     for s in &r.steps {
-        assert!(s.iterations <= 8, "step at lambda {} took {} iterations", s.lambda, s.iterations);
+        assert!(
+            s.iterations <= 8,
+            "step at lambda {} took {} iterations",
+            s.lambda,
+            s.iterations
+        );
     }
     assert_eq!(r.statistics.symbolic_factorizations, 1);
     // one step without the predictor: the residual history shows quadratic convergence
-    let scene = rodnet::scene::parse(elastica(64, 0.1, 10, r#"{"predictor": "none"}"#).as_bytes()).unwrap();
+    let scene =
+        rodnet::scene::parse(elastica(64, 0.1, 10, r#"{"predictor": "none"}"#).as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
     let mut sys = rodnet::solver::System::new(&pb.structure);
     let mut opts = rodnet::driver::options(&scene);

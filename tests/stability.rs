@@ -16,7 +16,10 @@ fn buckling(edges: usize) -> String {
         [1.0, 0.0, 0.0],
         r#"{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
            {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "clamped"}"#,
-        &format!(r#""loads": [{{"rod": "A", "end": "end", "force": [{}, 0, 0]}}], "solver": {{"on_saddle": "leave"}},"#, -p),
+        &format!(
+            r#""loads": [{{"rod": "A", "end": "end", "force": [{}, 0, 0]}}], "solver": {{"on_saddle": "leave"}},"#,
+            -p
+        ),
         edges,
         STEPS,
     )
@@ -31,7 +34,10 @@ fn load_error(edges: usize) -> f64 {
     for (k, s) in r.steps.iter().enumerate() {
         let load = 1.2 * euler * s.lambda;
         if load < 0.97 * euler {
-            assert!(s.left_saddle.is_none(), "left a saddle below the Euler load at step {k}");
+            assert!(
+                s.left_saddle.is_none(),
+                "left a saddle below the Euler load at step {k}"
+            );
             assert_eq!(s.negative_eigenvalues, 0);
         }
         if s.left_saddle.is_some() && first_left.is_none() {
@@ -40,7 +46,10 @@ fn load_error(edges: usize) -> f64 {
     }
     let k = first_left.expect("no saddle was left");
     let s = &r.steps[k];
-    assert!(1.2 * euler * s.lambda > euler, "left at a load below 4 pi^2");
+    assert!(
+        1.2 * euler * s.lambda > euler,
+        "left at a load below 4 pi^2"
+    );
     // B1 = B2: both bending planes buckle at once
     assert_eq!(s.left_saddle.as_ref().unwrap().negative_eigenvalues, 2);
     let last = r.steps.last().unwrap();

@@ -26,7 +26,11 @@ fn pure_twist_energy_and_reactions_are_exact() {
             assert_eq!(r.status, "complete");
             let s = r.steps.last().unwrap();
             let exact = b3 * phi * phi / (2.0 * l);
-            assert!((s.energy - exact).abs() <= 1e-10 * exact, "N={edges} phi={phi}: {} vs {exact}", s.energy);
+            assert!(
+                (s.energy - exact).abs() <= 1e-10 * exact,
+                "N={edges} phi={phi}: {} vs {exact}",
+                s.energy
+            );
             assert_eq!(s.negative_eigenvalues, 0);
             let m = b3 * phi / l;
             for re in &s.reactions {
@@ -34,7 +38,12 @@ fn pure_twist_energy_and_reactions_are_exact() {
                     assert!(f.abs() < 1e-10, "reaction force {:?}", re.force);
                 }
                 let sign = if re.end == "end" { 1.0 } else { -1.0 };
-                assert!((re.moment[2] - sign * m).abs() < 1e-10 * m && re.moment[0].abs() < 1e-10 && re.moment[1].abs() < 1e-10, "{re:?}");
+                assert!(
+                    (re.moment[2] - sign * m).abs() < 1e-10 * m
+                        && re.moment[0].abs() < 1e-10
+                        && re.moment[1].abs() < 1e-10,
+                    "{re:?}"
+                );
             }
         }
     }

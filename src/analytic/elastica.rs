@@ -58,12 +58,17 @@ mod tests {
     #[test]
     fn elliptic_integrals_known_values() {
         let (k, e) = elliptic_ke(0.0);
-        assert!((k - std::f64::consts::FRAC_PI_2).abs() < 1e-15 && (e - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!(
+            (k - std::f64::consts::FRAC_PI_2).abs() < 1e-15
+                && (e - std::f64::consts::FRAC_PI_2).abs() < 1e-15
+        );
         // K(1/sqrt 2) = Gamma(1/4)^2 / (4 sqrt(pi)) = 1.854074677301372
         let (k, e) = elliptic_ke(std::f64::consts::FRAC_1_SQRT_2);
         assert!((k - 1.854_074_677_301_372).abs() < 1e-13);
         assert!((e - 1.350_643_881_047_675_5).abs() < 1e-13);
         // small shortening: P -> 4 pi^2 (Euler load of the clamped rod)
-        assert!((force_for_shortening(1e-8) / (4.0 * std::f64::consts::PI.powi(2)) - 1.0).abs() < 1e-6);
+        assert!(
+            (force_for_shortening(1e-8) / (4.0 * std::f64::consts::PI.powi(2)) - 1.0).abs() < 1e-6
+        );
     }
 }

@@ -99,11 +99,19 @@ impl<const N: usize> Dual2<N> {
     pub fn var(v: f64, i: usize) -> Self {
         let mut g = [0.0; N];
         g[i] = 1.0;
-        Self { v, g, h: [[0.0; N]; N] }
+        Self {
+            v,
+            g,
+            h: [[0.0; N]; N],
+        }
     }
     #[inline]
     fn chain(self, f: f64, df: f64, d2f: f64) -> Self {
-        let mut out = Self { v: f, g: [0.0; N], h: [[0.0; N]; N] };
+        let mut out = Self {
+            v: f,
+            g: [0.0; N],
+            h: [[0.0; N]; N],
+        };
         for i in 0..N {
             out.g[i] = df * self.g[i];
             let gi = d2f * self.g[i];
@@ -265,7 +273,11 @@ impl<const N: usize> Mul for Dual2<N> {
     type Output = Self;
     #[inline]
     fn mul(self, b: Self) -> Self {
-        let mut out = Self { v: self.v * b.v, g: [0.0; N], h: [[0.0; N]; N] };
+        let mut out = Self {
+            v: self.v * b.v,
+            g: [0.0; N],
+            h: [[0.0; N]; N],
+        };
         for i in 0..N {
             out.g[i] = self.v * b.g[i] + b.v * self.g[i];
             for j in 0..N {
@@ -309,14 +321,21 @@ impl<const N: usize> Scalar for Dual1<N> {
         for i in 0..N {
             g[i] = (x.v * self.g[i] - self.v * x.g[i]) / r2;
         }
-        Self { v: self.v.atan2(x.v), g }
+        Self {
+            v: self.v.atan2(x.v),
+            g,
+        }
     }
 }
 
 impl<const N: usize> Scalar for Dual2<N> {
     #[inline]
     fn cst(v: f64) -> Self {
-        Self { v, g: [0.0; N], h: [[0.0; N]; N] }
+        Self {
+            v,
+            g: [0.0; N],
+            h: [[0.0; N]; N],
+        }
     }
     #[inline]
     fn val(&self) -> f64 {
@@ -355,12 +374,12 @@ impl<const N: usize> Scalar for Dual2<N> {
         out.g = gp;
         for i in 0..N {
             for j in 0..N {
-                let num = xv * self.h[i][j] - y * x.h[i][j] + x.g[j] * self.g[i]
-                    - self.g[j] * x.g[i];
+                let num =
+                    xv * self.h[i][j] - y * x.h[i][j] + x.g[j] * self.g[i] - self.g[j] * x.g[i];
                 let a = num / r2 - gp[i] * gr[j] / r2;
                 let b_ = {
-                    let numt = xv * self.h[j][i] - y * x.h[j][i] + x.g[i] * self.g[j]
-                        - self.g[i] * x.g[j];
+                    let numt =
+                        xv * self.h[j][i] - y * x.h[j][i] + x.g[i] * self.g[j] - self.g[i] * x.g[j];
                     numt / r2 - gp[j] * gr[i] / r2
                 };
                 out.h[i][j] = 0.5 * (a + b_);

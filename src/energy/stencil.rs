@@ -27,11 +27,20 @@ use std::f64::consts::PI;
 #[derive(Clone, Debug)]
 pub enum FrameData {
     /// Edge: variables (e_x, e_y, e_z, theta); reference frame (t_ref, u_ref).
-    Edge { e: Vector3<f64>, theta: f64, t_ref: Vector3<f64>, u_ref: Vector3<f64> },
+    Edge {
+        e: Vector3<f64>,
+        theta: f64,
+        t_ref: Vector3<f64>,
+        u_ref: Vector3<f64>,
+    },
     /// Rigid body: variables (w1, w2, w3, beta), w in the body basis `basis`
     /// (columns), evaluated at w = 0, beta = 0; `frame` is the rod's frame on the
     /// body at w = 0, beta = 0 (columns d1, d2, d3).
-    Body { basis: Matrix3<f64>, frame: Matrix3<f64>, pinned: bool },
+    Body {
+        basis: Matrix3<f64>,
+        frame: Matrix3<f64>,
+        pinned: bool,
+    },
 }
 
 impl FrameData {
@@ -56,9 +65,16 @@ impl FrameData {
                 let d2 = t.cross(&d1);
                 [d1, d2, t]
             }
-            FrameData::Body { basis, frame, pinned } => {
+            FrameData::Body {
+                basis,
+                frame,
+                pinned,
+            } => {
                 let b = |k: usize| V3::<T>::cst(&basis.column(k).into());
-                let w = b(0).scale(v[0]).add(&b(1).scale(v[1])).add(&b(2).scale(v[2]));
+                let w = b(0)
+                    .scale(v[0])
+                    .add(&b(1).scale(v[1]))
+                    .add(&b(2).scale(v[2]));
                 let pin = b(1);
                 let col = |k: usize| {
                     let c = V3::<T>::cst(&frame.column(k).into());
@@ -77,7 +93,9 @@ impl FrameData {
 /// Strains (kappa1, kappa2, Omega) between two frames with Voronoi length l;
 /// `winding` adds 2 pi winding to the twist angle.
 pub fn strains<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3], l: f64, winding: i32) -> [T; 3] {
-    let kb = fa[2].cross(&fb[2]).scale(T::cst(2.0) / (fa[2].dot(&fb[2]) + 1.0));
+    let kb = fa[2]
+        .cross(&fb[2])
+        .scale(T::cst(2.0) / (fa[2].dot(&fb[2]) + 1.0));
     let k1 = kb.dot(&fa[0].add(&fb[0])) / (2.0 * l);
     let k2 = kb.dot(&fa[1].add(&fb[1])) / (2.0 * l);
     let p = transport(&fa[2], &fb[2], &fa[0]);
@@ -128,13 +146,22 @@ mod tests {
         // a reference frame transported from a nearby tangent, as after an update
         let t_ref = (e.normalize() + rng.vector(0.05)).normalize();
         let u_ref = frame_from(&t_ref, &rng.vector(1.0)).column(0).into();
-        FrameData::Edge { e, theta, t_ref, u_ref }
+        FrameData::Edge {
+            e,
+            theta,
+            t_ref,
+            u_ref,
+        }
     }
 
     fn body(rng: &mut SplitMix64, pinned: bool, t: &Vector3<f64>) -> FrameData {
         let basis = exp_map(&rng.vector(2.0));
         let frame = frame_from(t, &rng.vector(1.0));
-        FrameData::Body { basis, frame, pinned }
+        FrameData::Body {
+            basis,
+            frame,
+            pinned,
+        }
     }
 
     /// Relative error of the AD gradient against central differences of the value,
@@ -145,11 +172,31 @@ mod tests {
         let grad = inp.energy_of(&g).g;
         let h2: [Dual2<8>; 8] = std::array::from_fn(|k| Dual2::var(v0[k], k));
         let hess = inp.energy_of(&h2).h;
-        let scale: Vec<f64> = (0..8).map(|k| if k % 4 == 3 { 1.0 } else { v0[4 * (k / 4)..4 * (k / 4) + 3].iter().map(|x| x * x).sum::<f64>().sqrt() }).map(|n| if n > 0.0 { n } else { 1.0 }).collect();
-        let gmax = grad.iter().fold(0.0f64, |a, b| a.max(b.abs() * 1.0)).max(1e-300);
+        let scale: Vec<f64> = (0..8)
+            .map(|k| {
+                if k % 4 == 3 {
+                    1.0
+                } else {
+                    v0[4 * (k / 4)..4 * (k / 4) + 3]
+                        .iter()
+                        .map(|x| x * x)
+                        .sum::<f64>()
+                        .sqrt()
+                }
+            })
+            .map(|n| if n > 0.0 { n } else { 1.0 })
+            .collect();
+        let gmax = grad
+            .iter()
+            .fold(0.0f64, |a, b| a.max(b.abs() * 1.0))
+            .max(1e-300);
         let mut eg: f64 = 0.0;
         let mut eh: f64 = 0.0;
-        let hmax = hess.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-300);
+        let hmax = hess
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, b| a.max(b.abs()))
+            .max(1e-300);
         for i in 0..8 {
             let h = 1e-3 * scale[i];
             let fd = derivative(
@@ -173,14 +220,22 @@ mod tests {
                 );
                 // compare in the variables' own scales (positions per edge length)
                 let s = scale[i] * scale[j];
-                eh = eh.max((fdh - hess[i][j]).abs() * s / (hmax * scale.iter().fold(0.0f64, |a, b| a.max(*b)).powi(2)).max(hess[i][j].abs() * s));
+                eh = eh.max(
+                    (fdh - hess[i][j]).abs() * s
+                        / (hmax * scale.iter().fold(0.0f64, |a, b| a.max(*b)).powi(2))
+                            .max(hess[i][j].abs() * s),
+                );
             }
         }
         (eg, eh)
     }
 
     fn material() -> Material {
-        Material::Kirchhoff { b1: 1.0, b2: 2.3, b3: 0.77 }
+        Material::Kirchhoff {
+            b1: 1.0,
+            b2: 2.3,
+            b3: 0.77,
+        }
     }
 
     #[test]
@@ -204,10 +259,28 @@ mod tests {
                 let eb = exp_map(&(axis * bend)) * ea * rng.uniform(0.8, 1.2);
                 let a = edge(ea, rng.uniform(-1.0, 1.0), &mut rng);
                 let b = edge(eb, rng.uniform(-1.0, 1.0) + twist, &mut rng);
-                let rest = if far { [rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0)] } else { [0.1, -0.2, 0.05] };
-                let inp = StencilInput { a, b, l, rest, winding: 0, material: &m };
+                let rest = if far {
+                    [
+                        rng.uniform(-20.0, 20.0),
+                        rng.uniform(-20.0, 20.0),
+                        rng.uniform(-20.0, 20.0),
+                    ]
+                } else {
+                    [0.1, -0.2, 0.05]
+                };
+                let inp = StencilInput {
+                    a,
+                    b,
+                    l,
+                    rest,
+                    winding: 0,
+                    material: &m,
+                };
                 let (eg, eh) = check(&inp);
-                assert!(eg < 1e-6 && eh < 1e-6, "bend {bend} twist {twist}: gradient {eg:e}, Hessian {eh:e}");
+                assert!(
+                    eg < 1e-6 && eh < 1e-6,
+                    "bend {bend} twist {twist}: gradient {eg:e}, Hessian {eh:e}"
+                );
             }
         }
     }
@@ -228,9 +301,19 @@ mod tests {
                 let e = exp_map(&(axis * bend)) * t * l;
                 let ed = edge(e, rng.uniform(-2.0, 2.0), &mut rng);
                 for (a, bb) in [(b.clone(), ed.clone()), (ed, b)] {
-                    let inp = StencilInput { a, b: bb, l: 0.5 * l, rest: [1.0, -3.0, 2.0], winding: 0, material: &m };
+                    let inp = StencilInput {
+                        a,
+                        b: bb,
+                        l: 0.5 * l,
+                        rest: [1.0, -3.0, 2.0],
+                        winding: 0,
+                        material: &m,
+                    };
                     let (eg, eh) = check(&inp);
-                    assert!(eg < 1e-6 && eh < 1e-6, "pinned {pinned} bend {bend}: gradient {eg:e}, Hessian {eh:e}");
+                    assert!(
+                        eg < 1e-6 && eh < 1e-6,
+                        "pinned {pinned} bend {bend}: gradient {eg:e}, Hessian {eh:e}"
+                    );
                 }
             }
         }
@@ -243,14 +326,21 @@ mod tests {
         let a = 1e-3;
         let fa = Matrix3::identity();
         let rot = |w: Vector3<f64>| exp_map(&w) * fa;
-        let as_v3 = |m: Matrix3<f64>| -> [V3<f64>; 3] { [0, 1, 2].map(|k| V3::cst(&m.column(k).into())) };
+        let as_v3 =
+            |m: Matrix3<f64>| -> [V3<f64>; 3] { [0, 1, 2].map(|k| V3::cst(&m.column(k).into())) };
         let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(a, 0.0, 0.0))), l, 0);
         // rotating about d1 by +a sends d2 towards +d3: d2'.d3 = a/l
         // (the discrete curvature is 2 tan(a/2)/l: relative error a^2/12 ~ 1e-7)
-        assert!((k[0] - a / l).abs() < 1e-6 * a / l && k[1].abs() < 1e-12 && k[2].abs() < 1e-9, "{k:?}");
+        assert!(
+            (k[0] - a / l).abs() < 1e-6 * a / l && k[1].abs() < 1e-12 && k[2].abs() < 1e-9,
+            "{k:?}"
+        );
         // about d2 by +a sends d3 towards +d1: kappa2 = d3'.d1 = a/l
         let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, a, 0.0))), l, 0);
-        assert!((k[1] - a / l).abs() < 1e-6 * a / l && k[0].abs() < 1e-12, "{k:?}");
+        assert!(
+            (k[1] - a / l).abs() < 1e-6 * a / l && k[0].abs() < 1e-12,
+            "{k:?}"
+        );
         // about d3 by +a sends d1 towards +d2: Omega = d1'.d2 = a/l
         let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, 0.0, a))), l, 0);
         assert!((k[2] - a / l).abs() < 1e-12 && k[0].abs() < 1e-12, "{k:?}");

@@ -10,13 +10,26 @@ pub enum Curve {
     /// Circular helix about e3: radius a, b = pitch/(2 pi), c = sqrt(a^2+b^2),
     /// gamma(s) = [a cos(s/c + phase), chi a sin(s/c + phase), b s/c] with chi = +1
     /// (right-handed) or -1 (left-handed), s in [0, length].
-    Helix { a: f64, b: f64, phase: f64, chi: f64, length: f64, base: Vector3<f64> },
+    Helix {
+        a: f64,
+        b: f64,
+        phase: f64,
+        chi: f64,
+        length: f64,
+        base: Vector3<f64>,
+    },
     /// Straight segment from `from` to `to`; d2 is e3 made normal to the axis
     /// (e2 when the axis is along e3).
-    Straight { from: Vector3<f64>, to: Vector3<f64> },
+    Straight {
+        from: Vector3<f64>,
+        to: Vector3<f64>,
+    },
     /// Polyline through the points with, per edge, a d2 (projected normal to the edge)
     /// or, when absent, the twist-free (parallel transported) frame of the first edge.
-    Polyline { points: Vec<Vector3<f64>>, d2: Option<Vec<Vector3<f64>>> },
+    Polyline {
+        points: Vec<Vector3<f64>>,
+        d2: Option<Vec<Vector3<f64>>>,
+    },
 }
 
 /// d2 for a straight piece with unit tangent t: e3 (or e2 if t is along e3) made normal to t.
@@ -47,7 +60,14 @@ impl Curve {
     /// Node positions for the given arc lengths (for a polyline: its own points).
     pub fn sample(&self, s: &[f64]) -> Vec<Vector3<f64>> {
         match self {
-            Curve::Helix { a, b, phase, chi, base, .. } => {
+            Curve::Helix {
+                a,
+                b,
+                phase,
+                chi,
+                base,
+                ..
+            } => {
                 let c = (a * a + b * b).sqrt();
                 s.iter()
                     .map(|&s| {
@@ -68,7 +88,9 @@ impl Curve {
     /// (for a polyline, of the edge containing s).
     pub fn directors(&self, s: f64) -> (Vector3<f64>, Vector3<f64>) {
         match self {
-            Curve::Helix { a, b, phase, chi, .. } => {
+            Curve::Helix {
+                a, b, phase, chi, ..
+            } => {
                 let c = (a * a + b * b).sqrt();
                 let ph = s / c + phase;
                 let t = Vector3::new(-a * ph.sin() / c, chi * a * ph.cos() / c, b / c);
@@ -99,7 +121,9 @@ impl Curve {
 
     /// Per-edge material frames of a polyline.
     pub fn polyline_frames(&self) -> Vec<Matrix3<f64>> {
-        let Curve::Polyline { points, d2 } = self else { return vec![] };
+        let Curve::Polyline { points, d2 } = self else {
+            return vec![];
+        };
         let mut out: Vec<Matrix3<f64>> = Vec::new();
         for (i, w) in points.windows(2).enumerate() {
             let t = (w[1] - w[0]).normalize();

@@ -23,7 +23,11 @@ pub fn elastica_scene(edges: usize, shortening: f64, steps: usize, method: &str)
 }
 
 pub fn bench(out: &Path, quick: bool) -> i32 {
-    let sizes: &[usize] = if quick { &[16, 32, 64] } else { &[16, 32, 64, 128, 256] };
+    let sizes: &[usize] = if quick {
+        &[16, 32, 64]
+    } else {
+        &[16, 32, 64, 128, 256]
+    };
     let delta = 0.1;
     let exact = force_for_shortening(delta);
     let mut md = String::from("# rodnet benchmarks\n\nClamped-clamped elastica, Delta/L = 0.1, 10 continuation steps, Newton.\n\n| edges | force error (relative) | Newton iterations | seconds | seconds per edge |\n|---|---|---|---|---|\n");
@@ -46,7 +50,12 @@ pub fn bench(out: &Path, quick: bool) -> i32 {
         let secs = t.elapsed().as_secs_f64();
         let f = r.steps.last().and_then(|s| s.force).unwrap_or(f64::NAN);
         let its: usize = r.steps.iter().map(|s| s.iterations).sum();
-        let _ = writeln!(md, "| {n} | {:.3e} | {its} | {secs:.4} | {:.3e} |", (f - exact).abs() / exact, secs / n as f64);
+        let _ = writeln!(
+            md,
+            "| {n} | {:.3e} | {its} | {secs:.4} | {:.3e} |",
+            (f - exact).abs() / exact,
+            secs / n as f64
+        );
     }
     if let Err(e) = std::fs::write(out, &md) {
         eprintln!("{}: {e}", out.display());

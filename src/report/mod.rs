@@ -33,9 +33,16 @@ pub fn quick(mut s: Scene) -> Scene {
 
 fn summary_row(name: &str, r: &Results) -> String {
     let last = r.steps.last();
-    let f = last.and_then(|s| s.force).map(|f| format!("{f:.6}")).unwrap_or_else(|| "-".into());
+    let f = last
+        .and_then(|s| s.force)
+        .map(|f| format!("{f:.6}"))
+        .unwrap_or_else(|| "-".into());
     let res = r.steps.iter().map(|s| s.residual).fold(0.0, f64::max);
-    let viol = r.steps.iter().map(|s| s.constraint_violation).fold(0.0, f64::max);
+    let viol = r
+        .steps
+        .iter()
+        .map(|s| s.constraint_violation)
+        .fold(0.0, f64::max);
     let neg = last.map(|s| s.negative_eigenvalues).unwrap_or(0);
     format!(
         "| {name} | {} | {} | {f} | {:.3e} | {res:.1e} | {viol:.1e} | {neg} | {:.2} |",
@@ -49,7 +56,10 @@ fn summary_row(name: &str, r: &Results) -> String {
 pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
     let dir = scene_dir();
     let mut files: Vec<PathBuf> = match std::fs::read_dir(&dir) {
-        Ok(rd) => rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "json")).collect(),
+        Ok(rd) => rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "json"))
+            .collect(),
         Err(e) => {
             eprintln!("{}: {e}", dir.display());
             return EXIT_OTHER;
@@ -60,12 +70,22 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
         eprintln!("{}: {e}", out.display());
         return EXIT_OTHER;
     }
-    let mut md = String::from("# rodnet report\n\nEvery scene shipped in scenes/, solved by `rodnet reproduce`");
-    md.push_str(if quick_mode { " --quick (coarse meshes, few steps).\n\n" } else { ".\n\n" });
+    let mut md = String::from(
+        "# rodnet report\n\nEvery scene shipped in scenes/, solved by `rodnet reproduce`",
+    );
+    md.push_str(if quick_mode {
+        " --quick (coarse meshes, few steps).\n\n"
+    } else {
+        ".\n\n"
+    });
     md.push_str("| scene | status | steps | final force | final energy | max residual | max constraint violation | negative eigenvalues (final) | seconds |\n|---|---|---|---|---|---|---|---|---|\n");
     let mut code = EXIT_OK;
     for f in &files {
-        let name = f.file_stem().and_then(|s| s.to_str()).unwrap_or("scene").to_string();
+        let name = f
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scene")
+            .to_string();
         let scene = match crate::scene::load(f) {
             Ok(s) => s,
             Err(e) => {

@@ -17,7 +17,11 @@ fn v3(a: &[f64; 3]) -> Vector3<f64> {
 pub fn material(m: &Model) -> (Material, Rest) {
     match m {
         Model::Kirchhoff(k) => (
-            Material::Kirchhoff { b1: k.b1, b2: k.b2, b3: k.b3 },
+            Material::Kirchhoff {
+                b1: k.b1,
+                b2: k.b2,
+                b3: k.b3,
+            },
             match k.rest {
                 RestDef::Initial => Rest::Initial,
                 RestDef::Straight => Rest::Straight,
@@ -36,12 +40,19 @@ pub fn curve(r: &RodDef) -> Curve {
                 a: h.radius,
                 b,
                 phase: h.phase,
-                chi: if h.handedness == Handedness::Right { 1.0 } else { -1.0 },
+                chi: if h.handedness == Handedness::Right {
+                    1.0
+                } else {
+                    -1.0
+                },
                 length: 2.0 * PI * h.turns * c,
                 base: h.base.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
             }
         }
-        Shape::Straight(s) => Curve::Straight { from: v3(&s.from), to: v3(&s.to) },
+        Shape::Straight(s) => Curve::Straight {
+            from: v3(&s.from),
+            to: v3(&s.to),
+        },
         Shape::Polyline(p) => Curve::Polyline {
             points: p.iter().map(v3).collect(),
             d2: r.d2.as_ref().map(|d| d.iter().map(v3).collect()),
@@ -52,14 +63,27 @@ pub fn curve(r: &RodDef) -> Curve {
 /// Build the structure of a scene.
 pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
     let Some(rods) = &scene.rods else {
-        return Err(SceneError::new("assembly", "assembly scenes are built by `scene::assembly`"));
+        return Err(SceneError::new(
+            "assembly",
+            "assembly scenes are built by `scene::assembly`",
+        ));
     };
     if !scene.joints.is_empty() {
-        return Err(SceneError::new("joints", "joints between explicit rods are not available in this version"));
+        return Err(SceneError::new(
+            "joints",
+            "joints between explicit rods are not available in this version",
+        ));
     }
     let index = |name: &str| rods.iter().position(|r| r.name == name).expect("validated");
     let n_edges = scene.mesh.edges.unwrap_or(1);
-    let specs: Vec<RodSpec> = rods.iter().map(|r| RodSpec { name: r.name.clone(), curve: curve(r), n_edges }).collect();
+    let specs: Vec<RodSpec> = rods
+        .iter()
+        .map(|r| RodSpec {
+            name: r.name.clone(),
+            curve: curve(r),
+            n_edges,
+        })
+        .collect();
     let supports: Vec<SupportSpec> = scene
         .supports
         .iter()
@@ -80,10 +104,15 @@ pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
     let loads: Vec<LoadSpec> = scene
         .loads
         .iter()
-        .map(|l| LoadSpec { rod: index(&l.rod), at_end: l.end == End::End, force: v3(&l.force) })
+        .map(|l| LoadSpec {
+            rod: index(&l.rod),
+            at_end: l.end == End::End,
+            force: v3(&l.force),
+        })
         .collect();
     let (mat, rest) = material(&scene.model);
-    build(&specs, &supports, &loads, mat, rest).map_err(|e| SceneError::new("supports", e.to_string()))
+    build(&specs, &supports, &loads, mat, rest)
+        .map_err(|e| SceneError::new("supports", e.to_string()))
 }
 
 /// A rod whose two ends are both fixed in some components cannot have them
@@ -93,7 +122,9 @@ pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
 fn check_end_distances(rods: &[RodSpec], sup: &[SupportSpec]) -> Result<(), SceneError> {
     for (r, spec) in rods.iter().enumerate() {
         let at = |end: bool| sup.iter().position(|s| s.rod == r && s.at_end == end);
-        let (Some(i0), Some(i1)) = (at(false), at(true)) else { continue };
+        let (Some(i0), Some(i1)) = (at(false), at(true)) else {
+            continue;
+        };
         let (a, b) = (&sup[i0], &sup[i1]);
         let common: Vec<usize> = (0..3).filter(|&k| a.fixed[k] && b.fixed[k]).collect();
         if common.is_empty() {

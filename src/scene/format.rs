@@ -159,7 +159,10 @@ pub enum TranslationName {
 
 /// `fixed`, `free`, or the list of fixed components, e.g. ["x", "y"].
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
-#[serde(untagged, expecting = "\"fixed\", \"free\" or a list of fixed components such as [\"x\", \"y\"]")]
+#[serde(
+    untagged,
+    expecting = "\"fixed\", \"free\" or a list of fixed components such as [\"x\", \"y\"]"
+)]
 pub enum Translation {
     Named(TranslationName),
     Components(Vec<Axis>),
@@ -284,7 +287,11 @@ fn default_steps() -> usize {
 
 impl Default for Continuation {
     fn default() -> Self {
-        Continuation { steps: default_steps(), to_strain: None, to_height: None }
+        Continuation {
+            steps: default_steps(),
+            to_strain: None,
+            to_height: None,
+        }
     }
 }
 

@@ -19,7 +19,10 @@ pub struct SceneError {
 
 impl SceneError {
     pub fn new(at: impl Into<String>, message: impl Into<String>) -> Self {
-        SceneError { at: at.into(), message: message.into() }
+        SceneError {
+            at: at.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -61,7 +64,12 @@ pub fn parse(bytes: &[u8]) -> Result<Scene, SceneError> {
             SceneError::new(path, format!("{msg} ({loc})"))
         }
     })?;
-    de.end().map_err(|e| SceneError::new(format!("line {}, column {}", e.line(), e.column()), "trailing characters after the scene"))?;
+    de.end().map_err(|e| {
+        SceneError::new(
+            format!("line {}, column {}", e.line(), e.column()),
+            "trailing characters after the scene",
+        )
+    })?;
     super::validate::validate(&scene)?;
     Ok(scene)
 }
@@ -69,11 +77,26 @@ pub fn parse(bytes: &[u8]) -> Result<Scene, SceneError> {
 /// Read, parse and check a scene file.
 pub fn load(path: &Path) -> Result<Scene, InputError> {
     let file = path.display().to_string();
-    let fail = |error: SceneError| InputError { file: file.clone(), error, io: false };
-    let io = |e: std::io::Error| InputError { file: file.clone(), error: SceneError::new("", format!("cannot read: {e}")), io: true };
+    let fail = |error: SceneError| InputError {
+        file: file.clone(),
+        error,
+        io: false,
+    };
+    let io = |e: std::io::Error| InputError {
+        file: file.clone(),
+        error: SceneError::new("", format!("cannot read: {e}")),
+        io: true,
+    };
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.len() > MAX_SCENE_BYTES {
-        return Err(fail(SceneError::new("", format!("file of {} bytes is over the limit of {} bytes (64 MiB)", meta.len(), MAX_SCENE_BYTES))));
+        return Err(fail(SceneError::new(
+            "",
+            format!(
+                "file of {} bytes is over the limit of {} bytes (64 MiB)",
+                meta.len(),
+                MAX_SCENE_BYTES
+            ),
+        )));
     }
     let bytes = std::fs::read(path).map_err(io)?;
     parse(&bytes).map_err(fail)

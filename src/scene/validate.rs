@@ -52,7 +52,10 @@ pub fn validate(s: &Scene) -> R {
     }
     let c = &s.continuation;
     if c.steps == 0 || c.steps > MAX_STEPS {
-        return err("continuation.steps", format!("expected 1..{MAX_STEPS}, got {}", c.steps));
+        return err(
+            "continuation.steps",
+            format!("expected 1..{MAX_STEPS}, got {}", c.steps),
+        );
     }
     let sv = &s.solver;
     positive("solver.tolerance", sv.tolerance)?;
@@ -71,72 +74,127 @@ fn mesh_size(at: &str, v: Option<usize>) -> Result<usize, SceneError> {
     match v {
         None => Err(SceneError::new(at, "missing field")),
         Some(0) => Err(SceneError::new(at, "expected at least 1 edge, got 0")),
-        Some(n) if n > MAX_EDGES_PER_ROD => Err(SceneError::new(at, format!("expected at most {MAX_EDGES_PER_ROD}, got {n}"))),
+        Some(n) if n > MAX_EDGES_PER_ROD => Err(SceneError::new(
+            at,
+            format!("expected at most {MAX_EDGES_PER_ROD}, got {n}"),
+        )),
         Some(n) => Ok(n),
     }
 }
 
 fn validate_assembly(s: &Scene, a: &Assembly) -> R {
     if a.pairs == 0 || a.pairs > 1000 {
-        return err("assembly.pairs", format!("expected 1..1000, got {}", a.pairs));
+        return err(
+            "assembly.pairs",
+            format!("expected 1..1000, got {}", a.pairs),
+        );
     }
     positive("assembly.turns", a.turns)?;
     positive("assembly.length", a.length)?;
     finite("assembly.height", a.height)?;
     if !(a.height > 0.0 && a.height < a.length) {
-        return err("assembly.height", format!("expected 0 < h0 < L = {}, got {}", a.length, a.height));
+        return err(
+            "assembly.height",
+            format!("expected 0 < h0 < L = {}, got {}", a.length, a.height),
+        );
     }
     if a.end_link != EndLink::None && (2.0 * a.turns - (2.0 * a.turns).round()).abs() > 1e-9 {
-        return err("assembly.turns", format!("linked pair ends need 2n to be an integer, got n = {}", a.turns));
+        return err(
+            "assembly.turns",
+            format!(
+                "linked pair ends need 2n to be an integer, got n = {}",
+                a.turns
+            ),
+        );
     }
     if let Some(only) = &a.only {
-        let names: HashSet<String> = (0..a.pairs).flat_map(|i| [format!("R{i}"), format!("L{i}")]).collect();
+        let names: HashSet<String> = (0..a.pairs)
+            .flat_map(|i| [format!("R{i}"), format!("L{i}")])
+            .collect();
         for (k, n) in only.iter().enumerate() {
             if !names.contains(n) {
-                return err(format!("assembly.only[{k}]"), format!("unknown rod {n:?} (rods are R0..R{p}, L0..L{p})", p = a.pairs - 1));
+                return err(
+                    format!("assembly.only[{k}]"),
+                    format!(
+                        "unknown rod {n:?} (rods are R0..R{p}, L0..L{p})",
+                        p = a.pairs - 1
+                    ),
+                );
             }
         }
     }
     if !s.supports.is_empty() {
-        return err("supports", "an assembly's supports are set by `boundary`, not `supports`");
+        return err(
+            "supports",
+            "an assembly's supports are set by `boundary`, not `supports`",
+        );
     }
     if !s.loads.is_empty() {
-        return err("loads", "loads are not accepted with an assembly (its height is prescribed)");
+        return err(
+            "loads",
+            "loads are not accepted with an assembly (its height is prescribed)",
+        );
     }
     if !s.joints.is_empty() {
-        return err("joints", "an assembly's joints are placed at every crossing; `joints` is for explicit rods");
+        return err(
+            "joints",
+            "an assembly's joints are placed at every crossing; `joints` is for explicit rods",
+        );
     }
     match &s.boundary {
-        None => return err("boundary", "missing field (an assembly needs {\"case\": 1..4} or {\"xy\", \"rotation\"})"),
+        None => {
+            return err(
+                "boundary",
+                "missing field (an assembly needs {\"case\": 1..4} or {\"xy\", \"rotation\"})",
+            )
+        }
         Some(Boundary::Case { case }) if !(1..=4).contains(case) => {
             return err("boundary.case", format!("expected 1..4, got {case}"));
         }
         _ => {}
     }
     if s.mesh.edges.is_some() {
-        return err("mesh.edges", "an assembly is meshed by `edges_between_joints`");
+        return err(
+            "mesh.edges",
+            "an assembly is meshed by `edges_between_joints`",
+        );
     }
     mesh_size("mesh.edges_between_joints", s.mesh.edges_between_joints)?;
     let c = &s.continuation;
     match (c.to_height, c.to_strain) {
-        (Some(_), Some(_)) => err("continuation", "give one of `to_height` and `to_strain`, not both"),
+        (Some(_), Some(_)) => err(
+            "continuation",
+            "give one of `to_height` and `to_strain`, not both",
+        ),
         (None, None) => err("continuation", "missing `to_height` or `to_strain`"),
         (Some(h), None) => {
             finite("continuation.to_height", h)?;
             if h > 0.0 && h < a.length {
                 Ok(())
             } else {
-                err("continuation.to_height", format!("expected 0 < h < L = {}, got {h}", a.length))
+                err(
+                    "continuation.to_height",
+                    format!("expected 0 < h < L = {}, got {h}", a.length),
+                )
             }
         }
         (None, Some(e)) => {
             finite("continuation.to_strain", e)?;
             if e <= -1.0 {
-                return err("continuation.to_strain", format!("expected a strain > -1, got {e}"));
+                return err(
+                    "continuation.to_strain",
+                    format!("expected a strain > -1, got {e}"),
+                );
             }
             let h = a.height * (1.0 + e);
             if h >= a.length {
-                return err("continuation.to_strain", format!("the final height h0 (1 + strain) = {h} must be below L = {}", a.length));
+                return err(
+                    "continuation.to_strain",
+                    format!(
+                        "the final height h0 (1 + strain) = {h} must be below L = {}",
+                        a.length
+                    ),
+                );
             }
             Ok(())
         }
@@ -156,7 +214,10 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             return err(format!("{at}.name"), "expected a non-empty name");
         }
         if !names.insert(r.name.clone()) {
-            return err(format!("{at}.name"), format!("rod name {:?} is used twice", r.name));
+            return err(
+                format!("{at}.name"),
+                format!("rod name {:?} is used twice", r.name),
+            );
         }
         let len = match &r.shape {
             Shape::Helix(h) => {
@@ -174,27 +235,45 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             Shape::Straight(st) => {
                 finite3(&format!("{at}.shape.straight.from"), &st.from)?;
                 finite3(&format!("{at}.shape.straight.to"), &st.to)?;
-                let l = (0..3).map(|k| (st.to[k] - st.from[k]).powi(2)).sum::<f64>().sqrt();
-                if !(l > 0.0) {
-                    return err(format!("{at}.shape.straight"), "`from` and `to` coincide: the rod has zero length");
+                let l = (0..3)
+                    .map(|k| (st.to[k] - st.from[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                if l.is_nan() || l <= 0.0 {
+                    return err(
+                        format!("{at}.shape.straight"),
+                        "`from` and `to` coincide: the rod has zero length",
+                    );
                 }
                 needs_mesh = true;
                 l
             }
             Shape::Polyline(p) => {
                 if p.len() < 2 {
-                    return err(format!("{at}.shape.polyline"), format!("expected at least 2 points, got {}", p.len()));
+                    return err(
+                        format!("{at}.shape.polyline"),
+                        format!("expected at least 2 points, got {}", p.len()),
+                    );
                 }
                 if p.len() - 1 > MAX_EDGES_PER_ROD {
-                    return err(format!("{at}.shape.polyline"), format!("expected at most {MAX_EDGES_PER_ROD} edges"));
+                    return err(
+                        format!("{at}.shape.polyline"),
+                        format!("expected at most {MAX_EDGES_PER_ROD} edges"),
+                    );
                 }
                 let mut l = 0.0;
                 for (k, q) in p.iter().enumerate() {
                     finite3(&format!("{at}.shape.polyline[{k}]"), q)?;
                     if k > 0 {
-                        let d = (0..3).map(|j| (q[j] - p[k - 1][j]).powi(2)).sum::<f64>().sqrt();
-                        if !(d > 0.0) {
-                            return err(format!("{at}.shape.polyline[{k}]"), "repeats the previous point (an edge of zero length)");
+                        let d = (0..3)
+                            .map(|j| (q[j] - p[k - 1][j]).powi(2))
+                            .sum::<f64>()
+                            .sqrt();
+                        if d.is_nan() || d <= 0.0 {
+                            return err(
+                                format!("{at}.shape.polyline[{k}]"),
+                                "repeats the previous point (an edge of zero length)",
+                            );
                         }
                         l += d;
                     }
@@ -204,10 +283,20 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
         };
         if let Some(d2) = &r.d2 {
             let Shape::Polyline(p) = &r.shape else {
-                return err(format!("{at}.d2"), "only a polyline takes per-edge d2 vectors");
+                return err(
+                    format!("{at}.d2"),
+                    "only a polyline takes per-edge d2 vectors",
+                );
             };
             if d2.len() != p.len() - 1 {
-                return err(format!("{at}.d2"), format!("expected one vector per edge ({}), got {}", p.len() - 1, d2.len()));
+                return err(
+                    format!("{at}.d2"),
+                    format!(
+                        "expected one vector per edge ({}), got {}",
+                        p.len() - 1,
+                        d2.len()
+                    ),
+                );
             }
             for (k, v) in d2.iter().enumerate() {
                 finite3(&format!("{at}.d2[{k}]"), v)?;
@@ -215,8 +304,11 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                 let en = e.iter().map(|x| x * x).sum::<f64>().sqrt();
                 let vn = v.iter().map(|x| x * x).sum::<f64>().sqrt();
                 let along = (0..3).map(|j| e[j] * v[j]).sum::<f64>() / (en * vn);
-                if !(vn > 0.0) || along.abs() > 1.0 - 1e-9 {
-                    return err(format!("{at}.d2[{k}]"), "is zero or along its edge: no normal direction");
+                if vn.is_nan() || vn <= 0.0 || along.abs() > 1.0 - 1e-9 {
+                    return err(
+                        format!("{at}.d2[{k}]"),
+                        "is zero or along its edge: no normal direction",
+                    );
                 }
             }
         }
@@ -226,27 +318,44 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
         mesh_size("mesh.edges", s.mesh.edges)?;
     }
     if s.mesh.edges_between_joints.is_some() {
-        return err("mesh.edges_between_joints", "explicit rods are meshed by `edges`");
+        return err(
+            "mesh.edges_between_joints",
+            "explicit rods are meshed by `edges`",
+        );
     }
     if s.boundary.is_some() {
-        return err("boundary", "`boundary` is for assemblies; explicit rods take `supports`");
+        return err(
+            "boundary",
+            "`boundary` is for assemblies; explicit rods take `supports`",
+        );
     }
     let c = &s.continuation;
     if c.to_height.is_some() {
-        return err("continuation.to_height", "explicit rods are driven by their supports' `move` and `rotate` and by `loads`");
+        return err(
+            "continuation.to_height",
+            "explicit rods are driven by their supports' `move` and `rotate` and by `loads`",
+        );
     }
     if c.to_strain.is_some() {
-        return err("continuation.to_strain", "explicit rods are driven by their supports' `move` and `rotate` and by `loads`");
+        return err(
+            "continuation.to_strain",
+            "explicit rods are driven by their supports' `move` and `rotate` and by `loads`",
+        );
     }
     let find = |at: String, name: &str| -> Result<usize, SceneError> {
-        rods.iter().position(|r| r.name == name).ok_or_else(|| SceneError::new(at, format!("unknown rod {name:?}")))
+        rods.iter()
+            .position(|r| r.name == name)
+            .ok_or_else(|| SceneError::new(at, format!("unknown rod {name:?}")))
     };
     let mut ends = HashSet::new();
     for (i, sp) in s.supports.iter().enumerate() {
         let at = format!("supports[{i}]");
         let r = find(format!("{at}.rod"), &sp.rod)?;
         if !ends.insert((r, sp.end)) {
-            return err(format!("{at}.end"), format!("rod {:?} already has a support at this end", sp.rod));
+            return err(
+                format!("{at}.end"),
+                format!("rod {:?} already has a support at this end", sp.rod),
+            );
         }
         if let Some(m) = &sp.moves {
             finite3(&format!("{at}.move"), m)?;
@@ -270,7 +379,10 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
         for (k, (&r, &sv)) in [a, b].iter().zip(&j.s).enumerate() {
             finite(&format!("{at}.s[{k}]"), sv)?;
             if sv < 0.0 || sv > lengths[r] * (1.0 + 1e-12) {
-                return err(format!("{at}.s[{k}]"), format!("expected s in [0, L] = [0, {}], got {sv}", lengths[r]));
+                return err(
+                    format!("{at}.s[{k}]"),
+                    format!("expected s in [0, L] = [0, {}], got {sv}", lengths[r]),
+                );
             }
         }
     }

@@ -20,7 +20,11 @@ impl System<'_> {
     pub fn count_below(&mut self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Option<usize> {
         let vals = self.kkt_values(ev, mult, sigma);
         self.fact.factor(&vals).ok()?;
-        Some(self.fact.negative_pivots().saturating_sub(self.s.constraints.len()))
+        Some(
+            self.fact
+                .negative_pivots()
+                .saturating_sub(self.s.constraints.len()),
+        )
     }
 
     /// (negative_eigenvalues, zero_eigenvalues).
@@ -38,7 +42,9 @@ impl System<'_> {
     /// The smallest eigenvalue of the reduced Hessian (bisection to relative 1e-7).
     pub fn min_eigenvalue(&mut self, ev: &Evaluation, mult: &[f64]) -> Option<f64> {
         let count = |s: &mut Self, x: f64| -> usize {
-            s.count_below(ev, mult, x).or_else(|| s.count_below(ev, mult, x * (1.0 + 1e-9) + 1e-14)).unwrap_or(0)
+            s.count_below(ev, mult, x)
+                .or_else(|| s.count_below(ev, mult, x * (1.0 + 1e-9) + 1e-14))
+                .unwrap_or(0)
         };
         let (mut lo, mut hi);
         if count(self, 0.0) > 0 {
@@ -85,12 +91,19 @@ impl System<'_> {
         let vals = self.kkt_values(ev, mult, sigma);
         self.fact.factor(&vals).ok()?;
         // fixed, non-symmetric start vector
-        let mut v: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin()).collect();
+        let mut v: Vec<f64> = (0..n)
+            .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin())
+            .collect();
         for _ in 0..30 {
             let mut rhs: Vec<f64> = v.iter().zip(&self.metric).map(|(a, d)| a * d).collect();
             rhs.extend(std::iter::repeat_n(0.0, m));
             let z = self.fact.solve(&vals, &rhs);
-            let nz: f64 = z[..n].iter().zip(&self.metric).map(|(a, d)| a * a * d).sum::<f64>().sqrt();
+            let nz: f64 = z[..n]
+                .iter()
+                .zip(&self.metric)
+                .map(|(a, d)| a * a * d)
+                .sum::<f64>()
+                .sqrt();
             if !(nz.is_finite() && nz > 0.0) {
                 return None;
             }

@@ -20,8 +20,8 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, supernodal::SupernodalLdltRef, CholeskySymbolicParams, SymbolicCholesky,
-    SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky, supernodal::SupernodalLdltRef, CholeskySymbolicParams,
+    SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
@@ -53,7 +53,12 @@ impl Pattern {
             row_idx.extend_from_slice(c);
             col_ptr.push(row_idx.len());
         }
-        Pattern { dim, n_primal, col_ptr, row_idx }
+        Pattern {
+            dim,
+            n_primal,
+            col_ptr,
+            row_idx,
+        }
     }
 
     /// Storage slot of entry (i, j) (either triangle).
@@ -121,10 +126,21 @@ impl Factorization {
         )
         .expect("symbolic factorization");
         let par = Par::Seq;
-        let fmem = MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()));
+        let fmem =
+            MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()));
         let smem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, par));
         let l_values = vec![0.0; symbolic.len_val()];
-        Factorization { pattern, symbolic, symbolic_matrix, l_values, fmem, smem, factored: false, symbolic_count: 1, numeric_count: 0 }
+        Factorization {
+            pattern,
+            symbolic,
+            symbolic_matrix,
+            l_values,
+            fmem,
+            smem,
+            factored: false,
+            symbolic_count: 1,
+            numeric_count: 0,
+        }
     }
 
     /// Numeric LDL^T of the matrix with upper-triangle values `vals`.
@@ -175,7 +191,9 @@ impl Factorization {
     pub fn negative_pivots(&self) -> usize {
         let l = &self.l_values;
         match self.symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => (0..s.ncols()).filter(|&j| l[s.col_ptr()[j]] < 0.0).count(),
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                (0..s.ncols()).filter(|&j| l[s.col_ptr()[j]] < 0.0).count()
+            }
             SymbolicCholeskyRaw::Supernodal(s) => {
                 let f = SupernodalLdltRef::new(s, l);
                 (0..s.n_supernodes())
@@ -214,7 +232,15 @@ fn kkt_ordering(p: &Pattern) -> Vec<usize> {
         let mut perm_inv = vec![0usize; n];
         let req = faer::sparse::linalg::amd::order_scratch::<usize>(n, ri.len());
         let mut mem = MemBuffer::new(req);
-        if faer::sparse::linalg::amd::order(&mut perm, &mut perm_inv, sym, Default::default(), MemStack::new(&mut mem)).is_ok() {
+        if faer::sparse::linalg::amd::order(
+            &mut perm,
+            &mut perm_inv,
+            sym,
+            Default::default(),
+            MemStack::new(&mut mem),
+        )
+        .is_ok()
+        {
             order = perm;
         }
     }

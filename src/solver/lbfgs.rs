@@ -56,7 +56,9 @@ impl CostFunction for Inner<'_, '_> {
     type Output = f64;
     fn cost(&self, z: &Vec<f64>) -> Result<f64, argmin::core::Error> {
         if z.iter().any(|v| !v.is_finite()) {
-            return Err(argmin::core::Error::msg("non-finite L-BFGS iterate (the search direction broke down)"));
+            return Err(argmin::core::Error::msg(
+                "non-finite L-BFGS iterate (the search direction broke down)",
+            ));
         }
         let ev = self.sys.evaluate(&self.state(z), Order::Energy);
         let mut v = ev.energy + ev.load_potential;
@@ -73,9 +75,22 @@ impl Gradient for Inner<'_, '_> {
     type Gradient = Vec<f64>;
     fn gradient(&self, z: &Vec<f64>) -> Result<Vec<f64>, argmin::core::Error> {
         let ev = self.sys.evaluate(&self.state(z), Order::Gradient);
-        let eff: Vec<f64> = ev.constraints.iter().zip(self.mult).map(|(c, &mu)| mu + self.rho * c.value).collect();
+        let eff: Vec<f64> = ev
+            .constraints
+            .iter()
+            .zip(self.mult)
+            .map(|(c, &mu)| mu + self.rho * c.value)
+            .collect();
         let g = ev.lagrangian_gradient(&eff);
-        Ok(self.sys.s.dofs.free.iter().zip(self.scale).map(|(&f, s)| g[f] * s).collect())
+        Ok(self
+            .sys
+            .s
+            .dofs
+            .free
+            .iter()
+            .zip(self.scale)
+            .map(|(&f, s)| g[f] * s)
+            .collect())
     }
 }
 
@@ -92,7 +107,11 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
     {
         let ev = sys.evaluate(&st, Order::Gradient);
         if let Some(mu) = sys.multiplier_estimate(&st, &ev) {
-            let norm = |m: &[f64]| sys.residual(&ev, m).iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let norm = |m: &[f64]| {
+                sys.residual(&ev, m)
+                    .iter()
+                    .fold(0.0f64, |a, v| a.max(v.abs()))
+            };
             if norm(&mu) < norm(&st.multipliers) {
                 st.multipliers = mu;
             }
@@ -156,20 +175,36 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         }
         let mult = st.multipliers.clone();
         // stop an inner run when the cost no longer changes beyond round-off
-        let cost_scale = (ev.energy.abs() + ev.load_potential.abs()).max(sys.s.reference_stiffness / sys.s.reference_length);
-        floor = (2.0 * f64::EPSILON * cost_scale * gersh).sqrt() * (0..n).map(|i| sys.scale[i] / scale[i]).fold(0.0, f64::max);
-        let inner = Inner { sys, base: &st, mult: &mult, rho, scale: &scale };
+        let cost_scale = (ev.energy.abs() + ev.load_potential.abs())
+            .max(sys.s.reference_stiffness / sys.s.reference_length);
+        floor = (2.0 * f64::EPSILON * cost_scale * gersh).sqrt()
+            * (0..n).map(|i| sys.scale[i] / scale[i]).fold(0.0, f64::max);
+        let inner = Inner {
+            sys,
+            base: &st,
+            mult: &mult,
+            rho,
+            scale: &scale,
+        };
         // gradient tolerance in the scaled variables, from the residual tolerance
-        let gtol = (0..n).map(|i| opts.tolerance / sys.scale[i] * scale[i]).fold(f64::INFINITY, f64::min) * 1e-2;
+        let gtol = (0..n)
+            .map(|i| opts.tolerance / sys.scale[i] * scale[i])
+            .fold(f64::INFINITY, f64::min)
+            * 1e-2;
         let ls = HagerZhangLineSearch::new();
-        let solver = match LBFGS::new(ls, 10).with_tolerance_grad(gtol).and_then(|s| s.with_tolerance_cost(1e-17 * cost_scale)) {
+        let solver = match LBFGS::new(ls, 10)
+            .with_tolerance_grad(gtol)
+            .and_then(|s| s.with_tolerance_cost(1e-17 * cost_scale))
+        {
             Ok(s) => s,
             Err(e) => {
                 rep.message = format!("L-BFGS set-up: {e}");
                 return (st, rep);
             }
         };
-        let res = Executor::new(inner, solver).configure(|s| s.param(vec![0.0; n]).max_iters(max_inner)).run();
+        let res = Executor::new(inner, solver)
+            .configure(|s| s.param(vec![0.0; n]).max_iters(max_inner))
+            .run();
         let z = match res {
             Ok(r) => {
                 rep.iterations += r.state.iter as usize;
@@ -208,10 +243,17 @@ mod tests {
         let sys = System::new(&pb.structure);
         let mut rng = SplitMix64(5);
         let n = sys.n_unknowns();
-        let mult: Vec<f64> = (0..pb.structure.constraints.len()).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let mult: Vec<f64> = (0..pb.structure.constraints.len())
+            .map(|_| rng.uniform(-3.0, 3.0))
+            .collect();
         let scale: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 2.0)).collect();
-        floor = (2.0 * f64::EPSILON * cost_scale * gersh).sqrt() * (0..n).map(|i| sys.scale[i] / scale[i]).fold(0.0, f64::max);
-        let inner = Inner { sys: &sys, base: &pb.state, mult: &mult, rho: sys.rho, scale: &scale };
+        let inner = Inner {
+            sys: &sys,
+            base: &pb.state,
+            mult: &mult,
+            rho: sys.rho,
+            scale: &scale,
+        };
         let z: Vec<f64> = (0..n).map(|_| rng.uniform(-0.05, 0.05)).collect();
         let g = inner.gradient(&z).unwrap();
         let gmax = g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -224,7 +266,11 @@ mod tests {
                 },
                 1e-4,
             );
-            assert!((fd - g[i]).abs() <= 1e-6 * gmax, "component {i}: {} vs {fd}", g[i]);
+            assert!(
+                (fd - g[i]).abs() <= 1e-6 * gmax,
+                "component {i}: {} vs {fd}",
+                g[i]
+            );
         }
     }
 }

@@ -85,7 +85,11 @@ impl<'a> System<'a> {
                 }
             }
         }
-        let cons_dofs: Vec<Vec<usize>> = s.constraints.iter().map(|c| constraint_dofs(c, s)).collect();
+        let cons_dofs: Vec<Vec<usize>> = s
+            .constraints
+            .iter()
+            .map(|c| constraint_dofs(c, s))
+            .collect();
         for (j, cd) in cons_dofs.iter().enumerate() {
             let us: Vec<usize> = cd.iter().filter_map(|&x| d.unknown[x]).collect();
             for &a in &us {
@@ -153,7 +157,11 @@ impl<'a> System<'a> {
                 DofKind::Angle => b / l * d.weight[f],
             })
             .collect();
-        let lmin = s.edges.iter().map(|e| e.rest_length).fold(f64::INFINITY, f64::min);
+        let lmin = s
+            .edges
+            .iter()
+            .map(|e| e.rest_length)
+            .fold(f64::INFINITY, f64::min);
         let rho = b / lmin.powi(3);
         System {
             s,
@@ -180,8 +188,19 @@ impl<'a> System<'a> {
     /// Scaled residual [grad L on unknowns * scale; c / L].
     pub fn residual(&self, ev: &Evaluation, mult: &[f64]) -> Vec<f64> {
         let g = ev.lagrangian_gradient(mult);
-        let mut r: Vec<f64> = self.s.dofs.free.iter().zip(&self.scale).map(|(&f, &sc)| g[f] * sc).collect();
-        r.extend(ev.constraints.iter().map(|c| c.value / self.s.reference_length));
+        let mut r: Vec<f64> = self
+            .s
+            .dofs
+            .free
+            .iter()
+            .zip(&self.scale)
+            .map(|(&f, &sc)| g[f] * sc)
+            .collect();
+        r.extend(
+            ev.constraints
+                .iter()
+                .map(|c| c.value / self.s.reference_length),
+        );
         r
     }
 
@@ -191,7 +210,13 @@ impl<'a> System<'a> {
         self.kkt_values_with(ev, mult, sigma, self.rho)
     }
 
-    pub(crate) fn kkt_values_with(&self, ev: &Evaluation, mult: &[f64], sigma: f64, rho: f64) -> Vec<f64> {
+    pub(crate) fn kkt_values_with(
+        &self,
+        ev: &Evaluation,
+        mult: &[f64],
+        sigma: f64,
+        rho: f64,
+    ) -> Vec<f64> {
         let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
         for (i, slots) in self.stencil_slots.iter().enumerate() {
             let h = &ev.hessians[i];
@@ -354,7 +379,12 @@ impl<'a> System<'a> {
     }
 
     /// Newton iterations from `st` (lambda and prescribed values already set).
-    pub fn solve(&mut self, mut st: State, opts: &NewtonOptions, mode: Mode) -> (State, NewtonReport) {
+    pub fn solve(
+        &mut self,
+        mut st: State,
+        opts: &NewtonOptions,
+        mode: Mode,
+    ) -> (State, NewtonReport) {
         let mut rep = NewtonReport::default();
         let mut max_it = opts.max_iterations;
         if mode == Mode::Descent {
@@ -382,7 +412,10 @@ impl<'a> System<'a> {
                 }
             }
             if rep.iterations >= max_it {
-                rep.message = format!("no convergence in {} iterations (scaled residual {rn:.3e})", rep.iterations);
+                rep.message = format!(
+                    "no convergence in {} iterations (scaled residual {rn:.3e})",
+                    rep.iterations
+                );
                 return (st, rep);
             }
             rep.iterations += 1;
@@ -439,7 +472,9 @@ impl<'a> System<'a> {
                         if rn <= rep.floor {
                             rep.converged = true;
                         } else {
-                            rep.message = format!("the line search found no decrease of the residual ({rn:.3e})");
+                            rep.message = format!(
+                                "the line search found no decrease of the residual ({rn:.3e})"
+                            );
                         }
                         return (st, rep);
                     }
@@ -470,20 +505,65 @@ mod tests {
         let mut dir = Vector3::x();
         for k in 0..6 {
             let turn = if k == 2 { 1e-6 } else { 1.3 };
-            dir = (crate::geometry::rotation::exp_map(&(rng.vector(1.0).normalize() * turn)) * dir).normalize();
+            dir = (crate::geometry::rotation::exp_map(&(rng.vector(1.0).normalize() * turn)) * dir)
+                .normalize();
             pts.push(pts.last().unwrap() + dir * rng.uniform(0.1, 0.25));
         }
         let d2: Vec<Vector3<f64>> = (0..6).map(|_| rng.vector(1.0)).collect();
-        let rods = vec![RodSpec { name: "A".into(), curve: Curve::Polyline { points: pts, d2: Some(d2) }, n_edges: 6 }];
+        let rods = vec![RodSpec {
+            name: "A".into(),
+            curve: Curve::Polyline {
+                points: pts,
+                d2: Some(d2),
+            },
+            n_edges: 6,
+        }];
         let sup = vec![
-            SupportSpec { rod: 0, at_end: false, fixed: [true; 3], rotation: RotationBc::Clamped, moves: Vector3::zeros(), rotate: Vector3::zeros() },
-            SupportSpec { rod: 0, at_end: true, fixed: [false, true, true], rotation: RotationBc::AboutD2, moves: Vector3::zeros(), rotate: Vector3::zeros() },
+            SupportSpec {
+                rod: 0,
+                at_end: false,
+                fixed: [true; 3],
+                rotation: RotationBc::Clamped,
+                moves: Vector3::zeros(),
+                rotate: Vector3::zeros(),
+            },
+            SupportSpec {
+                rod: 0,
+                at_end: true,
+                fixed: [false, true, true],
+                rotation: RotationBc::AboutD2,
+                moves: Vector3::zeros(),
+                rotate: Vector3::zeros(),
+            },
         ];
-        let loads = vec![LoadSpec { rod: 0, at_end: true, force: Vector3::new(0.3, -0.2, 0.5) }];
-        let (s, st) = build(&rods, &sup, &loads, Material::Kirchhoff { b1: 1.0, b2: 1.7, b3: 0.6 }, Rest::Initial).unwrap();
+        let loads = vec![LoadSpec {
+            rod: 0,
+            at_end: true,
+            force: Vector3::new(0.3, -0.2, 0.5),
+        }];
+        let (s, st) = build(
+            &rods,
+            &sup,
+            &loads,
+            Material::Kirchhoff {
+                b1: 1.0,
+                b2: 1.7,
+                b3: 0.6,
+            },
+            Rest::Initial,
+        )
+        .unwrap();
         let mut st = st;
         st.lambda = 0.7;
-        let dq: Vec<f64> = (0..s.dofs.n_full()).map(|i| if s.dofs.unknown[i].is_some() { rng.uniform(-0.3, 0.3) } else { 0.0 }).collect();
+        let dq: Vec<f64> = (0..s.dofs.n_full())
+            .map(|i| {
+                if s.dofs.unknown[i].is_some() {
+                    rng.uniform(-0.3, 0.3)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         let st = st.apply(&s, &dq);
         (s, st)
     }
@@ -499,7 +579,12 @@ mod tests {
             e.energy + e.load_potential
         };
         let h = 1e-3;
-        let gmax = s.dofs.free.iter().map(|&f| ev.grad[f].abs()).fold(0.0, f64::max);
+        let gmax = s
+            .dofs
+            .free
+            .iter()
+            .map(|&f| ev.grad[f].abs())
+            .fold(0.0, f64::max);
         for i in 0..n {
             let fd = derivative(
                 |d| {
@@ -510,7 +595,10 @@ mod tests {
                 h,
             );
             let g = ev.grad[s.dofs.free[i]];
-            assert!((fd - g).abs() <= 1e-6 * gmax.max(g.abs()), "gradient {i}: {g} vs {fd}");
+            assert!(
+                (fd - g).abs() <= 1e-6 * gmax.max(g.abs()),
+                "gradient {i}: {g} vs {fd}"
+            );
         }
         let vals = sys.kkt_values_with(&ev, &vec![0.0; s.constraints.len()], 0.0, 0.0);
         let hmax = vals.iter().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -534,8 +622,14 @@ mod tests {
                 let pat = &sys.fact.pattern;
                 let (r, c) = (j.min(i), i.max(j));
                 let rows = &pat.row_idx[pat.col_ptr[c]..pat.col_ptr[c + 1]];
-                let hv = rows.binary_search(&r).map(|k| vals[pat.col_ptr[c] + k]).unwrap_or(0.0);
-                assert!((fd - hv).abs() <= 1e-6 * hmax.max(hv.abs()), "Hessian ({i},{j}): {hv} vs {fd}");
+                let hv = rows
+                    .binary_search(&r)
+                    .map(|k| vals[pat.col_ptr[c] + k])
+                    .unwrap_or(0.0);
+                assert!(
+                    (fd - hv).abs() <= 1e-6 * hmax.max(hv.abs()),
+                    "Hessian ({i},{j}): {hv} vs {fd}"
+                );
             }
         }
     }
@@ -555,14 +649,21 @@ mod tests {
                         dq[c.dofs[q]] += e;
                     }
                     let t = st.apply(&s, &dq);
-                    crate::structure::constraints::evaluate(&s.constraints[j], &s, &t.x, |x| t.q(&s, x)).value
+                    crate::structure::constraints::evaluate(&s.constraints[j], &s, &t.x, |x| {
+                        t.q(&s, x)
+                    })
+                    .value
                 };
                 let fd = derivative(|d| val(d, None), 1e-4);
                 assert!((fd - c.grad[p]).abs() < 1e-8, "constraint {j} gradient {p}");
                 let hess = c.hess.as_ref().unwrap();
                 for q in 0..k {
                     let fd = derivative(|e| derivative(|d| val(d, Some((q, e))), 1e-3), 1e-3);
-                    assert!((fd - hess[p * k + q]).abs() < 1e-6 * hess.iter().fold(0.0f64, |a, b| a.max(b.abs())), "constraint {j} Hessian ({p},{q})");
+                    assert!(
+                        (fd - hess[p * k + q]).abs()
+                            < 1e-6 * hess.iter().fold(0.0f64, |a, b| a.max(b.abs())),
+                        "constraint {j} Hessian ({p},{q})"
+                    );
                 }
             }
         }

@@ -79,7 +79,9 @@ pub fn build(
                 (s, points.clone())
             }
             c => {
-                let s: Vec<f64> = (0..=spec.n_edges).map(|k| len * k as f64 / spec.n_edges as f64).collect();
+                let s: Vec<f64> = (0..=spec.n_edges)
+                    .map(|k| len * k as f64 / spec.n_edges as f64)
+                    .collect();
                 let p = c.sample(&s);
                 (s, p)
             }
@@ -98,7 +100,12 @@ pub fn build(
                 poly_frames[k]
             };
             rod_edges.push(edges.len());
-            edges.push(Edge { tail, head, rest_length: e.norm(), rod: r });
+            edges.push(Edge {
+                tail,
+                head,
+                rest_length: e.norm(),
+                rod: r,
+            });
             frames.push(f);
         }
         out_rods.push(Rod {
@@ -120,7 +127,11 @@ pub fn build(
     let mut support_info = Vec::new();
     for sp in supports {
         let rod = &mut out_rods[sp.rod];
-        let point = if sp.at_end { *rod.points.last().unwrap() } else { rod.points[0] };
+        let point = if sp.at_end {
+            *rod.points.last().unwrap()
+        } else {
+            rod.points[0]
+        };
         for k in 0..3 {
             if sp.fixed[k] {
                 prescribed_mask[3 * point + k] = Some(sp.moves[k]);
@@ -128,7 +139,11 @@ pub fn build(
         }
         let mut body = None;
         if sp.rotation != RotationBc::Free {
-            let edge_frame = if sp.at_end { frames[*rod.edges.last().unwrap()] } else { frames[rod.edges[0]] };
+            let edge_frame = if sp.at_end {
+                frames[*rod.edges.last().unwrap()]
+            } else {
+                frames[rod.edges[0]]
+            };
             let f = match &rods[sp.rod].curve {
                 Curve::Polyline { .. } => edge_frame,
                 c => {
@@ -151,7 +166,13 @@ pub fn build(
             }
             body = Some(b);
         }
-        support_info.push(SupportInfo { rod: sp.rod, at_end: sp.at_end, point, body, moves: sp.moves });
+        support_info.push(SupportInfo {
+            rod: sp.rod,
+            at_end: sp.at_end,
+            point,
+            body,
+            moves: sp.moves,
+        });
     }
 
     // Stencils: start half-cell, interior vertices, end half-cell.
@@ -159,9 +180,20 @@ pub fn build(
     for (r, rod) in out_rods.iter().enumerate() {
         let l = |k: usize| edges[rod.edges[k]].rest_length;
         let ne = rod.edges.len();
-        let body_side = |b: usize| Side::Body { body: b, attach: Matrix3::identity(), pinned: false };
+        let body_side = |b: usize| Side::Body {
+            body: b,
+            attach: Matrix3::identity(),
+            pinned: false,
+        };
         if let Some(b) = rod.start_body {
-            stencils.push(Stencil { a: body_side(b), b: Side::Edge(rod.edges[0]), length: 0.5 * l(0), rest: [0.0; 3], rod: r, s: 0.0 });
+            stencils.push(Stencil {
+                a: body_side(b),
+                b: Side::Edge(rod.edges[0]),
+                length: 0.5 * l(0),
+                rest: [0.0; 3],
+                rod: r,
+                s: 0.0,
+            });
         }
         for k in 1..ne {
             stencils.push(Stencil {
@@ -174,7 +206,14 @@ pub fn build(
             });
         }
         if let Some(b) = rod.end_body {
-            stencils.push(Stencil { a: Side::Edge(rod.edges[ne - 1]), b: body_side(b), length: 0.5 * l(ne - 1), rest: [0.0; 3], rod: r, s: rod.length });
+            stencils.push(Stencil {
+                a: Side::Edge(rod.edges[ne - 1]),
+                b: body_side(b),
+                length: 0.5 * l(ne - 1),
+                rest: [0.0; 3],
+                rod: r,
+                s: rod.length,
+            });
         }
     }
 
@@ -182,7 +221,14 @@ pub fn build(
     let n_edges = edges.len();
     let n_bodies = bodies.len();
     let reference_length = out_rods.iter().map(|r| r.length).fold(0.0, f64::max);
-    let mut dofs = DofMap { n_points, n_edges, n_bodies, unknown: vec![], free: vec![], weight: vec![] };
+    let mut dofs = DofMap {
+        n_points,
+        n_edges,
+        n_bodies,
+        unknown: vec![],
+        free: vec![],
+        weight: vec![],
+    };
     let mut point_weight = vec![0.0; n_points];
     for e in &edges {
         point_weight[e.tail] += 0.5 * e.rest_length / reference_length;
@@ -196,7 +242,11 @@ pub fn build(
             weight[3 * p + k] = point_weight[p];
             if let Some(delta) = prescribed_mask[3 * p + k] {
                 is_free[3 * p + k] = false;
-                prescribed.push(Prescribed { dof: 3 * p + k, base: x[p][k], delta });
+                prescribed.push(Prescribed {
+                    dof: 3 * p + k,
+                    base: x[p][k],
+                    delta,
+                });
             }
         }
     }
@@ -207,7 +257,11 @@ pub fn build(
         for k in 0..4 {
             let i = dofs.body(b, k);
             weight[i] = point_weight[body.point];
-            is_free[i] = if k < 3 { body.rotation_free[k] } else { body.pin_free };
+            is_free[i] = if k < 3 {
+                body.rotation_free[k]
+            } else {
+                body.pin_free
+            };
         }
     }
     let mut unknown = vec![None; dofs.n_full()];
@@ -223,7 +277,9 @@ pub fn build(
     dofs.weight = weight;
 
     let constraints: Vec<Constraint> = (0..n_edges)
-        .filter(|&e| (0..3).any(|k| is_free[3 * edges[e].tail + k] || is_free[3 * edges[e].head + k]))
+        .filter(|&e| {
+            (0..3).any(|k| is_free[3 * edges[e].tail + k] || is_free[3 * edges[e].head + k])
+        })
         .map(|edge| Constraint::Inextensible { edge })
         .collect();
 
@@ -231,7 +287,14 @@ pub fn build(
         .iter()
         .map(|l| {
             let rod = &out_rods[l.rod];
-            Load { point: if l.at_end { *rod.points.last().unwrap() } else { rod.points[0] }, force: l.force }
+            Load {
+                point: if l.at_end {
+                    *rod.points.last().unwrap()
+                } else {
+                    rod.points[0]
+                },
+                force: l.force,
+            }
         })
         .collect();
 
@@ -283,7 +346,10 @@ pub fn build(
 pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
     let groups = connected_groups(s);
     for group in groups {
-        let pts: Vec<usize> = group.iter().flat_map(|&r| s.rods[r].points.iter().copied()).collect();
+        let pts: Vec<usize> = group
+            .iter()
+            .flat_map(|&r| s.rods[r].points.iter().copied())
+            .collect();
         let c = pts.iter().map(|&p| st.x[p]).sum::<Vector3<f64>>() / pts.len() as f64;
         let mut rows: Vec<[f64; 6]> = Vec::new();
         for p in &s.prescribed {
@@ -317,7 +383,9 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
                 }
             }
         }
-        let m = DMatrix::from_fn(rows.len().max(1), 6, |i, j| rows.get(i).map_or(0.0, |r| r[j]));
+        let m = DMatrix::from_fn(rows.len().max(1), 6, |i, j| {
+            rows.get(i).map_or(0.0, |r| r[j])
+        });
         let sv = m.svd(false, true);
         let vt = sv.v_t.unwrap();
         let smax = sv.singular_values.max().max(1e-300);
@@ -325,7 +393,11 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
         for (i, &sig) in sv.singular_values.iter().enumerate() {
             if sig < 1e-9 * smax || rows.is_empty() {
                 let v = vt.row(i);
-                let what = if v.columns(0, 3).norm() > v.columns(3, 3).norm() { "translation" } else { "rotation" };
+                let what = if v.columns(0, 3).norm() > v.columns(3, 3).norm() {
+                    "translation"
+                } else {
+                    "rotation"
+                };
                 return Err(BuildError::IllPosed(format!(
                     "rods {names:?} can move rigidly (a free {what}): the supports do not determine the equilibrium; fix more translation components or rotations"
                 )));
@@ -345,7 +417,7 @@ pub fn connected_groups(s: &Structure) -> Vec<Vec<usize>> {
     let n = s.rods.len();
     let mut owner = vec![usize::MAX; s.n_points];
     let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut Vec<usize>, i: usize) -> usize {
+    fn find(p: &mut [usize], i: usize) -> usize {
         let mut r = i;
         while p[r] != r {
             r = p[r];

@@ -9,8 +9,13 @@ use nalgebra::Vector3;
 
 #[derive(Clone, Debug)]
 pub enum Constraint {
-    Inextensible { edge: usize },
-    Linear { terms: Vec<(usize, f64)>, target: f64 },
+    Inextensible {
+        edge: usize,
+    },
+    Linear {
+        terms: Vec<(usize, f64)>,
+        target: f64,
+    },
 }
 
 /// A constraint's value, gradient on its full DOFs, and Hessian (row-major, same DOFs).
@@ -26,13 +31,21 @@ pub fn constraint_dofs(c: &Constraint, s: &super::Structure) -> Vec<usize> {
     match c {
         Constraint::Inextensible { edge } => {
             let e = &s.edges[*edge];
-            (0..3).map(|k| s.dofs.pos(e.tail, k)).chain((0..3).map(|k| s.dofs.pos(e.head, k))).collect()
+            (0..3)
+                .map(|k| s.dofs.pos(e.tail, k))
+                .chain((0..3).map(|k| s.dofs.pos(e.head, k)))
+                .collect()
         }
         Constraint::Linear { terms, .. } => terms.iter().map(|t| t.0).collect(),
     }
 }
 
-pub fn evaluate(c: &Constraint, s: &super::Structure, x: &[Vector3<f64>], q: impl Fn(usize) -> f64) -> ConstraintEval {
+pub fn evaluate(
+    c: &Constraint,
+    s: &super::Structure,
+    x: &[Vector3<f64>],
+    q: impl Fn(usize) -> f64,
+) -> ConstraintEval {
     let dofs = constraint_dofs(c, s);
     match c {
         Constraint::Inextensible { edge } => {
@@ -40,7 +53,14 @@ pub fn evaluate(c: &Constraint, s: &super::Structure, x: &[Vector3<f64>], q: imp
             let l = ed.rest_length;
             let e = x[ed.head] - x[ed.tail];
             let value = (e.norm_squared() - l * l) / (2.0 * l);
-            let grad = vec![-e[0] / l, -e[1] / l, -e[2] / l, e[0] / l, e[1] / l, e[2] / l];
+            let grad = vec![
+                -e[0] / l,
+                -e[1] / l,
+                -e[2] / l,
+                e[0] / l,
+                e[1] / l,
+                e[2] / l,
+            ];
             let mut h = vec![0.0; 36];
             for k in 0..3 {
                 h[k * 6 + k] = 1.0 / l;
@@ -48,11 +68,21 @@ pub fn evaluate(c: &Constraint, s: &super::Structure, x: &[Vector3<f64>], q: imp
                 h[k * 6 + k + 3] = -1.0 / l;
                 h[(k + 3) * 6 + k] = -1.0 / l;
             }
-            ConstraintEval { value, dofs, grad, hess: Some(h) }
+            ConstraintEval {
+                value,
+                dofs,
+                grad,
+                hess: Some(h),
+            }
         }
         Constraint::Linear { terms, target } => {
             let value = terms.iter().map(|&(d, a)| a * q(d)).sum::<f64>() - target;
-            ConstraintEval { value, dofs, grad: terms.iter().map(|t| t.1).collect(), hess: None }
+            ConstraintEval {
+                value,
+                dofs,
+                grad: terms.iter().map(|t| t.1).collect(),
+                hess: None,
+            }
         }
     }
 }

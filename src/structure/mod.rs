@@ -47,7 +47,11 @@ pub enum Side {
     Edge(usize),
     /// A body; `attach` is the rod's frame relative to the body frame
     /// (rod frame = body frame * attach); `pinned`: the pin angle acts on it.
-    Body { body: usize, attach: Matrix3<f64>, pinned: bool },
+    Body {
+        body: usize,
+        attach: Matrix3<f64>,
+        pinned: bool,
+    },
 }
 
 /// A bending-twist sample between two consecutive frames of one rod.

@@ -42,14 +42,24 @@ impl State {
                     u_ref: self.u_ref[*e],
                 }
             }
-            Side::Body { body, attach, pinned } => {
+            Side::Body {
+                body,
+                attach,
+                pinned,
+            } => {
                 let f = self.body_frames[*body];
                 let frame = if *pinned {
-                    f * Rotation3::from_axis_angle(&Vector3::y_axis(), self.pin_angles[*body]).matrix() * attach
+                    f * Rotation3::from_axis_angle(&Vector3::y_axis(), self.pin_angles[*body])
+                        .matrix()
+                        * attach
                 } else {
                     f * attach
                 };
-                FrameData::Body { basis: f, frame, pinned: *pinned }
+                FrameData::Body {
+                    basis: f,
+                    frame,
+                    pinned: *pinned,
+                }
             }
         }
     }
@@ -97,7 +107,9 @@ impl State {
             n.theta[e] += dq[d.theta(e)];
         }
         for (b, f) in n.body_frames.iter_mut().enumerate() {
-            let w = f.column(0) * dq[d.body(b, 0)] + f.column(1) * dq[d.body(b, 1)] + f.column(2) * dq[d.body(b, 2)];
+            let w = f.column(0) * dq[d.body(b, 0)]
+                + f.column(1) * dq[d.body(b, 1)]
+                + f.column(2) * dq[d.body(b, 2)];
             if w.norm() > 0.0 {
                 *f = orthonormalize(&(exp_map(&w) * *f));
             }

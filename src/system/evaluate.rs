@@ -43,7 +43,11 @@ fn local(s: &Structure, layout: &Layout, st: &State, i: usize, order: Order) -> 
     let map = &layout.stencils[i];
     let n = map.dofs.len();
     match order {
-        Order::Energy => Local { e: inp.energy_of(&v), g: vec![], h: vec![] },
+        Order::Energy => Local {
+            e: inp.energy_of(&v),
+            g: vec![],
+            h: vec![],
+        },
         Order::Gradient => {
             let vars: [Dual1<8>; 8] = std::array::from_fn(|k| Dual1::var(v[k], k));
             let r = inp.energy_of(&vars);
@@ -51,7 +55,11 @@ fn local(s: &Structure, layout: &Layout, st: &State, i: usize, order: Order) -> 
             for &(k, p, c) in &map.terms {
                 g[p] += c * r.g[k];
             }
-            Local { e: r.v, g, h: vec![] }
+            Local {
+                e: r.v,
+                g,
+                h: vec![],
+            }
         }
         Order::Hessian => {
             let vars: [Dual2<8>; 8] = std::array::from_fn(|k| Dual2::var(v[k], k));
@@ -72,7 +80,10 @@ fn local(s: &Structure, layout: &Layout, st: &State, i: usize, order: Order) -> 
 pub fn evaluate(s: &Structure, layout: &Layout, st: &State, order: Order) -> Evaluation {
     let n_st = s.stencils.len();
     let locals: Vec<Local> = if n_st >= PARALLEL_STENCILS {
-        (0..n_st).into_par_iter().map(|i| local(s, layout, st, i, order)).collect()
+        (0..n_st)
+            .into_par_iter()
+            .map(|i| local(s, layout, st, i, order))
+            .collect()
     } else {
         (0..n_st).map(|i| local(s, layout, st, i, order)).collect()
     };
@@ -99,8 +110,18 @@ pub fn evaluate(s: &Structure, layout: &Layout, st: &State, order: Order) -> Eva
         }
     }
     let q = |d: usize| st.q(s, d);
-    let constraints = s.constraints.iter().map(|c| constraints::evaluate(c, s, &st.x, q)).collect();
-    Evaluation { energy, load_potential, grad, hessians, constraints }
+    let constraints = s
+        .constraints
+        .iter()
+        .map(|c| constraints::evaluate(c, s, &st.x, q))
+        .collect();
+    Evaluation {
+        energy,
+        load_potential,
+        grad,
+        hessians,
+        constraints,
+    }
 }
 
 impl Evaluation {

@@ -24,7 +24,10 @@ impl Layout {
             .stencils
             .iter()
             .map(|st| {
-                let mut map = StencilMap { dofs: vec![], terms: vec![] };
+                let mut map = StencilMap {
+                    dofs: vec![],
+                    terms: vec![],
+                };
                 let add = |local: usize, dof: usize, coef: f64, m: &mut StencilMap| {
                     let pos = match m.dofs.iter().position(|&x| x == dof) {
                         Some(p) => p,

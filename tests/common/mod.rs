@@ -12,7 +12,13 @@ pub fn order(e_coarse: f64, e_fine: f64) -> f64 {
     (e_coarse / e_fine).log2()
 }
 
-pub fn straight_rod(axis: [f64; 3], supports: &str, extra: &str, edges: usize, steps: usize) -> String {
+pub fn straight_rod(
+    axis: [f64; 3],
+    supports: &str,
+    extra: &str,
+    edges: usize,
+    steps: usize,
+) -> String {
     format!(
         r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0,0,0], "to": [{}, {}, {}]}}}}}}],
   "supports": [{supports}], {extra}
