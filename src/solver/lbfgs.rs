@@ -121,22 +121,8 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         let ev = sys.evaluate(&st, Order::Hessian);
         let r = sys.residual(&ev, &st.multipliers);
         let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        rep.residuals.push(rn);
-        if !rn.is_finite() {
-            rep.message = "the residual is not finite".into();
+        if sys.stop(&st, &ev, rn, opts.tolerance, floor, &mut rep) {
             return (st, rep);
-        }
-        if rn <= opts.tolerance {
-            rep.converged = true;
-            return (st, rep);
-        }
-        let k = rep.residuals.len();
-        if k >= 2 && rn > 0.5 * rep.residuals[k - 2] {
-            rep.floor = sys.residual_floor(&st, &ev).max(floor);
-            if rn <= rep.floor {
-                rep.converged = true;
-                return (st, rep);
-            }
         }
         // Jacobi scaling from the diagonal of the augmented Hessian
         let vals = sys.kkt_values(&ev, &st.multipliers, 0.0);

@@ -378,6 +378,31 @@ impl<'a> System<'a> {
         None
     }
 
+    /// Record the scaled residual `rn` of an iterate and decide whether to stop:
+    /// converged at the tolerance, or stagnated (less than a halving since the
+    /// last iterate) below the round-off floor (at least `method_floor`), or a
+    /// non-finite residual (not converged, with a message).
+    pub(crate) fn stop(&self, st: &State, ev: &Evaluation, rn: f64, tolerance: f64, method_floor: f64, rep: &mut NewtonReport) -> bool {
+        rep.residuals.push(rn);
+        if !rn.is_finite() {
+            rep.message = "the residual is not finite".into();
+            return true;
+        }
+        if rn <= tolerance {
+            rep.converged = true;
+            return true;
+        }
+        let k = rep.residuals.len();
+        if k >= 2 && rn > 0.5 * rep.residuals[k - 2] {
+            rep.floor = self.residual_floor(st, ev).max(method_floor);
+            if rn <= rep.floor {
+                rep.converged = true;
+                return true;
+            }
+        }
+        false
+    }
+
     /// Newton iterations from `st` (lambda and prescribed values already set).
     pub fn solve(
         &mut self,
@@ -394,22 +419,8 @@ impl<'a> System<'a> {
             let ev = self.evaluate(&st, Order::Hessian);
             let r = self.residual(&ev, &st.multipliers);
             let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            rep.residuals.push(rn);
-            if !rn.is_finite() {
-                rep.message = "the residual is not finite".into();
+            if self.stop(&st, &ev, rn, opts.tolerance, 0.0, &mut rep) {
                 return (st, rep);
-            }
-            if rn <= opts.tolerance {
-                rep.converged = true;
-                return (st, rep);
-            }
-            let k = rep.residuals.len();
-            if k >= 2 && rn > 0.5 * rep.residuals[k - 2] {
-                rep.floor = self.residual_floor(&st, &ev);
-                if rn <= rep.floor {
-                    rep.converged = true;
-                    return (st, rep);
-                }
             }
             if rep.iterations >= max_it {
                 rep.message = format!(
