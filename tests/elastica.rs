@@ -87,9 +87,9 @@ fn newton_converges_quadratically_in_few_iterations() {
 
 /// L-BFGS on the augmented Lagrangian reaches the same equilibria as Newton, to
 /// the precision of minimization by function values: its scaled residual stops
-/// at the documented floor (`residual_floor`, about 5e-5 B/L^2 at 64 edges), which
-/// bounds the force difference at about 1e-5 relative (the measured differences
-/// are 1e-7 to 3e-6).
+/// at the documented floor (`residual_floor`, about 5e-5 B/L^2 at 64 edges). At
+/// Delta/L = 0.1 the force is within 1e-6 of Newton's (the acceptance target;
+/// measured 9.2e-7, so the margin is small: intermediate steps show 4e-8 to 2e-6).
 #[test]
 fn lbfgs_reaches_newtons_equilibrium() {
     let newton = solve(&elastica(64, 0.1, 10, "{}"));
@@ -105,7 +105,7 @@ fn lbfgs_reaches_newtons_equilibrium() {
         b.residual,
         b.residual_floor
     );
-    assert!(rel <= 1e-5, "relative force difference {rel:e}");
+    assert!(rel <= 1e-6, "relative force difference {rel:e}");
     assert!(b.residual <= b.residual_floor.unwrap_or(0.0).max(1e-10));
     assert_eq!(b.negative_eigenvalues, 0);
 }

@@ -11,8 +11,10 @@
 //! minimization, so L_A is a smooth function of y with the gradient the
 //! stencils compute. The unknowns are scaled by the inverse square root of the
 //! diagonal of the Hessian of L_A (Jacobi preconditioning), recomputed at every
-//! outer iteration. rho = 10 B/l_min^3 (ten times the Newton system's: the
-//! inner problems must be convex along the constraint normals).
+//! outer iteration. rho = 10 B/l_min^3 in the first outer iteration (the inner
+//! problem must be convex along the constraint normals while the multipliers
+//! are still rough), then B/l_min^3 as in the Newton system (a smaller rho
+//! lowers the floor below).
 //!
 //! Stopping: the scaled residual is below the tolerance, or it has stagnated
 //! below the floor of minimization by function values, sqrt(2 eps |f| lambda_max)
@@ -99,7 +101,6 @@ impl Gradient for Inner<'_, '_> {
 pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, NewtonReport) {
     let mut rep = NewtonReport::default();
     let n = sys.n_unknowns();
-    let rho = 10.0 * sys.rho;
     let max_outer = 60;
     let max_inner = 200 * opts.max_iterations.max(1) as u64;
     let mut floor = 0.0;
@@ -117,7 +118,8 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
             }
         }
     }
-    for _outer in 0..max_outer {
+    for outer in 0..max_outer {
+        let rho = if outer == 0 { 10.0 * sys.rho } else { sys.rho };
         let ev = sys.evaluate(&st, Order::Hessian);
         let r = sys.residual(&ev, &st.multipliers);
         let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));

@@ -382,7 +382,15 @@ impl<'a> System<'a> {
     /// converged at the tolerance, or stagnated (less than a halving since the
     /// last iterate) below the round-off floor (at least `method_floor`), or a
     /// non-finite residual (not converged, with a message).
-    pub(crate) fn stop(&self, st: &State, ev: &Evaluation, rn: f64, tolerance: f64, method_floor: f64, rep: &mut NewtonReport) -> bool {
+    pub(crate) fn stop(
+        &self,
+        st: &State,
+        ev: &Evaluation,
+        rn: f64,
+        tolerance: f64,
+        method_floor: f64,
+        rep: &mut NewtonReport,
+    ) -> bool {
         rep.residuals.push(rn);
         if !rn.is_finite() {
             rep.message = "the residual is not finite".into();
