@@ -32,11 +32,14 @@ pub enum RunError {
 /// The discrete problem of a scene.
 pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
     let (structure, state) = crate::scene::build::structure(scene)?;
-    Ok(Problem {
-        structure,
-        state,
-        drive: Drive::Rods,
-    })
+    let drive = match &scene.assembly {
+        Some(a) => Drive::Height {
+            h0: a.height,
+            h1: crate::scene::assembly::target_height(a, &scene.continuation),
+        },
+        None => Drive::Rods,
+    };
+    Ok(Problem { structure, state, drive })
 }
 
 /// Continuation options from the scene's `continuation` and `solver` blocks.

@@ -98,14 +98,17 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
         }
     };
     let l = s.reference_length;
+    // assemblies: F = dE/dh, the e3 reaction summed over the top ends
+    let force = match drive {
+        Drive::Rods => rec.force,
+        Drive::Height { .. } => Some(rec.reactions.iter().filter(|r| r.end == "end").map(|r| r.force[2]).sum()),
+    };
     StepOut {
         lambda: rec.lambda,
         height,
         strain,
-        force: rec.force,
-        force_hat: rec
-            .force
-            .map(|f| l * l * f / (s.rods.len() as f64 * s.reference_stiffness)),
+        force,
+        force_hat: force.map(|f| l * l * f / (s.rods.len() as f64 * s.reference_stiffness)),
         energy: rec.energy,
         iterations: rec.iterations,
         residual: rec.residual,

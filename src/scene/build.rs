@@ -4,7 +4,7 @@ use super::format::*;
 use super::load::SceneError;
 use crate::energy::model::Material;
 use crate::geometry::curves::Curve;
-use crate::structure::build::{build, LoadSpec, Rest, RodSpec, RotationBc, SupportSpec};
+use crate::structure::build::{build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, Rest, RodSpec, RotationBc, SupportSpec};
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -62,18 +62,12 @@ pub fn curve(r: &RodDef) -> Curve {
 
 /// Build the structure of a scene.
 pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
-    let Some(rods) = &scene.rods else {
-        return Err(SceneError::new(
-            "assembly",
-            "assembly scenes are built by `scene::assembly`",
-        ));
-    };
-    if !scene.joints.is_empty() {
-        return Err(SceneError::new(
-            "joints",
-            "joints between explicit rods are not available in this version",
-        ));
+    if let Some(a) = &scene.assembly {
+        return super::assembly::structure(scene, a);
     }
+    let Some(rods) = &scene.rods else {
+        return Err(SceneError::new("", "give exactly one of `assembly` and `rods`"));
+    };
     let index = |name: &str| rods.iter().position(|r| r.name == name).expect("validated");
     let n_edges = scene.mesh.edges.unwrap_or(1);
     let specs: Vec<RodSpec> = rods
@@ -110,9 +104,23 @@ pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
             force: v3(&l.force),
         })
         .collect();
-    let (mat, rest) = material(&scene.model);
-    build(&specs, &supports, &loads, mat, rest)
-        .map_err(|e| SceneError::new("supports", e.to_string()))
+    let joints: Vec<JointSpec> = scene
+        .joints
+        .iter()
+        .map(|j| JointSpec {
+            rods: [index(&j.rods[0]), index(&j.rods[1])],
+            s: j.s,
+            kind: match j.kind {
+                JointKind::Pin => BuildJoint::Pin,
+                JointKind::Ball => BuildJoint::Ball,
+                JointKind::Weld => BuildJoint::Weld,
+            },
+        })
+        .collect();
+    let (material, rest) = material(&scene.model);
+    let at = if joints.is_empty() { "supports" } else { "joints" };
+    build_network(&Network { rods: specs, joints, supports, loads, material, rest, remove_free_translations: false })
+        .map_err(|e| SceneError::new(at, e.to_string()))
 }
 
 /// A rod whose two ends are both fixed in some components cannot have them

@@ -1,6 +1,7 @@
 //! The scene: its JSON format, reading with precise errors, semantic checks,
 //! and the construction of the discrete structure it describes.
 
+pub mod assembly;
 pub mod build;
 pub mod format;
 pub mod load;
