@@ -560,6 +560,9 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
         for (i, &sig) in sv.singular_values.iter().enumerate() {
             if sig < 1e-9 * smax || rows.is_empty() {
                 let v = vt.row(i);
+                if blocked_at_second_order(s, st, &pts, c0, Vector3::new(v[3], v[4], v[5])) {
+                    continue;
+                }
                 let what = if v.columns(0, 3).norm() > v.columns(3, 3).norm() {
                     "translation"
                 } else {
@@ -577,6 +580,28 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
         }
     }
     Ok(())
+}
+
+/// A rotation w (about an axis through c0) that leaves the prescribed
+/// coordinates unchanged at first order may still move them at second order,
+/// (w x (w x r))/2: then it is not a rigid motion of the constrained problem
+/// (e.g. the tilt of a single helix with Case 3 ends, whose energy changes at
+/// rate F h, errata.md), and the problem is well posed.
+fn blocked_at_second_order(s: &Structure, st: &State, pts: &[usize], c0: Vector3<f64>, w: Vector3<f64>) -> bool {
+    let wn = w.norm();
+    if wn < 1e-6 {
+        return false;
+    }
+    let second = |p: usize| w.cross(&w.cross(&(st.x[p] - c0))) * 0.5;
+    let tol = 1e-9 * s.reference_length * wn * wn;
+    let mut blocked = s.prescribed.iter().filter(|p| pts.contains(&(p.dof / 3))).any(|p| second(p.dof / 3)[p.dof % 3].abs() > tol);
+    for c in &s.constraints {
+        if let Constraint::Linear { terms, .. } = c {
+            let v: f64 = terms.iter().filter(|t| t.0 < 3 * s.n_points).map(|&(d, a)| a * second(d / 3)[d % 3]).sum();
+            blocked |= v.abs() > tol;
+        }
+    }
+    blocked
 }
 
 /// Groups of rods connected through shared points.

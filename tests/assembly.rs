@@ -1,0 +1,138 @@
+//! The paper's assembly against the closed forms of errata.md (Case 3 is a
+//! cylindrical deformation): force, order of convergence, stability, and the
+//! single helix.
+
+mod common;
+use common::*;
+use std::f64::consts::PI;
+
+struct Case<'a> {
+    case: u32,
+    turns: f64,
+    h0: f64,
+    strain: f64,
+    steps: usize,
+    model: &'a str,
+    only: &'a str,
+}
+
+const STRESS_FREE: &str = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"}"#;
+
+fn scene(c: &Case, m: usize) -> String {
+    format!(
+        r#"{{"assembly": {{"pairs": 4, "turns": {}, "length": 1.0, "height": {}{}}},
+  "model": {}, "boundary": {{"case": {}}}, "mesh": {{"edges_between_joints": {m}}},
+  "continuation": {{"to_strain": {}, "steps": {}}}}}"#,
+        c.turns, c.h0, c.only, c.model, c.case, c.strain, c.steps
+    )
+}
+
+/// Corrected Eq. 49: stress-free helix, per helix.
+fn eq49(n: f64, k3: f64, h0: f64, h: f64) -> f64 {
+    4.0 * PI * PI * n * n * (k3 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0))
+}
+
+/// err(m) = max |force_hat - exact| / max |exact| over the steps; also the
+/// largest negative_eigenvalues seen.
+fn error(r: &rodnet::results::Results, exact: impl Fn(f64) -> f64, norm: Option<f64>) -> f64 {
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    let mut num: f64 = 0.0;
+    let mut den: f64 = 0.0;
+    for s in &r.steps {
+        let e = exact(s.height.unwrap());
+        num = num.max((s.force_hat.unwrap() - e).abs());
+        den = den.max(e.abs());
+        assert!(s.constraint_violation <= 1e-9);
+    }
+    num / norm.unwrap_or(den)
+}
+
+fn convergence(c: &Case, ms: &[usize], exact: impl Fn(f64) -> f64 + Copy, norm: Option<f64>) -> Vec<f64> {
+    let errs: Vec<f64> = ms.iter().map(|&m| error(&solve(&scene(c, m)), exact, norm)).collect();
+    let orders: Vec<f64> = errs.windows(2).map(|w| order(w[0], w[1])).collect();
+    eprintln!("case {} n {} h0 {} strain {}: errors {errs:?} orders {orders:?}", c.case, c.turns, c.h0, c.strain);
+    errs
+}
+
+fn assert_orders(errs: &[f64]) {
+    for w in errs.windows(2) {
+        let p = order(w[0], w[1]);
+        assert!((1.8..=2.2).contains(&p), "order {p} from errors {errs:?}");
+    }
+}
+
+#[test]
+fn case3_compression_follows_eq49_at_second_order() {
+    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.5, steps: 25, model: STRESS_FREE, only: "" };
+    let errs = convergence(&c, &[4, 8, 16, 32], |h| eq49(1.0, 0.769, 0.64, h), None);
+    assert!(errs[1] <= 5e-3, "err at m = 8: {}", errs[1]);
+    assert_orders(&errs);
+}
+
+#[test]
+fn case3_extension_and_two_turns_follow_eq49() {
+    let c = Case { case: 3, turns: 1.0, h0: 0.01, strain: 32.009, steps: 25, model: STRESS_FREE, only: "" };
+    let errs = convergence(&c, &[4, 8, 16], |h| eq49(1.0, 0.769, 0.01, h), None);
+    assert!(errs[1] <= 5e-3, "extension err at m = 8: {}", errs[1]);
+    assert_orders(&errs);
+    let c = Case { case: 3, turns: 2.0, h0: 0.64, strain: -0.5, steps: 25, model: STRESS_FREE, only: "" };
+    let errs = convergence(&c, &[4, 8, 16], |h| eq49(2.0, 0.769, 0.64, h), None);
+    assert!(errs[1] <= 5e-3, "n = 2 err at m = 8: {}", errs[1]);
+    assert_orders(&errs);
+}
+
+#[test]
+fn single_helix_in_case3_follows_eq49_and_is_a_saddle_in_compression() {
+    for (h0, strain) in [(0.64, -0.5), (0.3, 1.0)] {
+        let c = Case { case: 3, turns: 1.0, h0, strain, steps: 10, model: STRESS_FREE, only: r#", "only": ["R0"]"# };
+        let errs = convergence(&c, &[4, 8, 16], |h| eq49(1.0, 0.769, h0, h), None);
+        assert!(errs[1] <= 5e-3, "single helix err at m = 8: {}", errs[1]);
+        assert_orders(&errs);
+        let r = solve(&scene(&c, 8));
+        for s in &r.steps {
+            if s.force.unwrap() < 0.0 {
+                assert!(s.negative_eigenvalues >= 1, "compressed single helix reported stable at h = {:?}", s.height);
+            } else {
+                assert_eq!(s.negative_eigenvalues, 0, "extended single helix unstable at h = {:?}", s.height);
+            }
+        }
+    }
+}
+
+#[test]
+fn naturally_straight_rods_follow_eq57() {
+    let model = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.3, "rest": "straight"}"#;
+    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.5, steps: 10, model, only: "" };
+    let errs = convergence(&c, &[4, 8, 16], |h| 4.0 * (1.3 - 1.0) * PI * PI * h, None);
+    assert!(errs[1] <= 2e-2, "err at m = 8: {}", errs[1]);
+    assert_orders(&errs);
+    // K3 = 1: the zero-stiffness plateau
+    let model = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.0, "rest": "straight"}"#;
+    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.8, steps: 16, model, only: "" };
+    let errs = convergence(&c, &[4, 8, 16], |_| 0.0, Some(4.0 * PI * PI));
+    assert!(errs[1] <= 3e-3, "plateau force at m = 8: {}", errs[1]);
+    assert_orders(&errs);
+}
+
+#[test]
+fn case3_centring_constraints_carry_no_reaction() {
+    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.5, steps: 5, model: STRESS_FREE, only: "" };
+    let scene = rodnet::scene::parse(scene(&c, 4).as_bytes()).unwrap();
+    let pb = rodnet::driver::problem(&scene).unwrap();
+    let mut sys = rodnet::solver::System::new(&pb.structure);
+    let opts = rodnet::driver::options(&scene);
+    let out = rodnet::continuation::run(&mut sys, pb.state, &opts, |_, _, _| true);
+    assert!(out.failure.is_none());
+    let linear: Vec<f64> = pb
+        .structure
+        .constraints
+        .iter()
+        .zip(&out.state.multipliers)
+        .filter(|(c, _)| matches!(c, rodnet::structure::Constraint::Linear { .. }))
+        .map(|(_, &m)| m)
+        .collect();
+    assert_eq!(linear.len(), 2, "x and y centring");
+    for m in linear {
+        assert!(m.abs() <= 1e-8, "centring reaction {m:e}");
+    }
+}
