@@ -39,7 +39,11 @@ pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
         },
         None => Drive::Rods,
     };
-    Ok(Problem { structure, state, drive })
+    Ok(Problem {
+        structure,
+        state,
+        drive,
+    })
 }
 
 /// Continuation options from the scene's `continuation` and `solver` blocks.

@@ -101,7 +101,13 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
     // assemblies: F = dE/dh, the e3 reaction summed over the top ends
     let force = match drive {
         Drive::Rods => rec.force,
-        Drive::Height { .. } => Some(rec.reactions.iter().filter(|r| r.end == "end").map(|r| r.force[2]).sum()),
+        Drive::Height { .. } => Some(
+            rec.reactions
+                .iter()
+                .filter(|r| r.end == "end")
+                .map(|r| r.force[2])
+                .sum(),
+        ),
     };
     StepOut {
         lambda: rec.lambda,

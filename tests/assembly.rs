@@ -16,7 +16,8 @@ struct Case<'a> {
     only: &'a str,
 }
 
-const STRESS_FREE: &str = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"}"#;
+const STRESS_FREE: &str =
+    r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"}"#;
 
 fn scene(c: &Case, m: usize) -> String {
     format!(
@@ -47,10 +48,21 @@ fn error(r: &rodnet::results::Results, exact: impl Fn(f64) -> f64, norm: Option<
     num / norm.unwrap_or(den)
 }
 
-fn convergence(c: &Case, ms: &[usize], exact: impl Fn(f64) -> f64 + Copy, norm: Option<f64>) -> Vec<f64> {
-    let errs: Vec<f64> = ms.iter().map(|&m| error(&solve(&scene(c, m)), exact, norm)).collect();
+fn convergence(
+    c: &Case,
+    ms: &[usize],
+    exact: impl Fn(f64) -> f64 + Copy,
+    norm: Option<f64>,
+) -> Vec<f64> {
+    let errs: Vec<f64> = ms
+        .iter()
+        .map(|&m| error(&solve(&scene(c, m)), exact, norm))
+        .collect();
     let orders: Vec<f64> = errs.windows(2).map(|w| order(w[0], w[1])).collect();
-    eprintln!("case {} n {} h0 {} strain {}: errors {errs:?} orders {orders:?}", c.case, c.turns, c.h0, c.strain);
+    eprintln!(
+        "case {} n {} h0 {} strain {}: errors {errs:?} orders {orders:?}",
+        c.case, c.turns, c.h0, c.strain
+    );
     errs
 }
 
@@ -63,7 +75,15 @@ fn assert_orders(errs: &[f64]) {
 
 #[test]
 fn case3_compression_follows_eq49_at_second_order() {
-    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.5, steps: 25, model: STRESS_FREE, only: "" };
+    let c = Case {
+        case: 3,
+        turns: 1.0,
+        h0: 0.64,
+        strain: -0.5,
+        steps: 25,
+        model: STRESS_FREE,
+        only: "",
+    };
     let errs = convergence(&c, &[4, 8, 16, 32], |h| eq49(1.0, 0.769, 0.64, h), None);
     assert!(errs[1] <= 5e-3, "err at m = 8: {}", errs[1]);
     assert_orders(&errs);
@@ -71,11 +91,27 @@ fn case3_compression_follows_eq49_at_second_order() {
 
 #[test]
 fn case3_extension_and_two_turns_follow_eq49() {
-    let c = Case { case: 3, turns: 1.0, h0: 0.01, strain: 32.009, steps: 25, model: STRESS_FREE, only: "" };
+    let c = Case {
+        case: 3,
+        turns: 1.0,
+        h0: 0.01,
+        strain: 32.009,
+        steps: 25,
+        model: STRESS_FREE,
+        only: "",
+    };
     let errs = convergence(&c, &[4, 8, 16], |h| eq49(1.0, 0.769, 0.01, h), None);
     assert!(errs[1] <= 5e-3, "extension err at m = 8: {}", errs[1]);
     assert_orders(&errs);
-    let c = Case { case: 3, turns: 2.0, h0: 0.64, strain: -0.5, steps: 25, model: STRESS_FREE, only: "" };
+    let c = Case {
+        case: 3,
+        turns: 2.0,
+        h0: 0.64,
+        strain: -0.5,
+        steps: 25,
+        model: STRESS_FREE,
+        only: "",
+    };
     let errs = convergence(&c, &[4, 8, 16], |h| eq49(2.0, 0.769, 0.64, h), None);
     assert!(errs[1] <= 5e-3, "n = 2 err at m = 8: {}", errs[1]);
     assert_orders(&errs);
@@ -84,16 +120,32 @@ fn case3_extension_and_two_turns_follow_eq49() {
 #[test]
 fn single_helix_in_case3_follows_eq49_and_is_a_saddle_in_compression() {
     for (h0, strain) in [(0.64, -0.5), (0.3, 1.0)] {
-        let c = Case { case: 3, turns: 1.0, h0, strain, steps: 10, model: STRESS_FREE, only: r#", "only": ["R0"]"# };
+        let c = Case {
+            case: 3,
+            turns: 1.0,
+            h0,
+            strain,
+            steps: 10,
+            model: STRESS_FREE,
+            only: r#", "only": ["R0"]"#,
+        };
         let errs = convergence(&c, &[4, 8, 16], |h| eq49(1.0, 0.769, h0, h), None);
         assert!(errs[1] <= 5e-3, "single helix err at m = 8: {}", errs[1]);
         assert_orders(&errs);
         let r = solve(&scene(&c, 8));
         for s in &r.steps {
             if s.force.unwrap() < 0.0 {
-                assert!(s.negative_eigenvalues >= 1, "compressed single helix reported stable at h = {:?}", s.height);
+                assert!(
+                    s.negative_eigenvalues >= 1,
+                    "compressed single helix reported stable at h = {:?}",
+                    s.height
+                );
             } else {
-                assert_eq!(s.negative_eigenvalues, 0, "extended single helix unstable at h = {:?}", s.height);
+                assert_eq!(
+                    s.negative_eigenvalues, 0,
+                    "extended single helix unstable at h = {:?}",
+                    s.height
+                );
             }
         }
     }
@@ -102,13 +154,29 @@ fn single_helix_in_case3_follows_eq49_and_is_a_saddle_in_compression() {
 #[test]
 fn naturally_straight_rods_follow_eq57() {
     let model = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.3, "rest": "straight"}"#;
-    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.5, steps: 10, model, only: "" };
+    let c = Case {
+        case: 3,
+        turns: 1.0,
+        h0: 0.64,
+        strain: -0.5,
+        steps: 10,
+        model,
+        only: "",
+    };
     let errs = convergence(&c, &[4, 8, 16], |h| 4.0 * (1.3 - 1.0) * PI * PI * h, None);
     assert!(errs[1] <= 2e-2, "err at m = 8: {}", errs[1]);
     assert_orders(&errs);
     // K3 = 1: the zero-stiffness plateau
     let model = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.0, "rest": "straight"}"#;
-    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.8, steps: 16, model, only: "" };
+    let c = Case {
+        case: 3,
+        turns: 1.0,
+        h0: 0.64,
+        strain: -0.8,
+        steps: 16,
+        model,
+        only: "",
+    };
     let errs = convergence(&c, &[4, 8, 16], |_| 0.0, Some(4.0 * PI * PI));
     assert!(errs[1] <= 3e-3, "plateau force at m = 8: {}", errs[1]);
     assert_orders(&errs);
@@ -116,7 +184,15 @@ fn naturally_straight_rods_follow_eq57() {
 
 #[test]
 fn case3_centring_constraints_carry_no_reaction() {
-    let c = Case { case: 3, turns: 1.0, h0: 0.64, strain: -0.5, steps: 5, model: STRESS_FREE, only: "" };
+    let c = Case {
+        case: 3,
+        turns: 1.0,
+        h0: 0.64,
+        strain: -0.5,
+        steps: 5,
+        model: STRESS_FREE,
+        only: "",
+    };
     let scene = rodnet::scene::parse(scene(&c, 4).as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
     let mut sys = rodnet::solver::System::new(&pb.structure);
@@ -134,5 +210,47 @@ fn case3_centring_constraints_carry_no_reaction() {
     assert_eq!(linear.len(), 2, "x and y centring");
     for m in linear {
         assert!(m.abs() <= 1e-8, "centring reaction {m:e}");
+    }
+}
+
+/// Cases 1, 2, 4 have no closed form: the three-mesh order of force_hat at
+/// eps = -0.5, p = log2((F_8 - F_16)/(F_16 - F_32)), and the symmetry of the
+/// eight rods (same end force) on the symmetric branch.
+#[test]
+fn cases_1_2_4_converge_and_stay_symmetric() {
+    for case in [1, 2, 4] {
+        let c = Case {
+            case,
+            turns: 1.0,
+            h0: 0.64,
+            strain: -0.5,
+            steps: 25,
+            model: STRESS_FREE,
+            only: "",
+        };
+        let f: Vec<f64> = [4, 8, 16, 32]
+            .iter()
+            .map(|&m| {
+                let r = solve(&scene(&c, m));
+                assert_eq!(r.status, "complete", "{:?}", r.failure);
+                for s in &r.steps {
+                    assert!(s.constraint_violation <= 1e-9);
+                    let fz: Vec<f64> = s.end_force.iter().map(|e| e.force[2]).collect();
+                    let big = fz.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                    for v in &fz {
+                        assert!(
+                            (v - fz[0]).abs() <= 1e-8 * big,
+                            "case {case}: rods' end forces differ: {fz:?}"
+                        );
+                    }
+                }
+                r.steps.last().unwrap().force_hat.unwrap()
+            })
+            .collect();
+        let p = ((f[1] - f[2]) / (f[2] - f[3])).log2();
+        let p4 = ((f[0] - f[1]) / (f[1] - f[2])).log2();
+        let extrapolated = f[3] + (f[3] - f[2]) / 3.0;
+        eprintln!("case {case}: force_hat {f:?}, orders {p4:.3} (m = 4, 8, 16) {p:.3} (8, 16, 32), extrapolated {extrapolated:.6}");
+        assert!(p >= 1.7, "case {case}: order {p}");
     }
 }

@@ -77,6 +77,38 @@ fn malformed_scenes_are_rejected_with_their_path() {
     }
 }
 
+const ASSEMBLY: &str = r#"{"assembly": {"pairs": 4, "turns": 1.0, "length": 1.0, "height": 0.64},
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"},
+ "boundary": {"case": 3}, "mesh": {"edges_between_joints": 2},
+ "continuation": {"to_strain": -0.1, "steps": 1}}"#;
+
+#[test]
+fn malformed_assemblies_are_rejected_with_their_path() {
+    let (code, msg, _) = run("assembly-good", ASSEMBLY);
+    assert_eq!(code, 0, "{msg}");
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("h0-too-high", ASSEMBLY.replace("\"height\": 0.64", "\"height\": 1.0"), "assembly.height"),
+        ("turns-zero", ASSEMBLY.replace("\"turns\": 1.0", "\"turns\": 0"), "assembly.turns"),
+        ("half-integer-2n", ASSEMBLY.replace("\"turns\": 1.0", "\"turns\": 1.3"), "assembly.turns"),
+        ("no-pairs", ASSEMBLY.replace("\"pairs\": 4", "\"pairs\": 0"), "assembly.pairs"),
+        ("unknown-only", ASSEMBLY.replace("\"height\": 0.64", "\"height\": 0.64, \"only\": [\"R9\"]"), "assembly.only[0]"),
+        ("m-zero", ASSEMBLY.replace("\"edges_between_joints\": 2", "\"edges_between_joints\": 0"), "mesh.edges_between_joints"),
+        ("case-seven", ASSEMBLY.replace("\"case\": 3", "\"case\": 7"), "boundary.case"),
+        ("strain-below-minus-one", ASSEMBLY.replace("-0.1", "-1.5"), "continuation.to_strain"),
+        ("supports-in-assembly", ASSEMBLY.replace("\"boundary\"", "\"supports\": [{\"rod\": \"R0\", \"end\": \"start\", \"translation\": \"fixed\", \"rotation\": \"free\"}], \"boundary\""), "supports"),
+        ("loads-in-assembly", ASSEMBLY.replace("\"boundary\"", "\"loads\": [{\"rod\": \"R0\", \"end\": \"end\", \"force\": [0, 0, 1]}], \"boundary\""), "loads"),
+    ];
+    for (name, text, needle) in cases {
+        let (code, msg, written) = run(name, &text);
+        assert_eq!(code, 2, "{name}: exit {code}, message {msg}");
+        assert!(
+            msg.contains(&format!("{name}.json")) && msg.contains(needle),
+            "{name}: {msg}"
+        );
+        assert!(!written, "{name}: output written");
+    }
+}
+
 #[test]
 fn validate_and_schema_work() {
     let dir = tempfile::tempdir().unwrap();

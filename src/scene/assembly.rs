@@ -13,7 +13,9 @@
 use super::format::*;
 use super::load::SceneError;
 use crate::geometry::curves::Curve;
-use crate::structure::build::{build_network, JointKind as BuildJoint, JointSpec, Network, RodSpec, RotationBc, SupportSpec};
+use crate::structure::build::{
+    build_network, JointKind as BuildJoint, JointSpec, Network, RodSpec, RotationBc, SupportSpec,
+};
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -49,7 +51,17 @@ pub fn helices(a: &Assembly) -> Vec<(String, Curve)> {
     for i in 0..p {
         let th = 2.0 * PI * i as f64 / p as f64;
         for (name, phase, chi) in [(format!("R{i}"), th, 1.0), (format!("L{i}"), -th, -1.0)] {
-            out.push((name, Curve::Helix { a: radius, b, phase, chi, length: l, base: Vector3::zeros() }));
+            out.push((
+                name,
+                Curve::Helix {
+                    a: radius,
+                    b,
+                    phase,
+                    chi,
+                    length: l,
+                    base: Vector3::zeros(),
+                },
+            ));
         }
     }
     out
@@ -66,7 +78,11 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
     let segments = (2.0 * p as f64 * a.turns).round().max(1.0);
     let rods: Vec<RodSpec> = keep
         .iter()
-        .map(|&i| RodSpec { name: all[i].0.clone(), curve: all[i].1.clone(), n_edges: (m as f64 * 2.0 * p as f64 * a.turns).round().max(1.0) as usize })
+        .map(|&i| RodSpec {
+            name: all[i].0.clone(),
+            curve: all[i].1.clone(),
+            n_edges: (m as f64 * 2.0 * p as f64 * a.turns).round().max(1.0) as usize,
+        })
         .collect();
     let ds = a.length / (2.0 * p as f64 * a.turns);
     let kmax = (a.length / ds + 1e-9).floor() as usize;
@@ -87,7 +103,11 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
         for i in 0..p {
             let j = (i + k) % p;
             if let (Some(ra), Some(rb)) = (index_of(&format!("R{i}")), index_of(&format!("L{j}"))) {
-                joints.push(JointSpec { rods: [ra, rb], s: [s, s], kind });
+                joints.push(JointSpec {
+                    rods: [ra, rb],
+                    s: [s, s],
+                    kind,
+                });
             }
         }
     }
@@ -107,12 +127,24 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
                 at_end,
                 fixed: [xy_fixed, xy_fixed, true],
                 rotation: rot,
-                moves: if at_end { Vector3::new(0.0, 0.0, h1 - a.height) } else { Vector3::zeros() },
+                moves: if at_end {
+                    Vector3::new(0.0, 0.0, h1 - a.height)
+                } else {
+                    Vector3::zeros()
+                },
                 rotate: Vector3::zeros(),
             });
         }
     }
     let (material, rest) = super::build::material(&scene.model);
-    build_network(&Network { rods, joints, supports, loads: vec![], material, rest, remove_free_translations: !xy_fixed })
-        .map_err(|e| SceneError::new("assembly", e.to_string()))
+    build_network(&Network {
+        rods,
+        joints,
+        supports,
+        loads: vec![],
+        material,
+        rest,
+        remove_free_translations: !xy_fixed,
+    })
+    .map_err(|e| SceneError::new("assembly", e.to_string()))
 }

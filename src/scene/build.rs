@@ -4,7 +4,10 @@ use super::format::*;
 use super::load::SceneError;
 use crate::energy::model::Material;
 use crate::geometry::curves::Curve;
-use crate::structure::build::{build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, Rest, RodSpec, RotationBc, SupportSpec};
+use crate::structure::build::{
+    build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, Rest, RodSpec,
+    RotationBc, SupportSpec,
+};
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -66,7 +69,10 @@ pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
         return super::assembly::structure(scene, a);
     }
     let Some(rods) = &scene.rods else {
-        return Err(SceneError::new("", "give exactly one of `assembly` and `rods`"));
+        return Err(SceneError::new(
+            "",
+            "give exactly one of `assembly` and `rods`",
+        ));
     };
     let index = |name: &str| rods.iter().position(|r| r.name == name).expect("validated");
     let n_edges = scene.mesh.edges.unwrap_or(1);
@@ -118,9 +124,21 @@ pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
         })
         .collect();
     let (material, rest) = material(&scene.model);
-    let at = if joints.is_empty() { "supports" } else { "joints" };
-    build_network(&Network { rods: specs, joints, supports, loads, material, rest, remove_free_translations: false })
-        .map_err(|e| SceneError::new(at, e.to_string()))
+    let at = if joints.is_empty() {
+        "supports"
+    } else {
+        "joints"
+    };
+    build_network(&Network {
+        rods: specs,
+        joints,
+        supports,
+        loads,
+        material,
+        rest,
+        remove_free_translations: false,
+    })
+    .map_err(|e| SceneError::new(at, e.to_string()))
 }
 
 /// A rod whose two ends are both fixed in some components cannot have them

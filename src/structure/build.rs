@@ -138,7 +138,12 @@ fn node_arc_lengths(len: f64, n_edges: usize, cuts: &[f64]) -> Vec<f64> {
 
 /// Index of the node at arc length `s` (nodes include every cut).
 fn node_at(s_nodes: &[f64], s: f64) -> usize {
-    s_nodes.iter().enumerate().min_by(|a, b| (a.1 - s).abs().total_cmp(&(b.1 - s).abs())).map(|x| x.0).unwrap_or(0)
+    s_nodes
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - s).abs().total_cmp(&(b.1 - s).abs()))
+        .map(|x| x.0)
+        .unwrap_or(0)
 }
 
 pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
@@ -234,13 +239,20 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
             let (tail, head) = (rod.points[k], rod.points[k + 1]);
             let e = x[head] - x[tail];
             let f = if poly_frames.is_empty() {
-                let (_, d2) = spec.curve.directors(0.5 * (rod.s_nodes[k] + rod.s_nodes[k + 1]));
+                let (_, d2) = spec
+                    .curve
+                    .directors(0.5 * (rod.s_nodes[k] + rod.s_nodes[k + 1]));
                 frame_from(&e, &d2)
             } else {
                 poly_frames[k]
             };
             rod.edges.push(edges.len());
-            edges.push(Edge { tail, head, rest_length: e.norm(), rod: r });
+            edges.push(Edge {
+                tail,
+                head,
+                rest_length: e.norm(),
+                rod: r,
+            });
             frames.push(f);
         }
     }
@@ -260,19 +272,32 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let mut bodies: Vec<Body> = Vec::new();
     let mut body_frames: Vec<Matrix3<f64>> = Vec::new();
     // per rod, per node: the body side the rod meets there
-    let mut attach_at: Vec<Vec<Option<Side>>> = out_rods.iter().map(|r| vec![None; r.points.len()]).collect();
+    let mut attach_at: Vec<Vec<Option<Side>>> = out_rods
+        .iter()
+        .map(|r| vec![None; r.points.len()])
+        .collect();
     for (ji, (j, &(ka, kb))) in net.joints.iter().zip(&joint_nodes).enumerate() {
         let [ra, rb] = j.rods;
         let (fa, fb) = (node_frame(ra, ka), node_frame(rb, kb));
         let point = out_rods[ra].points[ka];
         let b = bodies.len();
-        bodies.push(Body { point, rotation_free: [true; 3], pin_free: j.kind == JointKind::Pin, rotate: Vector3::zeros() });
+        bodies.push(Body {
+            point,
+            rotation_free: [true; 3],
+            pin_free: j.kind == JointKind::Pin,
+            rotate: Vector3::zeros(),
+        });
         body_frames.push(fa);
-        attach_at[ra][ka] = Some(Side::Body { body: b, attach: Matrix3::identity(), pinned: false });
+        attach_at[ra][ka] = Some(Side::Body {
+            body: b,
+            attach: Matrix3::identity(),
+            pinned: false,
+        });
         match j.kind {
             JointKind::Pin | JointKind::Weld => {
                 if j.kind == JointKind::Pin {
-                    let (da, db): (Vector3<f64>, Vector3<f64>) = (fa.column(1).into(), fb.column(1).into());
+                    let (da, db): (Vector3<f64>, Vector3<f64>) =
+                        (fa.column(1).into(), fb.column(1).into());
                     if da.dot(&db).abs() < 1.0 - 1e-6 {
                         return Err(BuildError::IllPosed(format!(
                             "joint {ji}: a pin needs the two rods' d2 directors to be parallel at the joint (angle {:.3} rad)",
@@ -280,13 +305,26 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
                         )));
                     }
                 }
-                attach_at[rb][kb] = Some(Side::Body { body: b, attach: fa.transpose() * fb, pinned: j.kind == JointKind::Pin });
+                attach_at[rb][kb] = Some(Side::Body {
+                    body: b,
+                    attach: fa.transpose() * fb,
+                    pinned: j.kind == JointKind::Pin,
+                });
             }
             JointKind::Ball => {
                 let b2 = bodies.len();
-                bodies.push(Body { point, rotation_free: [true; 3], pin_free: false, rotate: Vector3::zeros() });
+                bodies.push(Body {
+                    point,
+                    rotation_free: [true; 3],
+                    pin_free: false,
+                    rotate: Vector3::zeros(),
+                });
                 body_frames.push(fb);
-                attach_at[rb][kb] = Some(Side::Body { body: b2, attach: Matrix3::identity(), pinned: false });
+                attach_at[rb][kb] = Some(Side::Body {
+                    body: b2,
+                    attach: Matrix3::identity(),
+                    pinned: false,
+                });
             }
         }
     }
@@ -295,7 +333,11 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let mut support_info: Vec<SupportInfo> = Vec::new();
     let mut end_bodies = Vec::new();
     for sp in &net.supports {
-        let k_end = if sp.at_end { out_rods[sp.rod].points.len() - 1 } else { 0 };
+        let k_end = if sp.at_end {
+            out_rods[sp.rod].points.len() - 1
+        } else {
+            0
+        };
         let point = out_rods[sp.rod].points[k_end];
         for k in 0..3 {
             if sp.fixed[k] {
@@ -324,9 +366,18 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
             }
             _ if sp.rotation != RotationBc::Free => {
                 let b = bodies.len();
-                bodies.push(Body { point, rotation_free: allowed, pin_free: false, rotate: sp.rotate });
+                bodies.push(Body {
+                    point,
+                    rotation_free: allowed,
+                    pin_free: false,
+                    rotate: sp.rotate,
+                });
                 body_frames.push(node_frame(sp.rod, k_end));
-                attach_at[sp.rod][k_end] = Some(Side::Body { body: b, attach: Matrix3::identity(), pinned: false });
+                attach_at[sp.rod][k_end] = Some(Side::Body {
+                    body: b,
+                    attach: Matrix3::identity(),
+                    pinned: false,
+                });
                 Some(b)
             }
             _ => None,
@@ -336,7 +387,13 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         }
         // one reaction per point: a linked end shared by two rods reports once
         if !support_info.iter().any(|i| i.point == point) {
-            support_info.push(SupportInfo { rod: sp.rod, at_end: sp.at_end, point, body, moves: sp.moves });
+            support_info.push(SupportInfo {
+                rod: sp.rod,
+                at_end: sp.at_end,
+                point,
+                body,
+                moves: sp.moves,
+            });
         }
     }
 
@@ -357,10 +414,24 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
             match &attach_at[r][k] {
                 Some(side) => {
                     if k > 0 {
-                        stencils.push(Stencil { a: Side::Edge(rod.edges[k - 1]), b: side.clone(), length: 0.5 * l(k - 1), rest: [0.0; 3], rod: r, s: rod.s_nodes[k] });
+                        stencils.push(Stencil {
+                            a: Side::Edge(rod.edges[k - 1]),
+                            b: side.clone(),
+                            length: 0.5 * l(k - 1),
+                            rest: [0.0; 3],
+                            rod: r,
+                            s: rod.s_nodes[k],
+                        });
                     }
                     if k < ne {
-                        stencils.push(Stencil { a: side.clone(), b: Side::Edge(rod.edges[k]), length: 0.5 * l(k), rest: [0.0; 3], rod: r, s: rod.s_nodes[k] });
+                        stencils.push(Stencil {
+                            a: side.clone(),
+                            b: Side::Edge(rod.edges[k]),
+                            length: 0.5 * l(k),
+                            rest: [0.0; 3],
+                            rod: r,
+                            s: rod.s_nodes[k],
+                        });
                     }
                 }
                 None if k > 0 && k < ne => stencils.push(Stencil {
@@ -380,7 +451,14 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let n_edges = edges.len();
     let n_bodies = bodies.len();
     let reference_length = out_rods.iter().map(|r| r.length).fold(0.0, f64::max);
-    let mut dofs = DofMap { n_points, n_edges, n_bodies, unknown: vec![], free: vec![], weight: vec![] };
+    let mut dofs = DofMap {
+        n_points,
+        n_edges,
+        n_bodies,
+        unknown: vec![],
+        free: vec![],
+        weight: vec![],
+    };
     let mut point_weight = vec![0.0; n_points];
     for e in &edges {
         point_weight[e.tail] += 0.5 * e.rest_length / reference_length;
@@ -394,7 +472,11 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
             weight[3 * p + k] = point_weight[p];
             if let Some(delta) = prescribed_mask[3 * p + k] {
                 is_free[3 * p + k] = false;
-                prescribed.push(Prescribed { dof: 3 * p + k, base: x[p][k], delta });
+                prescribed.push(Prescribed {
+                    dof: 3 * p + k,
+                    base: x[p][k],
+                    delta,
+                });
             }
         }
     }
@@ -405,7 +487,11 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         for k in 0..4 {
             let i = dofs.body(b, k);
             weight[i] = point_weight[body.point];
-            is_free[i] = if k < 3 { body.rotation_free[k] } else { body.pin_free };
+            is_free[i] = if k < 3 {
+                body.rotation_free[k]
+            } else {
+                body.pin_free
+            };
         }
     }
     let mut unknown = vec![None; dofs.n_full()];
@@ -421,18 +507,29 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     dofs.weight = weight;
 
     let mut constraints: Vec<Constraint> = (0..n_edges)
-        .filter(|&e| (0..3).any(|k| is_free[3 * edges[e].tail + k] || is_free[3 * edges[e].head + k]))
+        .filter(|&e| {
+            (0..3).any(|k| is_free[3 * edges[e].tail + k] || is_free[3 * edges[e].head + k])
+        })
         .map(|edge| Constraint::Inextensible { edge })
         .collect();
     if net.remove_free_translations {
         let pts: Vec<usize> = support_info.iter().map(|i| i.point).collect();
         for k in 0..3 {
-            if pts.is_empty() || prescribed_mask.iter().skip(k).step_by(3).any(|m| m.is_some()) {
+            if pts.is_empty()
+                || prescribed_mask
+                    .iter()
+                    .skip(k)
+                    .step_by(3)
+                    .any(|m| m.is_some())
+            {
                 continue;
             }
             let w = 1.0 / pts.len() as f64;
             let target = pts.iter().map(|&p| x[p][k]).sum::<f64>() * w;
-            constraints.push(Constraint::Linear { terms: pts.iter().map(|&p| (3 * p + k, w)).collect(), target });
+            constraints.push(Constraint::Linear {
+                terms: pts.iter().map(|&p| (3 * p + k, w)).collect(),
+                target,
+            });
         }
     }
 
@@ -441,7 +538,14 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         .iter()
         .map(|l| {
             let rod = &out_rods[l.rod];
-            Load { point: if l.at_end { *rod.points.last().unwrap() } else { rod.points[0] }, force: l.force }
+            Load {
+                point: if l.at_end {
+                    *rod.points.last().unwrap()
+                } else {
+                    rod.points[0]
+                },
+                force: l.force,
+            }
         })
         .collect();
 
@@ -587,17 +691,31 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
 /// (w x (w x r))/2: then it is not a rigid motion of the constrained problem
 /// (e.g. the tilt of a single helix with Case 3 ends, whose energy changes at
 /// rate F h, errata.md), and the problem is well posed.
-fn blocked_at_second_order(s: &Structure, st: &State, pts: &[usize], c0: Vector3<f64>, w: Vector3<f64>) -> bool {
+fn blocked_at_second_order(
+    s: &Structure,
+    st: &State,
+    pts: &[usize],
+    c0: Vector3<f64>,
+    w: Vector3<f64>,
+) -> bool {
     let wn = w.norm();
     if wn < 1e-6 {
         return false;
     }
     let second = |p: usize| w.cross(&w.cross(&(st.x[p] - c0))) * 0.5;
     let tol = 1e-9 * s.reference_length * wn * wn;
-    let mut blocked = s.prescribed.iter().filter(|p| pts.contains(&(p.dof / 3))).any(|p| second(p.dof / 3)[p.dof % 3].abs() > tol);
+    let mut blocked = s
+        .prescribed
+        .iter()
+        .filter(|p| pts.contains(&(p.dof / 3)))
+        .any(|p| second(p.dof / 3)[p.dof % 3].abs() > tol);
     for c in &s.constraints {
         if let Constraint::Linear { terms, .. } = c {
-            let v: f64 = terms.iter().filter(|t| t.0 < 3 * s.n_points).map(|&(d, a)| a * second(d / 3)[d % 3]).sum();
+            let v: f64 = terms
+                .iter()
+                .filter(|t| t.0 < 3 * s.n_points)
+                .map(|&(d, a)| a * second(d / 3)[d % 3])
+                .sum();
             blocked |= v.abs() > tol;
         }
     }
