@@ -75,7 +75,6 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
     let index_of = |name: &str| keep.iter().position(|&i| all[i].0 == name);
     let m = scene.mesh.edges_between_joints.unwrap_or(1);
     let p = a.pairs;
-    let segments = (2.0 * p as f64 * a.turns).round().max(1.0);
     let rods: Vec<RodSpec> = keep
         .iter()
         .map(|&i| RodSpec {
@@ -111,7 +110,6 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
             }
         }
     }
-    let _ = segments;
     let (xy_fixed, rotation) = end_conditions(scene.boundary.as_ref().expect("validated"));
     let h1 = target_height(a, &scene.continuation);
     let rot = match rotation {
