@@ -73,6 +73,8 @@ pub struct StepRecord {
     pub reactions: Vec<Reaction>,
     pub force: Option<f64>,
     pub end_forces: Vec<[f64; 3]>,
+    /// Per joint, per rod: force and moment the joint exerts on the rod.
+    pub joint_reactions: Vec<[[f64; 6]; 2]>,
     pub left_saddle: Option<LeftSaddle>,
     pub seconds: f64,
 }
@@ -112,6 +114,7 @@ pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepR
         reactions,
         force,
         end_forces: response::end_forces(s, st, &ev, &sys.layout),
+        joint_reactions: response::joint_reactions(s, st, &ev, &sys.layout),
         left_saddle: None,
         seconds: 0.0,
     }

@@ -89,7 +89,7 @@ pub fn solve(
         length: s.reference_length,
         reference_stiffness: s.reference_stiffness,
         steps: vec![],
-        final_state: results::final_out(s, &pb.state, &[]),
+        final_state: results::final_out(s, &pb.state, &[], &[]),
         statistics: Statistics {
             unknowns: sys.n_unknowns(),
             constraints: s.constraints.len(),
@@ -104,7 +104,7 @@ pub fn solve(
         let so = results::step_out(s, pb.drive, rec);
         observer(&so);
         results.steps.push(so);
-        results.final_state = results::final_out(s, st, &rec.end_forces);
+        results.final_state = results::final_out(s, st, &rec.end_forces, &rec.joint_reactions);
         results.statistics.seconds = t0.elapsed().as_secs_f64();
         if let Some(dir) = out {
             if let Err(e) = results::write_atomic(&dir.join("results.json"), &results) {

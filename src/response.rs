@@ -106,6 +106,45 @@ pub fn end_forces(
         .collect()
 }
 
+/// What each joint exerts on each of its rods, in global coordinates: the force
+/// F_on_r = d(E_r + mu.c_r)/dx_p at the shared point (the rod's own terms: its
+/// stencils and its edges' constraints), and the moment M_on_r = sum_k dE_r/dw_k f_k
+/// from the rotation variables of the body the rod meets (f_k the body axes).
+/// By equilibrium of the joint, the two rods' forces (and moments) are opposite.
+pub fn joint_reactions(s: &Structure, st: &State, ev: &Evaluation, layout: &crate::system::Layout) -> Vec<[[f64; 6]; 2]> {
+    let grads: Vec<Vec<f64>> = (0..s.rods.len()).map(|r| rod_gradient(s, st, layout, r)).collect();
+    s.joints
+        .iter()
+        .map(|j| {
+            let mut out = [[0.0; 6]; 2];
+            for side in 0..2 {
+                let r = j.rods[side];
+                let g = &grads[r];
+                let mut f = Vector3::new(g[s.dofs.pos(j.point, 0)], g[s.dofs.pos(j.point, 1)], g[s.dofs.pos(j.point, 2)]);
+                for (c, (cev, &mu)) in s.constraints.iter().zip(ev.constraints.iter().zip(&st.multipliers)) {
+                    if let crate::structure::Constraint::Inextensible { edge } = c {
+                        if s.edges[*edge].rod == r {
+                            for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
+                                if d < 3 * s.n_points && d / 3 == j.point {
+                                    f[d % 3] += mu * a;
+                                }
+                            }
+                        }
+                    }
+                }
+                let b = j.bodies[side];
+                let fr = st.body_frames[b];
+                let mut m = Vector3::zeros();
+                for k in 0..3 {
+                    m += fr.column(k) * g[s.dofs.body(b, k)];
+                }
+                out[side] = [f[0], f[1], f[2], m[0], m[1], m[2]];
+            }
+            out
+        })
+        .collect()
+}
+
 fn rod_gradient(s: &Structure, st: &State, layout: &crate::system::Layout, r: usize) -> Vec<f64> {
     use crate::energy::scalar::Dual1;
     let mut g = vec![0.0; s.dofs.n_full()];

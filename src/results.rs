@@ -139,7 +139,7 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
 }
 
 /// The configuration and strains of every rod in a state.
-pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]]) -> FinalOut {
+pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]], joint_reactions: &[[[f64; 6]; 2]]) -> FinalOut {
     let rods = s
         .rods
         .iter()
@@ -162,10 +162,23 @@ pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]]) -> FinalOut
             }
         })
         .collect();
-    FinalOut {
-        rods,
-        joints: vec![],
-    }
+    let joints = s
+        .joints
+        .iter()
+        .zip(joint_reactions)
+        .map(|(j, re)| {
+            let names = [s.rods[j.rods[0]].name.clone(), s.rods[j.rods[1]].name.clone()];
+            let vec3 = |v: &[f64]| serde_json::json!([v[0], v[1], v[2]]);
+            let mut force_on = serde_json::Map::new();
+            let mut moment_on = serde_json::Map::new();
+            for k in 0..2 {
+                force_on.insert(names[k].clone(), vec3(&re[k][0..3]));
+                moment_on.insert(names[k].clone(), vec3(&re[k][3..6]));
+            }
+            serde_json::json!({"rods": names, "s": j.s, "force_on": force_on, "moment_on": moment_on})
+        })
+        .collect();
+    FinalOut { rods, joints }
 }
 
 /// Write `value` as JSON to `path` atomically: a temporary file in the same

@@ -272,6 +272,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let mut bodies: Vec<Body> = Vec::new();
     let mut body_frames: Vec<Matrix3<f64>> = Vec::new();
     // per rod, per node: the body side the rod meets there
+    let mut joint_info: Vec<JointInfo> = Vec::new();
     let mut attach_at: Vec<Vec<Option<Side>>> = out_rods
         .iter()
         .map(|r| vec![None; r.points.len()])
@@ -293,6 +294,8 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
             attach: Matrix3::identity(),
             pinned: false,
         });
+        let second_body = if j.kind == JointKind::Ball { b + 1 } else { b };
+        joint_info.push(JointInfo { rods: [ra, rb], s: j.s, point, bodies: [b, second_body] });
         match j.kind {
             JointKind::Pin | JointKind::Weld => {
                 if j.kind == JointKind::Pin {
@@ -560,6 +563,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         prescribed,
         loads,
         supports: support_info,
+        joints: joint_info,
         material: net.material.clone(),
         dofs,
         reference_length,

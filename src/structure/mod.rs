@@ -106,6 +106,16 @@ pub struct SupportInfo {
     pub moves: Vector3<f64>,
 }
 
+/// A joint: the rods it ties, their arc lengths there, the shared point and
+/// the body each rod meets (the same body for pin and weld, two for ball).
+#[derive(Clone, Debug)]
+pub struct JointInfo {
+    pub rods: [usize; 2],
+    pub s: [f64; 2],
+    pub point: usize,
+    pub bodies: [usize; 2],
+}
+
 #[derive(Clone, Debug)]
 pub struct Structure {
     pub n_points: usize,
@@ -117,6 +127,8 @@ pub struct Structure {
     pub prescribed: Vec<Prescribed>,
     pub loads: Vec<Load>,
     pub supports: Vec<SupportInfo>,
+    /// Joints between rods, for their reactions.
+    pub joints: Vec<JointInfo>,
     pub material: Material,
     pub dofs: DofMap,
     /// L: the longest rod; forces are scaled by B/L^2, moments by B/L.
