@@ -254,3 +254,93 @@ fn cases_1_2_4_converge_and_stay_symmetric() {
         assert!(p >= 1.7, "case {case}: order {p}");
     }
 }
+
+/// Every rod is in equilibrium under what its joints (and, through the end
+/// links, the supports) exert on it: the forces and the moments about the origin
+/// sum to zero (Eqs. 16-17 over the rod); interior joints act equally and
+/// oppositely on their two rods.
+#[test]
+fn rods_balance_the_forces_and_moments_of_their_joints() {
+    for case in [1, 2, 3, 4] {
+        let c = Case { case, turns: 1.0, h0: 0.64, strain: -0.5, steps: 10, model: STRESS_FREE, only: "" };
+        let r = solve(&scene(&c, 4));
+        let rods = &r.final_state.rods;
+        let joints: Vec<serde_json::Value> = r.final_state.joints.clone();
+        let mut scale: f64 = 0.0;
+        for j in &joints {
+            for v in j["force_on"].as_object().unwrap().values().chain(j["moment_on"].as_object().unwrap().values()) {
+                for x in v.as_array().unwrap() {
+                    scale = scale.max(x.as_f64().unwrap().abs());
+                }
+            }
+        }
+        for rod in rods {
+            let mut f = [0.0f64; 3];
+            let mut m = [0.0f64; 3];
+            for j in &joints {
+                let names: Vec<&str> = j["rods"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+                let Some(k) = names.iter().position(|&n| n == rod.name) else { continue };
+                let s = j["s"][k].as_f64().unwrap();
+                let i = rod.s.iter().position(|&x| (x - s).abs() < 1e-12).unwrap();
+                let p = rod.positions[i];
+                let fo: Vec<f64> = j["force_on"][&rod.name].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+                let mo: Vec<f64> = j["moment_on"][&rod.name].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+                let cross = [p[1] * fo[2] - p[2] * fo[1], p[2] * fo[0] - p[0] * fo[2], p[0] * fo[1] - p[1] * fo[0]];
+                for a in 0..3 {
+                    f[a] += fo[a];
+                    m[a] += mo[a] + cross[a];
+                }
+                if s > 1e-12 && s < 1.0 - 1e-12 {
+                    let other = names[1 - k];
+                    let fb: Vec<f64> = j["force_on"][other].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+                    for a in 0..3 {
+                        assert!((fo[a] + fb[a]).abs() <= 1e-8 * scale, "case {case}: joint forces not opposite");
+                    }
+                }
+            }
+            for a in 0..3 {
+                assert!(f[a].abs() <= 1e-8 * scale && m[a].abs() <= 1e-8 * scale, "case {case} rod {}: force {f:?} moment {m:?} (scale {scale})", rod.name);
+            }
+        }
+    }
+}
+
+/// Eq. 35: in Case 3 the two end moments of a pair sum to
+/// Q = 2 [B1 (kappa1 - kappa_s) b/c + B3 (Omega - Omega_s) a/c] e_phi, with no
+/// e_r or e3 component. At a linked end the support's reaction moment is that sum.
+#[test]
+fn case3_pair_end_moments_follow_eq35() {
+    let (n, k3, h0) = (1.0, 0.769, 0.64);
+    let c = Case { case: 3, turns: n, h0, strain: -0.5, steps: 25, model: STRESS_FREE, only: "" };
+    let r = solve(&scene(&c, 8));
+    let cc = 1.0 / (2.0 * PI * n);
+    let geom = |h: f64| ((1.0 - h * h).sqrt() * cc, h * cc);
+    let (a0, b0) = geom(h0);
+    let (ks, os) = (-a0 / (cc * cc), b0 / (cc * cc));
+    let mut num: f64 = 0.0;
+    let mut den: f64 = 0.0;
+    let mut off: f64 = 0.0;
+    for s in &r.steps {
+        let h = s.height.unwrap();
+        let (a, b) = geom(h);
+        let (k1, om) = (-a / (cc * cc), b / (cc * cc));
+        let q = 2.0 * ((k1 - ks) * b / cc + k3 * (om - os) * a / cc);
+        for re in s.reactions.iter().filter(|x| x.end == "end") {
+            let rod = r.final_state.rods.iter().find(|x| x.name == re.rod).unwrap();
+            let p = rod.positions.last().unwrap();
+            let rr = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            let er = [p[0] / rr, p[1] / rr, 0.0];
+            let ephi = [-er[1], er[0], 0.0];
+            let m = re.moment;
+            let dot = |u: [f64; 3]| m[0] * u[0] + m[1] * u[1] + m[2] * u[2];
+            // the support's reaction moment at the top equals Q (e_phi = e3 x e_r)
+            num = num.max((dot(ephi) - q).abs());
+            den = den.max(q.abs());
+            off = off.max(dot(er).abs()).max(m[2].abs());
+        }
+    }
+    let err = num / den;
+    eprintln!("Eq. 35: relative error {err:e}, largest e_r or e3 component {:e}", off / den);
+    assert!(err <= 5e-3, "pair end moment error {err}");
+    assert!(off <= 1e-8 * den, "e_r/e3 components {off:e}");
+}
