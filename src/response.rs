@@ -111,8 +111,15 @@ pub fn end_forces(
 /// stencils and its edges' constraints), and the moment M_on_r = sum_k dE_r/dw_k f_k
 /// from the rotation variables of the body the rod meets (f_k the body axes).
 /// By equilibrium of the joint, the two rods' forces (and moments) are opposite.
-pub fn joint_reactions(s: &Structure, st: &State, ev: &Evaluation, layout: &crate::system::Layout) -> Vec<[[f64; 6]; 2]> {
-    let grads: Vec<Vec<f64>> = (0..s.rods.len()).map(|r| rod_gradient(s, st, layout, r)).collect();
+pub fn joint_reactions(
+    s: &Structure,
+    st: &State,
+    ev: &Evaluation,
+    layout: &crate::system::Layout,
+) -> Vec<[[f64; 6]; 2]> {
+    let grads: Vec<Vec<f64>> = (0..s.rods.len())
+        .map(|r| rod_gradient(s, st, layout, r))
+        .collect();
     s.joints
         .iter()
         .map(|j| {
@@ -120,8 +127,16 @@ pub fn joint_reactions(s: &Structure, st: &State, ev: &Evaluation, layout: &crat
             for side in 0..2 {
                 let r = j.rods[side];
                 let g = &grads[r];
-                let mut f = Vector3::new(g[s.dofs.pos(j.point, 0)], g[s.dofs.pos(j.point, 1)], g[s.dofs.pos(j.point, 2)]);
-                for (c, (cev, &mu)) in s.constraints.iter().zip(ev.constraints.iter().zip(&st.multipliers)) {
+                let mut f = Vector3::new(
+                    g[s.dofs.pos(j.point, 0)],
+                    g[s.dofs.pos(j.point, 1)],
+                    g[s.dofs.pos(j.point, 2)],
+                );
+                for (c, (cev, &mu)) in s
+                    .constraints
+                    .iter()
+                    .zip(ev.constraints.iter().zip(&st.multipliers))
+                {
                     if let crate::structure::Constraint::Inextensible { edge } = c {
                         if s.edges[*edge].rod == r {
                             for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {

@@ -139,7 +139,12 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
 }
 
 /// The configuration and strains of every rod in a state.
-pub fn final_out(s: &Structure, st: &State, end_forces: &[[f64; 3]], joint_reactions: &[[[f64; 6]; 2]]) -> FinalOut {
+pub fn final_out(
+    s: &Structure,
+    st: &State,
+    end_forces: &[[f64; 3]],
+    joint_reactions: &[[[f64; 6]; 2]],
+) -> FinalOut {
     let rods = s
         .rods
         .iter()

@@ -262,13 +262,26 @@ fn cases_1_2_4_converge_and_stay_symmetric() {
 #[test]
 fn rods_balance_the_forces_and_moments_of_their_joints() {
     for case in [1, 2, 3, 4] {
-        let c = Case { case, turns: 1.0, h0: 0.64, strain: -0.5, steps: 10, model: STRESS_FREE, only: "" };
+        let c = Case {
+            case,
+            turns: 1.0,
+            h0: 0.64,
+            strain: -0.5,
+            steps: 10,
+            model: STRESS_FREE,
+            only: "",
+        };
         let r = solve(&scene(&c, 4));
         let rods = &r.final_state.rods;
         let joints: Vec<serde_json::Value> = r.final_state.joints.clone();
         let mut scale: f64 = 0.0;
         for j in &joints {
-            for v in j["force_on"].as_object().unwrap().values().chain(j["moment_on"].as_object().unwrap().values()) {
+            for v in j["force_on"]
+                .as_object()
+                .unwrap()
+                .values()
+                .chain(j["moment_on"].as_object().unwrap().values())
+            {
                 for x in v.as_array().unwrap() {
                     scale = scale.max(x.as_f64().unwrap().abs());
                 }
@@ -278,28 +291,61 @@ fn rods_balance_the_forces_and_moments_of_their_joints() {
             let mut f = [0.0f64; 3];
             let mut m = [0.0f64; 3];
             for j in &joints {
-                let names: Vec<&str> = j["rods"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
-                let Some(k) = names.iter().position(|&n| n == rod.name) else { continue };
+                let names: Vec<&str> = j["rods"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_str().unwrap())
+                    .collect();
+                let Some(k) = names.iter().position(|&n| n == rod.name) else {
+                    continue;
+                };
                 let s = j["s"][k].as_f64().unwrap();
                 let i = rod.s.iter().position(|&x| (x - s).abs() < 1e-12).unwrap();
                 let p = rod.positions[i];
-                let fo: Vec<f64> = j["force_on"][&rod.name].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
-                let mo: Vec<f64> = j["moment_on"][&rod.name].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
-                let cross = [p[1] * fo[2] - p[2] * fo[1], p[2] * fo[0] - p[0] * fo[2], p[0] * fo[1] - p[1] * fo[0]];
+                let fo: Vec<f64> = j["force_on"][&rod.name]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect();
+                let mo: Vec<f64> = j["moment_on"][&rod.name]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect();
+                let cross = [
+                    p[1] * fo[2] - p[2] * fo[1],
+                    p[2] * fo[0] - p[0] * fo[2],
+                    p[0] * fo[1] - p[1] * fo[0],
+                ];
                 for a in 0..3 {
                     f[a] += fo[a];
                     m[a] += mo[a] + cross[a];
                 }
                 if s > 1e-12 && s < 1.0 - 1e-12 {
                     let other = names[1 - k];
-                    let fb: Vec<f64> = j["force_on"][other].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+                    let fb: Vec<f64> = j["force_on"][other]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|v| v.as_f64().unwrap())
+                        .collect();
                     for a in 0..3 {
-                        assert!((fo[a] + fb[a]).abs() <= 1e-8 * scale, "case {case}: joint forces not opposite");
+                        assert!(
+                            (fo[a] + fb[a]).abs() <= 1e-8 * scale,
+                            "case {case}: joint forces not opposite"
+                        );
                     }
                 }
             }
             for a in 0..3 {
-                assert!(f[a].abs() <= 1e-8 * scale && m[a].abs() <= 1e-8 * scale, "case {case} rod {}: force {f:?} moment {m:?} (scale {scale})", rod.name);
+                assert!(
+                    f[a].abs() <= 1e-8 * scale && m[a].abs() <= 1e-8 * scale,
+                    "case {case} rod {}: force {f:?} moment {m:?} (scale {scale})",
+                    rod.name
+                );
             }
         }
     }
@@ -311,7 +357,15 @@ fn rods_balance_the_forces_and_moments_of_their_joints() {
 #[test]
 fn case3_pair_end_moments_follow_eq35() {
     let (n, k3, h0) = (1.0, 0.769, 0.64);
-    let c = Case { case: 3, turns: n, h0, strain: -0.5, steps: 25, model: STRESS_FREE, only: "" };
+    let c = Case {
+        case: 3,
+        turns: n,
+        h0,
+        strain: -0.5,
+        steps: 25,
+        model: STRESS_FREE,
+        only: "",
+    };
     let r = solve(&scene(&c, 8));
     let cc = 1.0 / (2.0 * PI * n);
     let geom = |h: f64| ((1.0 - h * h).sqrt() * cc, h * cc);
@@ -326,7 +380,12 @@ fn case3_pair_end_moments_follow_eq35() {
         let (k1, om) = (-a / (cc * cc), b / (cc * cc));
         let q = 2.0 * ((k1 - ks) * b / cc + k3 * (om - os) * a / cc);
         for re in s.reactions.iter().filter(|x| x.end == "end") {
-            let rod = r.final_state.rods.iter().find(|x| x.name == re.rod).unwrap();
+            let rod = r
+                .final_state
+                .rods
+                .iter()
+                .find(|x| x.name == re.rod)
+                .unwrap();
             let p = rod.positions.last().unwrap();
             let rr = (p[0] * p[0] + p[1] * p[1]).sqrt();
             let er = [p[0] / rr, p[1] / rr, 0.0];
@@ -340,7 +399,53 @@ fn case3_pair_end_moments_follow_eq35() {
         }
     }
     let err = num / den;
-    eprintln!("Eq. 35: relative error {err:e}, largest e_r or e3 component {:e}", off / den);
+    eprintln!(
+        "Eq. 35: relative error {err:e}, largest e_r or e3 component {:e}",
+        off / den
+    );
     assert!(err <= 5e-3, "pair end moment error {err}");
     assert!(off <= 1e-8 * den, "e_r/e3 components {off:e}");
+}
+
+/// Fig. 3 (Case 1, n = 1, eps 0 -> -0.5): the single helix drifts away from its
+/// axis while staying stable (no bifurcation on the path: negative_eigenvalues = 0
+/// with `leave`), the assembly stays axisymmetric and stable. Measured, not forced:
+/// the scan over n in the closing note found the same picture for n = 1 .. 3.
+#[test]
+fn fig3_single_helix_drifts_assembly_stays_on_axis() {
+    let centroid_offset = |r: &rodnet::results::Results| {
+        let pts: Vec<[f64; 3]> = r
+            .final_state
+            .rods
+            .iter()
+            .flat_map(|x| x.positions.iter().copied())
+            .collect();
+        let (cx, cy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p[0], a.1 + p[1]));
+        (cx / pts.len() as f64).hypot(cy / pts.len() as f64)
+    };
+    let helix = Case {
+        case: 1,
+        turns: 1.0,
+        h0: 0.64,
+        strain: -0.5,
+        steps: 25,
+        model: STRESS_FREE,
+        only: r#", "only": ["R0"]"#,
+    };
+    let text = scene(&helix, 8).replace(
+        "\"steps\": 25}",
+        "\"steps\": 25}, \"solver\": {\"on_saddle\": \"leave\"}",
+    );
+    let r = solve(&text);
+    assert_eq!(r.status, "complete");
+    let off = centroid_offset(&r);
+    eprintln!("single helix: centroid offset {off:.4} L");
+    assert!(r.steps.iter().all(|s| s.negative_eigenvalues == 0));
+    assert!(off > 0.02, "single helix stayed on the axis: {off}");
+    let assembly = Case { only: "", ..helix };
+    let r = solve(&scene(&assembly, 8));
+    let off = centroid_offset(&r);
+    eprintln!("assembly: centroid offset {off:e} L");
+    assert!(r.steps.iter().all(|s| s.negative_eigenvalues == 0));
+    assert!(off < 1e-12, "assembly left its axis: {off}");
 }

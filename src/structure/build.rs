@@ -295,7 +295,12 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
             pinned: false,
         });
         let second_body = if j.kind == JointKind::Ball { b + 1 } else { b };
-        joint_info.push(JointInfo { rods: [ra, rb], s: j.s, point, bodies: [b, second_body] });
+        joint_info.push(JointInfo {
+            rods: [ra, rb],
+            s: j.s,
+            point,
+            bodies: [b, second_body],
+        });
         match j.kind {
             JointKind::Pin | JointKind::Weld => {
                 if j.kind == JointKind::Pin {
