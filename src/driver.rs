@@ -98,6 +98,8 @@ pub fn solve(
     };
     if let Some(dir) = out {
         std::fs::create_dir_all(dir)?;
+        // a valid file from the start: no step yet, in progress
+        results::write_atomic(&dir.join("results.json"), &results)?;
     }
     let mut io_error: Option<std::io::Error> = None;
     let outcome = continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {

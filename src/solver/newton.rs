@@ -420,6 +420,7 @@ impl<'a> System<'a> {
     ) -> (State, NewtonReport) {
         let mut rep = NewtonReport::default();
         let mut max_it = opts.max_iterations;
+        let mut damped = 0usize;
         if mode == Mode::Descent {
             max_it *= 10;
         }
@@ -476,6 +477,14 @@ impl<'a> System<'a> {
                     best = Some((merit, t));
                 }
                 alpha *= 0.5;
+            }
+            // fail fast when the line search keeps cutting the step: the caller halves
+            if mode == Mode::Equilibrium {
+                damped = if alpha < 1e-3 { damped + 1 } else { 0 };
+                if damped >= 8 {
+                    rep.message = format!("Newton is not converging (8 line searches in a row cut the step below 1e-3; scaled residual {rn:.3e})");
+                    return (st, rep);
+                }
             }
             st = match accepted {
                 Some(t) => t,

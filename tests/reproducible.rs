@@ -1,0 +1,46 @@
+//! The same scene gives bit-identical results.json (apart from `seconds`) across
+//! runs and across --threads 1 and 2: parallel assembly fills per-stencil slots
+//! that are summed in a fixed order, and the factorization is sequential.
+
+use std::process::Command;
+
+// 2500 edges: above the size where assembly runs in parallel
+const SCENE: &str = r#"{"rods": [{"name": "H", "shape": {"helix": {"radius": 0.1, "pitch": 0.3, "turns": 20}}}],
+ "supports": [{"rod": "H", "end": "start", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "H", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [0, 0, -0.1]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "initial"},
+ "mesh": {"edges": 2500}, "continuation": {"steps": 2}}"#;
+
+fn strip_seconds(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.remove("seconds");
+            for x in m.values_mut() {
+                strip_seconds(x);
+            }
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(strip_seconds),
+        _ => {}
+    }
+}
+
+fn run(threads: &str) -> serde_json::Value {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.json");
+    std::fs::write(&scene, SCENE).unwrap();
+    let out = dir.path().join("out");
+    let st = Command::new(env!("CARGO_BIN_EXE_rodnet")).args(["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--threads", threads]).status().unwrap();
+    assert_eq!(st.code(), Some(0));
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    strip_seconds(&mut v);
+    v
+}
+
+#[test]
+fn results_are_bit_identical_across_runs_and_threads() {
+    let a = run("1");
+    let b = run("2");
+    let c = run("2");
+    assert!(a == b, "--threads 1 and 2 differ");
+    assert!(b == c, "two runs differ");
+}
