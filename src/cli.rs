@@ -182,7 +182,9 @@ pub fn main_with(cli: Cli) -> i32 {
                     .build_global();
             }
             // SIGINT/SIGTERM: stop after the current step, keep what was solved (exit 3)
-            let _ = ctrlc::set_handler(|| driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+            let _ = ctrlc::set_handler(|| {
+                driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
+            });
             run_scene(&scene, &out, quiet)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {

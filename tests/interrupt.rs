@@ -14,7 +14,14 @@ const LONG: &str = r#"{"assembly": {"pairs": 4, "turns": 1.0, "length": 1.0, "he
 fn start(dir: &std::path::Path) -> Child {
     let scene = dir.join("long.json");
     std::fs::write(&scene, LONG).unwrap();
-    Command::new(env!("CARGO_BIN_EXE_rodnet")).arg("run").arg(&scene).arg("--out").arg(dir.join("out")).arg("--quiet").spawn().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .arg("run")
+        .arg(&scene)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .arg("--quiet")
+        .spawn()
+        .unwrap()
 }
 
 fn steps_written(dir: &std::path::Path) -> Option<serde_json::Value> {
@@ -41,7 +48,11 @@ fn sigint_and_sigterm_keep_the_converged_steps() {
         let dir = tempfile::tempdir().unwrap();
         let mut child = start(dir.path());
         wait_for_steps(dir.path(), 2);
-        Command::new("kill").arg(signal).arg(child.id().to_string()).status().unwrap();
+        Command::new("kill")
+            .arg(signal)
+            .arg(child.id().to_string())
+            .status()
+            .unwrap();
         let status = child.wait().unwrap();
         assert_eq!(status.code(), Some(3), "{signal}");
         let v = steps_written(dir.path()).unwrap();

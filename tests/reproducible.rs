@@ -29,9 +29,21 @@ fn run(threads: &str) -> serde_json::Value {
     let scene = dir.path().join("s.json");
     std::fs::write(&scene, SCENE).unwrap();
     let out = dir.path().join("out");
-    let st = Command::new(env!("CARGO_BIN_EXE_rodnet")).args(["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--threads", threads]).status().unwrap();
+    let st = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--threads",
+            threads,
+        ])
+        .status()
+        .unwrap();
     assert_eq!(st.code(), Some(0));
-    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let mut v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
     strip_seconds(&mut v);
     v
 }

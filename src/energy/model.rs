@@ -22,6 +22,13 @@ impl Material {
         }
     }
 
+    /// The largest stiffness of the model (sets the constraint penalty of the KKT system).
+    pub fn max_stiffness(&self) -> f64 {
+        match *self {
+            Material::Kirchhoff { b1, b2, b3 } => b1.max(b2).max(b3),
+        }
+    }
+
     /// The stiffness used to scale forces and moments (B1 for Kirchhoff rods).
     pub fn reference_stiffness(&self) -> f64 {
         match *self {

@@ -162,7 +162,7 @@ impl<'a> System<'a> {
             .iter()
             .map(|e| e.rest_length)
             .fold(f64::INFINITY, f64::min);
-        let rho = b / lmin.powi(3);
+        let rho = s.material.max_stiffness() / lmin.powi(3);
         System {
             s,
             layout,

@@ -1,0 +1,215 @@
+//! Hard cases: each converges (with the accuracy of the assembly tests where a
+//! closed form applies) or stops with `status: incomplete` and a clear message,
+//! in bounded time, with no NaN. Sizes are reduced here (16 pairs and 10 turns at
+//! m = 2, 2000 edges on a single rod); the closing note has the full-size runs.
+
+mod common;
+use common::*;
+use std::f64::consts::PI;
+
+#[allow(clippy::too_many_arguments)]
+fn assembly(
+    case: u32,
+    pairs: usize,
+    turns: f64,
+    target: &str,
+    steps: usize,
+    b2: f64,
+    b3: f64,
+    m: usize,
+    only: &str,
+) -> String {
+    format!(
+        r#"{{"assembly": {{"pairs": {pairs}, "turns": {turns}, "length": 1.0, "height": 0.64{only}}},
+  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": {b2}, "B3": {b3}, "rest": "initial"}},
+  "boundary": {{"case": {case}}}, "mesh": {{"edges_between_joints": {m}}},
+  "continuation": {{{target}, "steps": {steps}}}}}"#
+    )
+}
+
+fn eq49(n: f64, k3: f64, h: f64) -> f64 {
+    let h0: f64 = 0.64;
+    4.0 * PI * PI * n * n * (k3 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0))
+}
+
+fn finite(r: &rodnet::results::Results) {
+    for s in &r.steps {
+        assert!(s.force.unwrap().is_finite() && s.energy.is_finite() && s.residual.is_finite());
+    }
+}
+
+fn err(r: &rodnet::results::Results, n: f64, k3: f64) -> f64 {
+    let (mut a, mut b): (f64, f64) = (0.0, 0.0);
+    for s in &r.steps {
+        let e = eq49(n, k3, s.height.unwrap());
+        a = a.max((s.force_hat.unwrap() - e).abs());
+        b = b.max(e.abs());
+    }
+    a / b
+}
+
+fn report(name: &str, r: &rodnet::results::Results, e: Option<f64>) {
+    let neg = r
+        .steps
+        .iter()
+        .map(|s| s.negative_eigenvalues)
+        .max()
+        .unwrap_or(0);
+    eprintln!(
+        "{name}: {} ({:?}), {} steps, err {e:?}, max negative_eigenvalues {neg}",
+        r.status,
+        r.failure,
+        r.steps.len()
+    );
+}
+
+#[test]
+fn near_the_flat_ring_all_cases_converge() {
+    for case in [3, 1, 2, 4] {
+        let r = solve(&assembly(
+            case,
+            4,
+            1.0,
+            r#""to_strain": -0.95"#,
+            40,
+            1.0,
+            0.769,
+            8,
+            "",
+        ));
+        assert_eq!(r.status, "complete", "case {case}: {:?}", r.failure);
+        finite(&r);
+        let e = (case == 3).then(|| err(&r, 1.0, 0.769));
+        report(&format!("eps -0.95 case {case}"), &r, e);
+        if let Some(e) = e {
+            assert!(e <= 5e-3, "Case 3 near the flat ring: err {e}");
+        }
+    }
+}
+
+#[test]
+fn almost_straight_and_single_step() {
+    // h^ = 0.999: kappa1 -> 0; the O(h^2) error is amplified as 1 - h^2 -> 0 (see the note)
+    let r = solve(&assembly(
+        3,
+        4,
+        1.0,
+        r#""to_height": 0.999"#,
+        40,
+        1.0,
+        0.769,
+        8,
+        "",
+    ));
+    assert_eq!(r.status, "complete");
+    finite(&r);
+    report("extension to 0.999", &r, Some(err(&r, 1.0, 0.769)));
+    // one step from eps = 0 to -0.5: the step control recovers by halving
+    let r = solve(&assembly(
+        3,
+        4,
+        1.0,
+        r#""to_strain": -0.5"#,
+        1,
+        1.0,
+        0.769,
+        8,
+        "",
+    ));
+    assert_eq!(r.status, "complete");
+    let e = err(&r, 1.0, 0.769);
+    report("single step", &r, Some(e));
+    assert!(r.steps.len() > 1 && e <= 5e-3);
+}
+
+#[test]
+fn extreme_stiffness_ratios_converge_or_say_why() {
+    for (b2, b3) in [(1e6, 0.769), (1e-3, 0.769), (1.0, 1e-3), (1.0, 1e3)] {
+        let t = std::time::Instant::now();
+        let r = solve(&assembly(
+            3,
+            4,
+            1.0,
+            r#""to_strain": -0.5"#,
+            25,
+            b2,
+            b3,
+            8,
+            "",
+        ));
+        finite(&r);
+        report(
+            &format!("B2 {b2} B3 {b3}"),
+            &r,
+            (r.status == "complete").then(|| err(&r, 1.0, b3)),
+        );
+        if r.status != "complete" {
+            assert!(
+                r.failure.as_deref().is_some_and(|f| f.contains("failed")),
+                "{:?}",
+                r.failure
+            );
+        }
+        assert!(t.elapsed().as_secs() < 120);
+    }
+}
+
+#[test]
+fn large_structures() {
+    let r = solve(&assembly(
+        3,
+        16,
+        1.0,
+        r#""to_strain": -0.5"#,
+        5,
+        1.0,
+        0.769,
+        2,
+        "",
+    ));
+    assert_eq!(r.status, "complete");
+    report("16 pairs, m = 2", &r, Some(err(&r, 1.0, 0.769)));
+    let r = solve(&assembly(
+        3,
+        4,
+        10.0,
+        r#""to_strain": -0.5"#,
+        5,
+        1.0,
+        0.769,
+        2,
+        "",
+    ));
+    assert_eq!(r.status, "complete");
+    report("10 turns, m = 2", &r, Some(err(&r, 10.0, 0.769)));
+    // a single helix in extension (stable; in compression it may slide into the
+    // tilted stress-free state of errata.md, a legitimate equilibrium)
+    let text = assembly(
+        3,
+        4,
+        1.0,
+        r#""to_strain": 1.0"#,
+        5,
+        1.0,
+        0.769,
+        250,
+        r#", "only": ["R0"]"#,
+    )
+    .replace("\"height\": 0.64", "\"height\": 0.3");
+    let r = solve(&text);
+    assert_eq!(r.status, "complete");
+    let (mut a, mut b): (f64, f64) = (0.0, 0.0);
+    for s in &r.steps {
+        let h = s.height.unwrap();
+        let h0: f64 = 0.3;
+        let ex = 4.0
+            * PI
+            * PI
+            * (0.769 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0));
+        a = a.max((s.force_hat.unwrap() - ex).abs());
+        b = b.max(ex.abs());
+    }
+    let e = a / b;
+    report("2000 edges, single helix", &r, Some(e));
+    assert!(e <= 1e-4, "err at 2000 edges {e}");
+}
