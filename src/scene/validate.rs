@@ -312,6 +312,12 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                 }
             }
         }
+        if !(len.is_finite() && len > 0.0 && len < 1e100) {
+            return err(
+                format!("{at}.shape"),
+                format!("the rod's length {len:e} is not a finite positive number"),
+            );
+        }
         lengths.push(len);
     }
     if needs_mesh {

@@ -666,10 +666,21 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
         let m = DMatrix::from_fn(rows.len().max(1), 6, |i, j| {
             rows.get(i).map_or(0.0, |r| r[j])
         });
-        let sv = m.svd(false, true);
-        let vt = sv.v_t.unwrap();
-        let smax = sv.singular_values.max().max(1e-300);
         let names: Vec<&str> = group.iter().map(|&r| s.rods[r].name.as_str()).collect();
+        let Some(sv) = (m.iter().all(|v| v.is_finite()))
+            .then(|| m.clone().try_svd(false, true, 1e-15, 1000))
+            .flatten()
+        else {
+            return Err(BuildError::IllPosed(format!(
+                "rods {names:?}: the geometry is not finite"
+            )));
+        };
+        let Some(vt) = sv.v_t.clone() else {
+            return Err(BuildError::IllPosed(format!(
+                "rods {names:?}: the rigid-motion check failed"
+            )));
+        };
+        let smax = sv.singular_values.max().max(1e-300);
         for (i, &sig) in sv.singular_values.iter().enumerate() {
             if sig < 1e-9 * smax || rows.is_empty() {
                 let v = vt.row(i);
