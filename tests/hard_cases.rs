@@ -213,3 +213,36 @@ fn large_structures() {
     report("2000 edges, single helix", &r, Some(e));
     assert!(e <= 1e-4, "err at 2000 edges {e}");
 }
+
+/// The full-size hard cases (`cargo test --release -- --ignored`): 2000 edges per
+/// rod in the eight-rod assembly, 16 pairs and 10 turns at m = 8.
+#[test]
+#[ignore]
+fn full_size_structures() {
+    for (name, text) in [
+        (
+            "2000 edges per rod",
+            assembly(3, 4, 1.0, r#""to_strain": -0.5"#, 10, 1.0, 0.769, 250, ""),
+        ),
+        (
+            "16 pairs, m = 8",
+            assembly(3, 16, 1.0, r#""to_strain": -0.5"#, 10, 1.0, 0.769, 8, ""),
+        ),
+        (
+            "10 turns, m = 8",
+            assembly(3, 4, 10.0, r#""to_strain": -0.5"#, 10, 1.0, 0.769, 8, ""),
+        ),
+    ] {
+        let t = std::time::Instant::now();
+        let r = solve(&text);
+        finite(&r);
+        let n = if name.starts_with("10") { 10.0 } else { 1.0 };
+        report(
+            name,
+            &r,
+            (r.status == "complete").then(|| err(&r, n, 0.769)),
+        );
+        eprintln!("{name}: {:.1} s", t.elapsed().as_secs_f64());
+        assert_eq!(r.status, "complete");
+    }
+}
