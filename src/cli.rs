@@ -123,7 +123,7 @@ impl Progress {
 }
 
 /// Run one scene file into `out`; returns the exit code.
-pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool) -> i32 {
+pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool, richardson: bool) -> i32 {
     let scene = match crate::scene::load(scene_path) {
         Ok(s) => s,
         Err(e) => {
@@ -136,9 +136,31 @@ pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool) -> i32 {
         eprintln!("{}: {e}", scene_path.display());
         return EXIT_INVALID;
     }
+    let fine_scene = match richardson.then(|| driver::refined(&scene)).transpose() {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("{}: {e}", scene_path.display());
+            return EXIT_INVALID;
+        }
+    };
     let progress = Progress::new(scene.continuation.steps, quiet);
-    let r = driver::solve(&scene, Some(out), |so| progress.step(so));
+    let mut r = driver::solve(&scene, Some(out), |so| progress.step(so));
     progress.finish();
+    if let (Some(fine), Ok(res)) = (&fine_scene, r.as_mut()) {
+        if !quiet {
+            eprintln!("richardson: solving with the mesh doubled");
+        }
+        match driver::solve(fine, None, |_| {}) {
+            Ok(f) => {
+                driver::add_richardson(res, &f);
+                if let Err(e) = crate::results::write_atomic(&out.join("results.json"), res) {
+                    eprintln!("{}: {e}", out.display());
+                    return EXIT_OTHER;
+                }
+            }
+            Err(e) => eprintln!("richardson: {e}"),
+        }
+    }
     match r {
         Ok(res) if res.status == "complete" => EXIT_OK,
         Ok(res) => {
@@ -169,9 +191,13 @@ pub fn main_with(cli: Cli) -> i32 {
             out,
             threads,
             quiet,
-            states: _,
-            richardson: _,
+            states,
+            richardson,
         } => {
+            if states {
+                eprintln!("--states: VTK output is not available in this version");
+                return EXIT_INVALID;
+            }
             if let Some(n) = threads {
                 if n == 0 {
                     eprintln!("--threads: expected at least 1");
@@ -185,7 +211,7 @@ pub fn main_with(cli: Cli) -> i32 {
             let _ = ctrlc::set_handler(|| {
                 driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
             });
-            run_scene(&scene, &out, quiet)
+            run_scene(&scene, &out, quiet, richardson)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
             driver::problem(&s)

@@ -137,3 +137,44 @@ pub fn solve(
     }
     Ok(results)
 }
+
+/// The scene with every mesh size doubled (Richardson extrapolation), or why not.
+pub fn refined(scene: &Scene) -> Result<Scene, SceneError> {
+    let mut s = scene.clone();
+    if let Some(rods) = &s.rods {
+        if rods
+            .iter()
+            .any(|r| matches!(r.shape, crate::scene::format::Shape::Polyline(_)))
+        {
+            return Err(SceneError::new(
+                "rods",
+                "--richardson: a polyline rod keeps its points, so its mesh cannot be refined",
+            ));
+        }
+    }
+    if let Some(e) = s.mesh.edges.as_mut() {
+        *e *= 2;
+    }
+    if let Some(m) = s.mesh.edges_between_joints.as_mut() {
+        *m *= 2;
+    }
+    crate::scene::validate::validate(&s)?;
+    Ok(s)
+}
+
+/// Add `force_extrapolated` and `force_error_estimate` to every step of `coarse`
+/// from a solve of the refined scene at the same lambda (second-order
+/// extrapolation: the scheme's force error is O(h^2)).
+pub fn add_richardson(coarse: &mut Results, fine: &Results) {
+    for st in coarse.steps.iter_mut() {
+        let matching = fine
+            .steps
+            .iter()
+            .find(|f| (f.lambda - st.lambda).abs() <= 1e-12);
+        if let (Some(f), Some(fc)) = (matching.and_then(|m| m.force), st.force) {
+            let ext = f + (f - fc) / 3.0;
+            st.force_extrapolated = Some(ext);
+            st.force_error_estimate = Some((ext - fc).abs());
+        }
+    }
+}

@@ -39,6 +39,12 @@ pub struct StepOut {
     pub strain: Option<f64>,
     pub force: Option<f64>,
     pub force_hat: Option<f64>,
+    /// `--richardson`: F_2m + (F_2m - F_m)/3 from this mesh and the doubled one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_extrapolated: Option<f64>,
+    /// `--richardson`: estimated error of `force`, |force_extrapolated - force|.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_error_estimate: Option<f64>,
     pub energy: f64,
     pub iterations: usize,
     pub residual: f64,
@@ -115,6 +121,8 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
         strain,
         force,
         force_hat: force.map(|f| l * l * f / (s.rods.len() as f64 * s.reference_stiffness)),
+        force_extrapolated: None,
+        force_error_estimate: None,
         energy: rec.energy,
         iterations: rec.iterations,
         residual: rec.residual,

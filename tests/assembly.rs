@@ -449,3 +449,62 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     assert!(r.steps.iter().all(|s| s.negative_eigenvalues == 0));
     assert!(off < 1e-12, "assembly left its axis: {off}");
 }
+
+/// `rodnet run --richardson`: the error estimate is close to the true error of
+/// the force (Case 3, closed form) and the extrapolated force is far more accurate.
+#[test]
+fn richardson_estimates_the_error_and_extrapolates() {
+    let c = Case {
+        case: 3,
+        turns: 1.0,
+        h0: 0.64,
+        strain: -0.5,
+        steps: 25,
+        model: STRESS_FREE,
+        only: "",
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c3.json");
+    std::fs::write(&path, scene(&c, 8)).unwrap();
+    let out = dir.path().join("out");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--richardson",
+        ])
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let (mut raw, mut ext, mut den): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut n = 0;
+    for s in r["steps"].as_array().unwrap() {
+        let Some(fe) = s["force_extrapolated"].as_f64() else {
+            continue;
+        };
+        n += 1;
+        let exact = 8.0 * eq49(1.0, 0.769, 0.64, s["height"].as_f64().unwrap());
+        let f = s["force"].as_f64().unwrap();
+        let true_err = (f - exact).abs();
+        let est = s["force_error_estimate"].as_f64().unwrap();
+        assert!(
+            (est - true_err).abs() <= 0.1 * true_err,
+            "estimate {est} vs true {true_err}"
+        );
+        raw = raw.max(true_err);
+        ext = ext.max((fe - exact).abs());
+        den = den.max(exact.abs());
+    }
+    eprintln!(
+        "richardson: raw error {:e}, extrapolated {:e} ({n} steps)",
+        raw / den,
+        ext / den
+    );
+    assert!(n >= 25);
+    assert!(ext <= raw / 10.0);
+}
