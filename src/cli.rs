@@ -123,7 +123,13 @@ impl Progress {
 }
 
 /// Run one scene file into `out`; returns the exit code.
-pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool, richardson: bool) -> i32 {
+pub fn run_scene(
+    scene_path: &Path,
+    out: &Path,
+    quiet: bool,
+    states: bool,
+    richardson: bool,
+) -> i32 {
     let scene = match crate::scene::load(scene_path) {
         Ok(s) => s,
         Err(e) => {
@@ -144,13 +150,13 @@ pub fn run_scene(scene_path: &Path, out: &Path, quiet: bool, richardson: bool) -
         }
     };
     let progress = Progress::new(scene.continuation.steps, quiet);
-    let mut r = driver::solve(&scene, Some(out), |so| progress.step(so));
+    let mut r = driver::solve(&scene, Some(out), states, |so| progress.step(so));
     progress.finish();
     if let (Some(fine), Ok(res)) = (&fine_scene, r.as_mut()) {
         if !quiet {
             eprintln!("richardson: solving with the mesh doubled");
         }
-        match driver::solve(fine, None, |_| {}) {
+        match driver::solve(fine, None, false, |_| {}) {
             Ok(f) => {
                 driver::add_richardson(res, &f);
                 if let Err(e) = crate::results::write_atomic(&out.join("results.json"), res) {
@@ -194,10 +200,6 @@ pub fn main_with(cli: Cli) -> i32 {
             states,
             richardson,
         } => {
-            if states {
-                eprintln!("--states: VTK output is not available in this version");
-                return EXIT_INVALID;
-            }
             if let Some(n) = threads {
                 if n == 0 {
                     eprintln!("--threads: expected at least 1");
@@ -211,7 +213,7 @@ pub fn main_with(cli: Cli) -> i32 {
             let _ = ctrlc::set_handler(|| {
                 driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
             });
-            run_scene(&scene, &out, quiet, richardson)
+            run_scene(&scene, &out, quiet, states, richardson)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
             driver::problem(&s)

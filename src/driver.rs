@@ -71,9 +71,11 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
 
 /// Solve a scene; `out` (a directory) receives results.json after every step;
 /// `observer` sees each accepted step (for progress display).
+/// `states`: also write every accepted step's configuration as VTK (DIR/states/).
 pub fn solve(
     scene: &Scene,
     out: Option<&Path>,
+    states: bool,
     mut observer: impl FnMut(&StepOut),
 ) -> Result<Results, RunError> {
     let t0 = Instant::now();
@@ -109,7 +111,15 @@ pub fn solve(
         results.final_state = results::final_out(s, st, &rec.end_forces, &rec.joint_reactions);
         results.statistics.seconds = t0.elapsed().as_secs_f64();
         if let Some(dir) = out {
-            if let Err(e) = results::write_atomic(&dir.join("results.json"), &results) {
+            let written =
+                results::write_atomic(&dir.join("results.json"), &results).and_then(|_| {
+                    if states {
+                        crate::vtk::write_step(dir, results.steps.len(), s, st)
+                    } else {
+                        Ok(())
+                    }
+                });
+            if let Err(e) = written {
                 io_error = Some(e);
                 return false;
             }

@@ -32,3 +32,4 @@ pub mod structure;
 pub mod system;
 #[doc(hidden)]
 pub mod testing;
+pub mod vtk;

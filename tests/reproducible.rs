@@ -56,3 +56,36 @@ fn results_are_bit_identical_across_runs_and_threads() {
     assert!(a == b, "--threads 1 and 2 differ");
     assert!(b == c, "two runs differ");
 }
+
+#[test]
+fn states_write_one_vtk_file_per_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.json");
+    std::fs::write(&scene, SCENE.replace("\"edges\": 2500", "\"edges\": 40")).unwrap();
+    let out = dir.path().join("out");
+    let st = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--states",
+        ])
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let n = v["steps"].as_array().unwrap().len();
+    for k in 1..=n {
+        let text =
+            std::fs::read_to_string(out.join("states").join(format!("step_{k:04}.vtp"))).unwrap();
+        assert!(
+            text.contains("NumberOfPoints=\"41\"")
+                && text.contains("Name=\"kappa1\"")
+                && text.contains("Name=\"omega\"")
+        );
+        assert!(text.trim_end().ends_with("</VTKFile>"));
+    }
+}

@@ -40,7 +40,7 @@ pub fn bench(out: &Path, quick: bool) -> i32 {
             }
         };
         let t = std::time::Instant::now();
-        let r = match driver::solve(&scene, None, |_| {}) {
+        let r = match driver::solve(&scene, None, false, |_| {}) {
             Ok(r) => r,
             Err(e) => {
                 eprintln!("bench: {e}");

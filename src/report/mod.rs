@@ -96,7 +96,7 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
         };
         let scene = if quick_mode { quick(scene) } else { scene };
         eprintln!("reproduce: {name}");
-        match driver::solve(&scene, Some(&out.join(&name)), |_| {}) {
+        match driver::solve(&scene, Some(&out.join(&name)), false, |_| {}) {
             Ok(r) => {
                 if r.status != "complete" && code == EXIT_OK {
                     code = EXIT_INCOMPLETE;

@@ -4,7 +4,7 @@ use rodnet::results::Results;
 /// Parse a scene given as JSON text and solve it (no output files).
 pub fn solve(json: &str) -> Results {
     let scene = rodnet::scene::parse(json.as_bytes()).unwrap_or_else(|e| panic!("scene: {e}"));
-    rodnet::driver::solve(&scene, None, |_| {}).unwrap_or_else(|e| panic!("solve: {e}"))
+    rodnet::driver::solve(&scene, None, false, |_| {}).unwrap_or_else(|e| panic!("solve: {e}"))
 }
 
 /// Observed order of convergence from errors at meshes N and 2N.
