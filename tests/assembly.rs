@@ -16,6 +16,17 @@ struct Case<'a> {
     only: &'a str,
 }
 
+/// The paper's reference set-up: Case 3, n = 1, h0 = 0.64 L, compression to eps = -0.5 in 25 steps.
+const C3: Case = Case {
+    case: 3,
+    turns: 1.0,
+    h0: 0.64,
+    strain: -0.5,
+    steps: 25,
+    model: STRESS_FREE,
+    only: "",
+};
+
 const STRESS_FREE: &str =
     r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"}"#;
 
@@ -75,15 +86,7 @@ fn assert_orders(errs: &[f64]) {
 
 #[test]
 fn case3_compression_follows_eq49_at_second_order() {
-    let c = Case {
-        case: 3,
-        turns: 1.0,
-        h0: 0.64,
-        strain: -0.5,
-        steps: 25,
-        model: STRESS_FREE,
-        only: "",
-    };
+    let c = C3;
     let errs = convergence(&c, &[4, 8, 16, 32], |h| eq49(1.0, 0.769, 0.64, h), None);
     assert!(errs[1] <= 5e-3, "err at m = 8: {}", errs[1]);
     assert_orders(&errs);
@@ -92,26 +95,14 @@ fn case3_compression_follows_eq49_at_second_order() {
 #[test]
 fn case3_extension_and_two_turns_follow_eq49() {
     let c = Case {
-        case: 3,
-        turns: 1.0,
         h0: 0.01,
         strain: 32.009,
-        steps: 25,
-        model: STRESS_FREE,
-        only: "",
+        ..C3
     };
     let errs = convergence(&c, &[4, 8, 16], |h| eq49(1.0, 0.769, 0.01, h), None);
     assert!(errs[1] <= 5e-3, "extension err at m = 8: {}", errs[1]);
     assert_orders(&errs);
-    let c = Case {
-        case: 3,
-        turns: 2.0,
-        h0: 0.64,
-        strain: -0.5,
-        steps: 25,
-        model: STRESS_FREE,
-        only: "",
-    };
+    let c = Case { turns: 2.0, ..C3 };
     let errs = convergence(&c, &[4, 8, 16], |h| eq49(2.0, 0.769, 0.64, h), None);
     assert!(errs[1] <= 5e-3, "n = 2 err at m = 8: {}", errs[1]);
     assert_orders(&errs);
@@ -121,13 +112,11 @@ fn case3_extension_and_two_turns_follow_eq49() {
 fn single_helix_in_case3_follows_eq49_and_is_a_saddle_in_compression() {
     for (h0, strain) in [(0.64, -0.5), (0.3, 1.0)] {
         let c = Case {
-            case: 3,
-            turns: 1.0,
             h0,
             strain,
             steps: 10,
-            model: STRESS_FREE,
             only: r#", "only": ["R0"]"#,
+            ..C3
         };
         let errs = convergence(&c, &[4, 8, 16], |h| eq49(1.0, 0.769, h0, h), None);
         assert!(errs[1] <= 5e-3, "single helix err at m = 8: {}", errs[1]);
@@ -155,13 +144,9 @@ fn single_helix_in_case3_follows_eq49_and_is_a_saddle_in_compression() {
 fn naturally_straight_rods_follow_eq57() {
     let model = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.3, "rest": "straight"}"#;
     let c = Case {
-        case: 3,
-        turns: 1.0,
-        h0: 0.64,
-        strain: -0.5,
         steps: 10,
         model,
-        only: "",
+        ..C3
     };
     let errs = convergence(&c, &[4, 8, 16], |h| 4.0 * (1.3 - 1.0) * PI * PI * h, None);
     assert!(errs[1] <= 2e-2, "err at m = 8: {}", errs[1]);
@@ -169,13 +154,10 @@ fn naturally_straight_rods_follow_eq57() {
     // K3 = 1: the zero-stiffness plateau
     let model = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.0, "rest": "straight"}"#;
     let c = Case {
-        case: 3,
-        turns: 1.0,
-        h0: 0.64,
         strain: -0.8,
         steps: 16,
         model,
-        only: "",
+        ..C3
     };
     let errs = convergence(&c, &[4, 8, 16], |_| 0.0, Some(4.0 * PI * PI));
     assert!(errs[1] <= 3e-3, "plateau force at m = 8: {}", errs[1]);
@@ -184,15 +166,7 @@ fn naturally_straight_rods_follow_eq57() {
 
 #[test]
 fn case3_centring_constraints_carry_no_reaction() {
-    let c = Case {
-        case: 3,
-        turns: 1.0,
-        h0: 0.64,
-        strain: -0.5,
-        steps: 5,
-        model: STRESS_FREE,
-        only: "",
-    };
+    let c = Case { steps: 5, ..C3 };
     let scene = rodnet::scene::parse(scene(&c, 4).as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
     let mut sys = rodnet::solver::System::new(&pb.structure);
@@ -219,15 +193,7 @@ fn case3_centring_constraints_carry_no_reaction() {
 #[test]
 fn cases_1_2_4_converge_and_stay_symmetric() {
     for case in [1, 2, 4] {
-        let c = Case {
-            case,
-            turns: 1.0,
-            h0: 0.64,
-            strain: -0.5,
-            steps: 25,
-            model: STRESS_FREE,
-            only: "",
-        };
+        let c = Case { case, ..C3 };
         let f: Vec<f64> = [4, 8, 16, 32]
             .iter()
             .map(|&m| {
@@ -264,12 +230,8 @@ fn rods_balance_the_forces_and_moments_of_their_joints() {
     for case in [1, 2, 3, 4] {
         let c = Case {
             case,
-            turns: 1.0,
-            h0: 0.64,
-            strain: -0.5,
             steps: 10,
-            model: STRESS_FREE,
-            only: "",
+            ..C3
         };
         let r = solve(&scene(&c, 4));
         let rods = &r.final_state.rods;
@@ -357,15 +319,7 @@ fn rods_balance_the_forces_and_moments_of_their_joints() {
 #[test]
 fn case3_pair_end_moments_follow_eq35() {
     let (n, k3, h0) = (1.0, 0.769, 0.64);
-    let c = Case {
-        case: 3,
-        turns: n,
-        h0,
-        strain: -0.5,
-        steps: 25,
-        model: STRESS_FREE,
-        only: "",
-    };
+    let c = Case { turns: n, h0, ..C3 };
     let r = solve(&scene(&c, 8));
     let cc = 1.0 / (2.0 * PI * n);
     let geom = |h: f64| ((1.0 - h * h).sqrt() * cc, h * cc);
@@ -425,12 +379,8 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     };
     let helix = Case {
         case: 1,
-        turns: 1.0,
-        h0: 0.64,
-        strain: -0.5,
-        steps: 25,
-        model: STRESS_FREE,
         only: r#", "only": ["R0"]"#,
+        ..C3
     };
     let text = scene(&helix, 8).replace(
         "\"steps\": 25}",
@@ -454,33 +404,10 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
 /// the force (Case 3, closed form) and the extrapolated force is far more accurate.
 #[test]
 fn richardson_estimates_the_error_and_extrapolates() {
-    let c = Case {
-        case: 3,
-        turns: 1.0,
-        h0: 0.64,
-        strain: -0.5,
-        steps: 25,
-        model: STRESS_FREE,
-        only: "",
-    };
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("c3.json");
-    std::fs::write(&path, scene(&c, 8)).unwrap();
-    let out = dir.path().join("out");
-    let st = std::process::Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args([
-            "run",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-            "--richardson",
-        ])
-        .status()
-        .unwrap();
-    assert_eq!(st.code(), Some(0));
-    let r: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let c = C3;
+    let (code, r, _dir) = run_cli(&scene(&c, 8), &["--richardson"]);
+    assert_eq!(code, Some(0));
+    let r = r.unwrap();
     let (mut raw, mut ext, mut den): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut n = 0;
     for s in r["steps"].as_array().unwrap() {

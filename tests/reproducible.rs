@@ -2,7 +2,8 @@
 //! runs and across --threads 1 and 2: parallel assembly fills per-stencil slots
 //! that are summed in a fixed order, and the factorization is sequential.
 
-use std::process::Command;
+mod common;
+use common::run_cli;
 
 // 2500 edges: above the size where assembly runs in parallel
 const SCENE: &str = r#"{"rods": [{"name": "H", "shape": {"helix": {"radius": 0.1, "pitch": 0.3, "turns": 20}}}],
@@ -25,25 +26,9 @@ fn strip_seconds(v: &mut serde_json::Value) {
 }
 
 fn run(threads: &str) -> serde_json::Value {
-    let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("s.json");
-    std::fs::write(&scene, SCENE).unwrap();
-    let out = dir.path().join("out");
-    let st = Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-            "--threads",
-            threads,
-        ])
-        .status()
-        .unwrap();
-    assert_eq!(st.code(), Some(0));
-    let mut v: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let (code, v, _dir) = run_cli(SCENE, &["--threads", threads]);
+    assert_eq!(code, Some(0));
+    let mut v = v.unwrap();
     strip_seconds(&mut v);
     v
 }
@@ -59,24 +44,13 @@ fn results_are_bit_identical_across_runs_and_threads() {
 
 #[test]
 fn states_write_one_vtk_file_per_step() {
-    let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("s.json");
-    std::fs::write(&scene, SCENE.replace("\"edges\": 2500", "\"edges\": 40")).unwrap();
+    let (code, v, dir) = run_cli(
+        &SCENE.replace("\"edges\": 2500", "\"edges\": 40"),
+        &["--states"],
+    );
+    assert_eq!(code, Some(0));
+    let v = v.unwrap();
     let out = dir.path().join("out");
-    let st = Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-            "--states",
-        ])
-        .status()
-        .unwrap();
-    assert_eq!(st.code(), Some(0));
-    let v: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
     let n = v["steps"].as_array().unwrap().len();
     for k in 1..=n {
         let text =

@@ -27,3 +27,30 @@ pub fn straight_rod(
         axis[0], axis[1], axis[2]
     ) + "}"
 }
+
+/// `rodnet run` on a scene text in a fresh directory (results in DIR/out), with
+/// extra flags: the exit code, the parsed results.json if written, and the directory.
+pub fn run_cli(
+    scene: &str,
+    flags: &[&str],
+) -> (Option<i32>, Option<serde_json::Value>, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.json");
+    std::fs::write(&path, scene).unwrap();
+    let out = dir.path().join("out");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .args(flags)
+        .status()
+        .unwrap();
+    let results = std::fs::read(out.join("results.json"))
+        .ok()
+        .map(|b| serde_json::from_slice(&b).unwrap());
+    (status.code(), results, dir)
+}
