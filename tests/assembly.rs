@@ -221,8 +221,9 @@ fn cases_1_2_4_converge_and_stay_symmetric() {
     }
 }
 
-/// Every rod is in equilibrium under what its joints (and, through the end
-/// links, the supports) exert on it: the forces and the moments about the origin
+/// The eight rods have the same curvature and twist profiles up to the
+/// assembly's rotations and reflections, and every rod is in equilibrium under
+/// what its joints (and, through the end links, the supports) exert on it: the forces and the moments about the origin
 /// sum to zero (Eqs. 16-17 over the rod); interior joints act equally and
 /// oppositely on their two rods.
 #[test]
@@ -235,6 +236,26 @@ fn rods_balance_the_forces_and_moments_of_their_joints() {
         };
         let r = solve(&scene(&c, 4));
         let rods = &r.final_state.rods;
+        // ensemble symmetry: every R_i has R0's profiles (rotation), every L_i the
+        // mirror image (reflection: kappa1 kept, kappa2 and Omega change sign)
+        let r0 = &rods[0];
+        let scale_k = r0.kappa1.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for rod in rods {
+            let sign = if rod.name.starts_with('R') { 1.0 } else { -1.0 };
+            for (a, b, par) in [
+                (&rod.kappa1, &r0.kappa1, 1.0),
+                (&rod.kappa2, &r0.kappa2, sign),
+                (&rod.omega, &r0.omega, sign),
+            ] {
+                for (x, y) in a.iter().zip(b.iter()) {
+                    assert!(
+                        (x - par * y).abs() <= 1e-8 * scale_k,
+                        "case {case} rod {}: profiles differ from R0's",
+                        rod.name
+                    );
+                }
+            }
+        }
         let joints: Vec<serde_json::Value> = r.final_state.joints.clone();
         let mut scale: f64 = 0.0;
         for j in &joints {
