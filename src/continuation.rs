@@ -100,21 +100,24 @@ pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepR
         None
     };
     let r = sys.residual(&ev, &st.multipliers);
+    let residual = r.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+    let residual_floor = (residual > opts.newton.tolerance).then(|| sys.residual_floor(st, &ev));
+    let grads = response::rod_gradients(s, st, &sys.layout);
     StepRecord {
         lambda: st.lambda,
         energy: ev.energy,
         iterations: 0,
-        residual: r.iter().fold(0.0, |a: f64, v| a.max(v.abs())),
+        residual,
         residual_history: vec![],
-        residual_floor: None,
+        residual_floor,
         constraint_violation: response::inextensibility_violation(s, st),
         negative_eigenvalues: neg,
         zero_eigenvalues: zero,
         min_eigenvalue,
         reactions,
         force,
-        end_forces: response::end_forces(s, st, &ev, &sys.layout),
-        joint_reactions: response::joint_reactions(s, st, &ev, &sys.layout),
+        end_forces: response::end_forces(s, st, &ev, &grads),
+        joint_reactions: response::joint_reactions(s, st, &ev, &grads),
         left_saddle: None,
         seconds: 0.0,
     }
@@ -322,12 +325,8 @@ pub fn run(
             }
         }
         rec.iterations = iterations;
-        if rec.residual > opts.newton.tolerance {
-            rec.residual_floor = Some(
-                rep.floor
-                    .max(sys.residual_floor(&sol, &sys.evaluate(&sol, Order::Hessian))),
-            );
-        }
+        // the solver's own floor (L-BFGS) may lie above the round-off floor
+        rec.residual_floor = rec.residual_floor.map(|f| f.max(rep.floor));
         rec.residual_history = history;
         rec.seconds = t0.elapsed().as_secs_f64();
         let jumped = rec.left_saddle.is_some();

@@ -66,92 +66,78 @@ pub fn move_force(s: &Structure, reactions: &[Reaction]) -> Option<f64> {
     )
 }
 
-/// Internal force of each rod in its last cell: the gradient of the rod's own
-/// terms (its stencils and edge multipliers) on its end point, i.e. the force
-/// an outside agent (support, joint, load) must apply to that rod there.
-pub fn end_forces(
+/// The force rod `r`'s own terms (its stencils and its edges' inextensibility
+/// constraints) put on point `p`: d(E_r + mu.c_r)/dx_p, with `g` the gradient of
+/// the rod's stencils ([`rod_gradients`]). This is the force an outside agent
+/// (support, joint, load) applies to that rod there.
+fn rod_force_at(
     s: &Structure,
     st: &State,
     ev: &Evaluation,
-    layout: &crate::system::Layout,
-) -> Vec<[f64; 3]> {
+    g: &[f64],
+    r: usize,
+    p: usize,
+) -> Vector3<f64> {
+    let mut f = Vector3::new(
+        g[s.dofs.pos(p, 0)],
+        g[s.dofs.pos(p, 1)],
+        g[s.dofs.pos(p, 2)],
+    );
+    for (c, (cev, &mu)) in s
+        .constraints
+        .iter()
+        .zip(ev.constraints.iter().zip(&st.multipliers))
+    {
+        if let crate::structure::Constraint::Inextensible { edge } = c {
+            if s.edges[*edge].rod != r {
+                continue;
+            }
+            for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
+                if d < 3 * s.n_points && d / 3 == p {
+                    f[d % 3] += mu * a;
+                }
+            }
+        }
+    }
+    f
+}
+
+/// Internal force of each rod in its last cell: the force its own terms put on
+/// its end point ([`rod_force_at`]).
+pub fn end_forces(s: &Structure, st: &State, ev: &Evaluation, grads: &[Vec<f64>]) -> Vec<[f64; 3]> {
     s.rods
         .iter()
         .enumerate()
         .map(|(r, rod)| {
-            let p = *rod.points.last().unwrap();
-            let mut f = Vector3::zeros();
-            let g = rod_gradient(s, st, layout, r);
-            for k in 0..3 {
-                f[k] = g[s.dofs.pos(p, k)];
-            }
-            for (c, (cev, &mu)) in s
-                .constraints
-                .iter()
-                .zip(ev.constraints.iter().zip(&st.multipliers))
-            {
-                if let crate::structure::Constraint::Inextensible { edge } = c {
-                    if s.edges[*edge].rod != r {
-                        continue;
-                    }
-                    for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
-                        if d / 3 == p && d < 3 * s.n_points {
-                            f[d % 3] += mu * a;
-                        }
-                    }
-                }
-            }
+            let f = rod_force_at(s, st, ev, &grads[r], r, *rod.points.last().unwrap());
             [f[0], f[1], f[2]]
         })
         .collect()
 }
 
 /// What each joint exerts on each of its rods, in global coordinates: the force
-/// F_on_r = d(E_r + mu.c_r)/dx_p at the shared point (the rod's own terms: its
-/// stencils and its edges' constraints), and the moment M_on_r = sum_k dE_r/dw_k f_k
-/// from the rotation variables of the body the rod meets (f_k the body axes).
-/// By equilibrium of the joint, the two rods' forces (and moments) are opposite.
+/// F_on_r = d(E_r + mu.c_r)/dx_p at the shared point ([`rod_force_at`]), and the
+/// moment M_on_r = sum_k dE_r/dw_k f_k from the rotation variables of the body
+/// the rod meets (f_k the body axes). By equilibrium of the joint, the two rods'
+/// forces (and moments) are opposite.
 pub fn joint_reactions(
     s: &Structure,
     st: &State,
     ev: &Evaluation,
-    layout: &crate::system::Layout,
+    grads: &[Vec<f64>],
 ) -> Vec<[[f64; 6]; 2]> {
-    let grads: Vec<Vec<f64>> = (0..s.rods.len())
-        .map(|r| rod_gradient(s, st, layout, r))
-        .collect();
     s.joints
         .iter()
         .map(|j| {
             let mut out = [[0.0; 6]; 2];
             for side in 0..2 {
                 let r = j.rods[side];
-                let g = &grads[r];
-                let mut f = Vector3::new(
-                    g[s.dofs.pos(j.point, 0)],
-                    g[s.dofs.pos(j.point, 1)],
-                    g[s.dofs.pos(j.point, 2)],
-                );
-                for (c, (cev, &mu)) in s
-                    .constraints
-                    .iter()
-                    .zip(ev.constraints.iter().zip(&st.multipliers))
-                {
-                    if let crate::structure::Constraint::Inextensible { edge } = c {
-                        if s.edges[*edge].rod == r {
-                            for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
-                                if d < 3 * s.n_points && d / 3 == j.point {
-                                    f[d % 3] += mu * a;
-                                }
-                            }
-                        }
-                    }
-                }
+                let f = rod_force_at(s, st, ev, &grads[r], r, j.point);
                 let b = j.bodies[side];
                 let fr = st.body_frames[b];
                 let mut m = Vector3::zeros();
                 for k in 0..3 {
-                    m += fr.column(k) * g[s.dofs.body(b, k)];
+                    m += fr.column(k) * grads[r][s.dofs.body(b, k)];
                 }
                 out[side] = [f[0], f[1], f[2], m[0], m[1], m[2]];
             }
@@ -160,20 +146,18 @@ pub fn joint_reactions(
         .collect()
 }
 
-fn rod_gradient(s: &Structure, st: &State, layout: &crate::system::Layout, r: usize) -> Vec<f64> {
+/// The gradient of each rod's own stencils on the full DOFs, in one pass over the stencils.
+pub fn rod_gradients(s: &Structure, st: &State, layout: &crate::system::Layout) -> Vec<Vec<f64>> {
     use crate::energy::scalar::Dual1;
-    let mut g = vec![0.0; s.dofs.n_full()];
+    let mut g = vec![vec![0.0; s.dofs.n_full()]; s.rods.len()];
     for (i, stc) in s.stencils.iter().enumerate() {
-        if stc.rod != r {
-            continue;
-        }
         let inp = st.stencil_input(s, i);
         let v = inp.values();
         let vars: [Dual1<8>; 8] = std::array::from_fn(|k| Dual1::var(v[k], k));
         let e = inp.energy_of(&vars);
         let map = &layout.stencils[i];
         for &(k, p, c) in &map.terms {
-            g[map.dofs[p]] += c * e.g[k];
+            g[stc.rod][map.dofs[p]] += c * e.g[k];
         }
     }
     g

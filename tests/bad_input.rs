@@ -59,6 +59,13 @@ fn malformed_scenes_are_rejected_with_their_path() {
         ("negative-tolerance", GOOD.replace("\"mesh\"", "\"solver\": {\"tolerance\": -1}, \"mesh\""), "solver.tolerance"),
         ("zero-length-rod", GOOD.replace("\"to\": [1,0,0]", "\"to\": [0,0,0]"), "rods[0].shape.straight"),
         ("empty-file", String::new(), "line 1"),
+        ("joint-unknown-rod", GOOD.replace("\"mesh\"", "\"joints\": [{\"rods\": [\"A\", \"Z\"], \"s\": [0.5, 0.5]}], \"mesh\""), "joints[0].rods[1]"),
+        ("joint-same-rod", GOOD.replace("\"mesh\"", "\"joints\": [{\"rods\": [\"A\", \"A\"], \"s\": [0.2, 0.5]}], \"mesh\""), "joints[0].rods"),
+        ("joint-s-outside", GOOD.replace("\"mesh\"", "\"rods2\": 0, \"mesh\"").replace("\"rods2\": 0, ", "\"joints\": [{\"rods\": [\"A\", \"B\"], \"s\": [1.5, 0.5]}], ").replace("}}}],", "}}}, {\"name\": \"B\", \"shape\": {\"straight\": {\"from\": [0.5,-0.5,0], \"to\": [0.5,0.5,0]}}}],"), "joints[0].s[0]"),
+        ("joint-points-apart", GOOD.replace("\"mesh\"", "\"joints\": [{\"rods\": [\"A\", \"B\"], \"s\": [0.5, 0.2]}], \"mesh\"").replace("}}}],", "}}}, {\"name\": \"B\", \"shape\": {\"straight\": {\"from\": [0.5,-0.5,0], \"to\": [0.5,0.5,0]}}}],"), "apart"),
+        ("joint-bad-kind", GOOD.replace("\"mesh\"", "\"joints\": [{\"rods\": [\"A\", \"B\"], \"s\": [0.5, 0.5], \"kind\": \"glue\"}], \"mesh\"").replace("}}}],", "}}}, {\"name\": \"B\", \"shape\": {\"straight\": {\"from\": [0.5,-0.5,0], \"to\": [0.5,0.5,0]}}}],"), "joints[0].kind"),
+        ("d2-on-straight", GOOD.replace("}}}],", "}}, \"d2\": [[0,0,1]]}],"), "rods[0].d2"),
+        ("helix-base-overflow", GOOD.replace("{\"straight\": {\"from\": [0,0,0], \"to\": [1,0,0]}}", "{\"helix\": {\"radius\": 1e308, \"pitch\": 1, \"turns\": 1}}"), "rods[0].shape"),
     ];
     assert!(cases.len() >= 12);
     for (name, text, needle) in cases {

@@ -27,8 +27,8 @@ fn assembly(
     )
 }
 
-fn eq49(n: f64, k3: f64, h: f64) -> f64 {
-    let h0: f64 = 0.64;
+/// Corrected Eq. 49 per helix, stress-free at h0.
+fn eq49(n: f64, k3: f64, h0: f64, h: f64) -> f64 {
     4.0 * PI * PI * n * n * (k3 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0))
 }
 
@@ -39,9 +39,14 @@ fn finite(r: &rodnet::results::Results) {
 }
 
 fn err(r: &rodnet::results::Results, n: f64, k3: f64) -> f64 {
+    err_from(r, n, k3, 0.64)
+}
+
+/// Error measure of the assembly tests against Eq. 49 stress-free at h0.
+fn err_from(r: &rodnet::results::Results, n: f64, k3: f64, h0: f64) -> f64 {
     let (mut a, mut b): (f64, f64) = (0.0, 0.0);
     for s in &r.steps {
-        let e = eq49(n, k3, s.height.unwrap());
+        let e = eq49(n, k3, h0, s.height.unwrap());
         a = a.max((s.force_hat.unwrap() - e).abs());
         b = b.max(e.abs());
     }
@@ -198,18 +203,7 @@ fn large_structures() {
     .replace("\"height\": 0.64", "\"height\": 0.3");
     let r = solve(&text);
     assert_eq!(r.status, "complete");
-    let (mut a, mut b): (f64, f64) = (0.0, 0.0);
-    for s in &r.steps {
-        let h = s.height.unwrap();
-        let h0: f64 = 0.3;
-        let ex = 4.0
-            * PI
-            * PI
-            * (0.769 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0));
-        a = a.max((s.force_hat.unwrap() - ex).abs());
-        b = b.max(ex.abs());
-    }
-    let e = a / b;
+    let e = err_from(&r, 1.0, 0.769, 0.3);
     report("2000 edges, single helix", &r, Some(e));
     assert!(e <= 1e-4, "err at 2000 edges {e}");
 }

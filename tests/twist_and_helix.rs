@@ -80,3 +80,47 @@ fn stress_free_helix_is_in_equilibrium_before_any_move() {
     assert_eq!(r.status, "complete");
     assert!(r.steps[0].force.unwrap() > 0.0);
 }
+
+/// Explicit rods joined at their midpoints (pin, ball, weld): the joint forces on
+/// the two rods are opposite, and a weld transmits a moment a ball does not.
+#[test]
+fn explicit_joints_transmit_what_their_kind_allows() {
+    for kind in ["pin", "ball", "weld"] {
+        let text = format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0,0,0], "to": [1,0,0]}}}}}},
+                        {{"name": "B", "shape": {{"straight": {{"from": [0.5,-0.5,0], "to": [0.5,0.5,0]}}}}}}],
+  "joints": [{{"rods": ["A", "B"], "s": [0.5, 0.5], "kind": "{kind}"}}],
+  "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+               {{"rod": "B", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+               {{"rod": "B", "end": "end", "translation": ["x", "z"], "rotation": "clamped"}}],
+  "loads": [{{"rod": "A", "end": "end", "force": [0, 0, -0.5]}}],
+  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+  "mesh": {{"edges": 16}}, "continuation": {{"steps": 2}}}}"#
+        );
+        let r = solve(&text);
+        assert_eq!(r.status, "complete", "{kind}: {:?}", r.failure);
+        let j = &r.final_state.joints[0];
+        let v = |key: &str, rod: &str| -> Vec<f64> {
+            j[key][rod]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        };
+        let (fa, fb) = (v("force_on", "A"), v("force_on", "B"));
+        for k in 0..3 {
+            assert!(
+                (fa[k] + fb[k]).abs() <= 1e-8,
+                "{kind}: joint forces {fa:?} {fb:?}"
+            );
+        }
+        let ma = v("moment_on", "A");
+        let m = ma.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        if kind == "ball" {
+            assert!(m <= 1e-8, "a ball joint carried a moment {ma:?}");
+        } else {
+            assert!(m > 1e-3, "{kind} joint carried no moment");
+        }
+    }
+}
