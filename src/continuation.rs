@@ -1,17 +1,25 @@
 //! Continuation in the load parameter lambda from 0 to 1.
 //!
+//! The initial state is first brought to equilibrium at lambda = 0 (Newton; not
+//! recorded as a step): naturally straight rods built in a helical shape are
+//! not in discrete equilibrium there.
 //! lambda advances in `steps` equal increments; a failed step is retried with
 //! half the increment (down to 2^-max_halvings of it, 1/1024 by default), and
 //! the increment doubles back after a success, always landing on the grid k/steps. Each step starts from a
 //! predictor: the secant through the last two converged states (positions,
-//! angles, body rotations, multipliers), or, on the first step, the prescribed
-//! end moves interpolated linearly in arc length along each rod.
+//! angles, body rotations, multipliers), or, on the first step (and after a
+//! jump), the tangent of the path (`System::tangent_predictor`; the prescribed
+//! end moves interpolated linearly in arc length along each rod if the tangent
+//! cannot be formed).
 //!
 //! Straight rods under prescribed shortening: the straight state is singular
 //! (lateral motion changes lengths only at second order), so on the first step a
 //! rod that is straight and whose fixed ends approach each other gets a seed
 //! w(s) = A sin^2(pi s/L) along its first edge's d1, with A = (2/pi) sqrt(Delta L),
 //! the amplitude whose shortening equals the step's Delta (a documented rule).
+//!
+//! A step that changes the regime of the density (the Sadowsky ribbon's
+//! |kappa1| = |Omega| line) is bisected up to 3 times, so steps bracket the kink.
 //!
 //! `on_saddle: leave`: a converged state with negative eigenvalues is left along
 //! its lowest mode (inverse iteration from a fixed start vector), scaled to a
@@ -157,27 +165,29 @@ fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Ve
     (dq, dm)
 }
 
-/// First-step predictor: prescribed end moves interpolated along each rod, plus
-/// the seed for straight rods under shortening.
+/// The prescribed moves from `st` to `lambda` at one point.
+fn prescribed_move(s: &Structure, point: usize, dl: f64) -> nalgebra::Vector3<f64> {
+    let mut v = nalgebra::Vector3::zeros();
+    for p in &s.prescribed {
+        if p.dof / 3 == point {
+            v[p.dof % 3] = dl * p.delta;
+        }
+    }
+    v
+}
+
+/// Fallback first-step predictor (when the tangent cannot be formed): prescribed
+/// end moves interpolated linearly in arc length along each rod, plus the seed
+/// for straight rods under shortening.
 fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
     let d = &s.dofs;
-    let mut dq = vec![0.0; d.n_full()];
+    let mut dq = straight_seed(s, st, lambda);
     let dl = lambda - st.lambda;
-    let delta_of = |point: usize| -> nalgebra::Vector3<f64> {
-        let mut v = nalgebra::Vector3::zeros();
-        for p in &s.prescribed {
-            if p.dof / 3 == point {
-                v[p.dof % 3] = dl * p.delta;
-            }
-        }
-        v
-    };
-    for (r, rod) in s.rods.iter().enumerate() {
+    for rod in &s.rods {
         let (p0, p1) = (rod.points[0], *rod.points.last().unwrap());
-        let (u0, u1) = (delta_of(p0), delta_of(p1));
-        let len = rod.length;
+        let (u0, u1) = (prescribed_move(s, p0, dl), prescribed_move(s, p1, dl));
         for (i, &p) in rod.points.iter().enumerate() {
-            let t = rod.s_nodes[i] / len;
+            let t = rod.s_nodes[i] / rod.length;
             let u = u0 * (1.0 - t) + u1 * t;
             for k in 0..3 {
                 if d.unknown[d.pos(p, k)].is_some() {
@@ -185,7 +195,20 @@ fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
                 }
             }
         }
-        // seed for a straight rod whose fixed ends approach each other
+    }
+    dq
+}
+
+/// The seed for a straight rod whose fixed ends approach each other (module doc):
+/// the straight state is singular, so the tangent has no lateral part.
+fn straight_seed(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
+    let d = &s.dofs;
+    let mut dq = vec![0.0; d.n_full()];
+    let dl = lambda - st.lambda;
+    for (r, rod) in s.rods.iter().enumerate() {
+        let (p0, p1) = (rod.points[0], *rod.points.last().unwrap());
+        let (u0, u1) = (prescribed_move(s, p0, dl), prescribed_move(s, p1, dl));
+        let len = rod.length;
         let straight = s
             .stencils
             .iter()
@@ -217,6 +240,22 @@ fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
         }
     }
     dq
+}
+
+/// Halvings of a step that changes the regime of the density (see [`degenerate_cells`]).
+const KINK_HALVINGS: i32 = 3;
+
+/// The number of samples in the degenerate branch of the density
+/// (Sadowsky: |kappa1| < |Omega|; always 0 for Kirchhoff rods). A step that
+/// changes it crosses the kink of the force curve and is bisected, so that the
+/// kink is bracketed by steps at most 1/8 of the grid step apart.
+fn degenerate_cells(s: &Structure, st: &State) -> usize {
+    if !matches!(s.material, crate::energy::model::Material::Sadowsky { .. }) {
+        return 0;
+    }
+    (0..s.stencils.len())
+        .filter(|&i| s.material.in_degenerate_branch(st.strains(s, i)))
+        .count()
 }
 
 /// Leave a saddle along its lowest mode and descend to a state of lower energy.
@@ -264,6 +303,15 @@ pub fn run(
     let mut steps: Vec<StepRecord> = Vec::new();
     let mut failure = None;
     let mut halvings = 0u32;
+    // equilibrate the initial state at its own lambda first (it is one already
+    // when the rods are stress-free in it); the tangent predictor then starts
+    // from an equilibrium. If this fails, the first step does it.
+    if opts.method == Method::Newton {
+        let (sol, rep) = sys.solve(st.clone(), &opts.newton, Mode::Equilibrium);
+        if rep.converged {
+            st = sol;
+        }
+    }
     while st.lambda < 1.0 - 1e-14 {
         let t0 = Instant::now();
         // next target: not past the next grid point
@@ -280,7 +328,12 @@ pub fn run(
                         *m += d;
                     }
                 }
-                None => trial = st.apply(s, &first_predictor(s, &st, target)),
+                None => {
+                    trial = match sys.tangent_predictor(&st, target) {
+                        Some(t) => t.apply(s, &straight_seed(s, &st, target)),
+                        None => st.apply(s, &first_predictor(s, &st, target)),
+                    }
+                }
             }
         } else if prev.is_none() && steps.is_empty() {
             // even without a predictor the straight-rod seed is needed
@@ -301,6 +354,14 @@ pub fn run(
                 break;
             }
             halvings += 1;
+            dl *= 0.5;
+            continue;
+        }
+        // resolve a change of regime of the density (the Sadowsky kink) by
+        // bisecting the step that crosses it, down to grid step / 2^KINK_HALVINGS
+        if dl > dl0 / f64::powi(2.0, KINK_HALVINGS) * (1.0 + 1e-9)
+            && degenerate_cells(s, &sol) != degenerate_cells(s, &st)
+        {
             dl *= 0.5;
             continue;
         }

@@ -105,7 +105,7 @@ pub fn solve(
     }
     let mut io_error: Option<std::io::Error> = None;
     let outcome = continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
-        let so = results::step_out(s, pb.drive, rec);
+        let so = results::step_out(s, st, pb.drive, rec);
         observer(&so);
         results.steps.push(so);
         results.final_state = results::final_out(s, st, &rec.end_forces, &rec.joint_reactions);

@@ -173,6 +173,32 @@ pub fn rod_strains(s: &Structure, st: &State, r: usize) -> Vec<(f64, [f64; 3])> 
         .collect()
 }
 
+/// Strains (kappa1, Omega) at the joints of rod `r`, in order of s: the mean of
+/// the two half-cell samples on either side of each joint (the sampling is
+/// split there). Returns (s, kappa1, Omega).
+pub fn joint_strains(s: &Structure, st: &State, r: usize) -> Vec<(f64, f64, f64)> {
+    let strains = rod_strains(s, st, r);
+    let tol = 1e-12 * s.reference_length;
+    let mut at: Vec<f64> = s
+        .joints
+        .iter()
+        .flat_map(|j| (0..2).filter(move |&k| j.rods[k] == r).map(move |k| j.s[k]))
+        .collect();
+    at.sort_by(f64::total_cmp);
+    at.dedup_by(|a, b| (*a - *b).abs() <= tol);
+    at.into_iter()
+        .filter_map(|sj| {
+            let near: Vec<_> = strains.iter().filter(|x| (x.0 - sj).abs() <= tol).collect();
+            (!near.is_empty()).then(|| {
+                let n = near.len() as f64;
+                let k1 = near.iter().map(|x| x.1[0]).sum::<f64>() / n;
+                let om = near.iter().map(|x| x.1[2]).sum::<f64>() / n;
+                (sj, k1, om)
+            })
+        })
+        .collect()
+}
+
 /// Largest relative edge-length error max |(|e| - l)/l|.
 pub fn inextensibility_violation(s: &Structure, st: &State) -> f64 {
     s.edges

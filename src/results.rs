@@ -2,6 +2,7 @@
 //! atomically (temporary file + rename) after every accepted step.
 
 use crate::continuation::{LeftSaddle, StepRecord};
+use crate::energy::model::Material;
 use crate::response::{self, Reaction};
 use crate::scene::Scene;
 use crate::structure::{State, Structure};
@@ -60,7 +61,34 @@ pub struct StepOut {
     pub end_force: Vec<NamedVector>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub left_saddle: Option<LeftSaddle>,
+    /// Sadowsky scenes: kappa1 and Omega (times L) at the joints of rod R0 (Fig. 12).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_curvatures: Option<JointCurvatures>,
     pub seconds: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct JointCurvatures {
+    pub rod: String,
+    pub s: Vec<f64>,
+    pub kappa1_hat: Vec<f64>,
+    pub omega_hat: Vec<f64>,
+}
+
+/// The joint curvatures of rod R0 (else the first rod), for Sadowsky ribbons.
+fn joint_curvatures(s: &Structure, st: &State) -> Option<JointCurvatures> {
+    if !matches!(s.material, Material::Sadowsky { .. }) || s.rods.is_empty() {
+        return None;
+    }
+    let r = s.rods.iter().position(|r| r.name == "R0").unwrap_or(0);
+    let l = s.reference_length;
+    let js = response::joint_strains(s, st, r);
+    Some(JointCurvatures {
+        rod: s.rods[r].name.clone(),
+        s: js.iter().map(|x| x.0).collect(),
+        kappa1_hat: js.iter().map(|x| l * x.1).collect(),
+        omega_hat: js.iter().map(|x| l * x.2).collect(),
+    })
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -84,6 +112,11 @@ pub struct RodOut {
     pub kappa1: Vec<f64>,
     pub kappa2: Vec<f64>,
     pub omega: Vec<f64>,
+    /// Internal moments M_i = dW/dkappa_i at the samples, in the material frame
+    /// (M1 about d1, M2 about d2, M3 the twisting moment).
+    pub m1: Vec<f64>,
+    pub m2: Vec<f64>,
+    pub m3: Vec<f64>,
     pub end_force: [f64; 3],
 }
 
@@ -95,7 +128,7 @@ pub enum Drive {
 }
 
 /// One step's output record.
-pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
+pub fn step_out(s: &Structure, st: &State, drive: Drive, rec: &StepRecord) -> StepOut {
     let (height, strain) = match drive {
         Drive::Rods => (None, None),
         Drive::Height { h0, h1 } => {
@@ -142,6 +175,7 @@ pub fn step_out(s: &Structure, drive: Drive, rec: &StepRecord) -> StepOut {
             })
             .collect(),
         left_saddle: rec.left_saddle.clone(),
+        joint_curvatures: joint_curvatures(s, st),
         seconds: rec.seconds,
     }
 }
@@ -159,6 +193,17 @@ pub fn final_out(
         .enumerate()
         .map(|(r, rod)| {
             let strains = response::rod_strains(s, st, r);
+            let rest: Vec<[f64; 3]> = s
+                .stencils
+                .iter()
+                .filter(|x| x.rod == r)
+                .map(|x| x.rest)
+                .collect();
+            let moments: Vec<[f64; 3]> = strains
+                .iter()
+                .zip(&rest)
+                .map(|(x, r0)| s.material.moments(x.1, r0))
+                .collect();
             RodOut {
                 name: rod.name.clone(),
                 s: rod.s_nodes.clone(),
@@ -171,6 +216,9 @@ pub fn final_out(
                 kappa1: strains.iter().map(|x| x.1[0]).collect(),
                 kappa2: strains.iter().map(|x| x.1[1]).collect(),
                 omega: strains.iter().map(|x| x.1[2]).collect(),
+                m1: moments.iter().map(|m| m[0]).collect(),
+                m2: moments.iter().map(|m| m[1]).collect(),
+                m3: moments.iter().map(|m| m[2]).collect(),
                 end_force: end_forces.get(r).copied().unwrap_or([0.0; 3]),
             }
         })

@@ -30,6 +30,14 @@ pub fn material(m: &Model) -> (Material, Rest) {
                 RestDef::Straight => Rest::Straight,
             },
         ),
+        Model::Sadowsky(r) => (
+            Material::Sadowsky {
+                b: r.b,
+                zeta: r.zeta,
+                b2: r.b2,
+            },
+            Rest::Straight,
+        ),
     }
 }
 

@@ -218,6 +218,34 @@ pub struct LoadDef {
 pub enum Model {
     /// Kirchhoff rod: W = 1/2 [B1 (k1 - k1s)^2 + B2 (k2 - k2s)^2 + B3 (O - Os)^2].
     Kirchhoff(KirchhoffDef),
+    /// Sadowsky ribbon (naturally straight): W = 2 B O^2 if |k1| < |O|, else
+    /// B/2 (k1^2 + O^2)^2 / k1^2; plus zeta (k1^2 + O^2) + B2/2 k2^2.
+    Sadowsky(SadowskyDef),
+}
+
+fn default_ribbon_b2() -> f64 {
+    1e2
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SadowskyDef {
+    #[serde(rename = "B")]
+    pub b: f64,
+    /// Regularization zeta >= 0 (paper: 0.2 B); 0 is Sadowsky's exact energy.
+    #[serde(default)]
+    pub zeta: f64,
+    /// In-plane bending stiffness of the narrow ribbon, B2/B ~ (w/t)^2: default 100
+    /// (w/t = 10), in the units of B.
+    #[serde(rename = "B2", default = "default_ribbon_b2")]
+    pub b2: f64,
+    /// Only "straight" is allowed (the model is naturally straight).
+    #[serde(default = "straight")]
+    pub rest: RestDef,
+}
+
+fn straight() -> RestDef {
+    RestDef::Straight
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]

@@ -49,6 +49,20 @@ pub fn validate(s: &Scene) -> R {
             positive("model.B2", k.b2)?;
             positive("model.B3", k.b3)?;
         }
+        Model::Sadowsky(r) => {
+            positive("model.B", r.b)?;
+            positive("model.B2", r.b2)?;
+            finite("model.zeta", r.zeta)?;
+            if r.zeta < 0.0 {
+                return err("model.zeta", format!("expected zeta >= 0, got {}", r.zeta));
+            }
+            if r.rest != RestDef::Straight {
+                return err(
+                    "model.rest",
+                    "a Sadowsky ribbon is naturally straight: rest must be \"straight\"",
+                );
+            }
+        }
     }
     let c = &s.continuation;
     if c.steps == 0 || c.steps > MAX_STEPS {

@@ -351,6 +351,35 @@ impl<'a> System<'a> {
         t
     }
 
+    /// Tangent (Euler) predictor from `st` to `target`: the derivative of the
+    /// solution path, dz/dlambda = K^-1 d(rhs)/dlambda at `st` (K the KKT matrix at
+    /// `st`, the lambda-derivative of the right-hand side by a central difference
+    /// over +-1e-4 of the step, since moving the prescribed ends alone is strongly
+    /// nonlinear, e.g. in the edge lengths of an almost flat helix), times
+    /// (target - lambda), applied with the prescribed values at `target`.
+    /// Unlike moving only the prescribed values, it carries the whole structure
+    /// along to first order (multipliers included). None if K cannot be factored.
+    pub fn tangent_predictor(&mut self, st: &State, target: f64) -> Option<State> {
+        let dl = target - st.lambda;
+        let delta = 1e-4 * dl;
+        let ev0 = self.evaluate(st, Order::Hessian);
+        let vals = self.factor_with_shift(&ev0, &st.multipliers, Mode::Equilibrium, 0.0)?;
+        let rhs_at = |sys: &Self, l: f64| {
+            let mut t = st.clone();
+            t.set_lambda(sys.s, l);
+            sys.rhs(&sys.evaluate(&t, Order::Gradient), &t.multipliers)
+        };
+        let (r1, r0) = (rhs_at(self, st.lambda + delta), rhs_at(self, st.lambda - delta));
+        let drhs: Vec<f64> = r1.iter().zip(&r0).map(|(a, b)| (a - b) / (2.0 * delta)).collect();
+        let dz = self.fact.solve(&vals, &drhs);
+        if dz.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let mut out = st.clone();
+        out.set_lambda(self.s, target);
+        Some(self.trial(&out, &dz, dl))
+    }
+
     /// Augmented Lagrangian merit Pi + mu.c + rho/2 |c|^2.
     fn augmented(&self, st: &State) -> f64 {
         let ev = self.evaluate(st, Order::Energy);
@@ -363,10 +392,17 @@ impl<'a> System<'a> {
 
     /// Factor the KKT matrix, shifting by sigma D until it succeeds (and, in
     /// descent mode, until the reduced Hessian is positive definite).
-    fn factor_with_shift(&mut self, ev: &Evaluation, mult: &[f64], mode: Mode) -> Option<Vec<f64>> {
+    /// `proximal` >= 0 is a Levenberg-Marquardt shift +proximal D applied from the start.
+    fn factor_with_shift(
+        &mut self,
+        ev: &Evaluation,
+        mult: &[f64],
+        mode: Mode,
+        proximal: f64,
+    ) -> Option<Vec<f64>> {
         let m = self.s.constraints.len();
-        let mut sigma = 0.0;
-        let base = 1e-8;
+        let mut sigma = -proximal;
+        let base = 1e-8f64.max(proximal);
         for _ in 0..60 {
             let vals = self.kkt_values(ev, mult, sigma);
             let ok = self.fact.factor(&vals).is_ok();
@@ -376,6 +412,20 @@ impl<'a> System<'a> {
             sigma = if sigma == 0.0 { -base } else { sigma * 4.0 };
         }
         None
+    }
+
+    /// The Levenberg-Marquardt (proximal) shift of an iterate with scaled residual
+    /// `rn`: zero for strictly convex densities; for a degenerate density (flat
+    /// directions, e.g. Sadowsky with zeta = 0) sigma = min(rn, 1) in the metric D,
+    /// which keeps the Newton matrix regular and vanishes at convergence
+    /// (Yamashita-Fukushima: quadratic convergence to the solution set when the
+    /// shift is proportional to the residual).
+    fn proximal_shift(&self, rn: f64) -> f64 {
+        if self.s.material.is_degenerate() {
+            rn.min(1.0)
+        } else {
+            0.0
+        }
     }
 
     /// Record the scaled residual `rn` of an iterate and decide whether to stop:
@@ -439,7 +489,8 @@ impl<'a> System<'a> {
                 return (st, rep);
             }
             rep.iterations += 1;
-            let Some(vals) = self.factor_with_shift(&ev, &st.multipliers, mode) else {
+            let prox = self.proximal_shift(rn);
+            let Some(vals) = self.factor_with_shift(&ev, &st.multipliers, mode, prox) else {
                 rep.message = "the Newton system is singular".into();
                 return (st, rep);
             };
