@@ -89,8 +89,15 @@ const ASSEMBLY: &str = r#"{"assembly": {"pairs": 4, "turns": 1.0, "length": 1.0,
  "boundary": {"case": 3}, "mesh": {"edges_between_joints": 2},
  "continuation": {"to_strain": -0.1, "steps": 1}}"#;
 
+const RIBBON_FROM: &str =
+    r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"}"#;
+
 #[test]
 fn malformed_assemblies_are_rejected_with_their_path() {
+    let ribbon = ASSEMBLY.replace(RIBBON_FROM, r#"{"kind": "sadowsky", "B": 1.0, "zeta": 0.0}"#);
+    assert_ne!(ribbon, ASSEMBLY);
+    let (code, msg, _) = run("ribbon-good", &ribbon);
+    assert_eq!(code, 0, "{msg}");
     let (code, msg, _) = run("assembly-good", ASSEMBLY);
     assert_eq!(code, 0, "{msg}");
     let cases: Vec<(&str, String, &str)> = vec![
@@ -103,6 +110,12 @@ fn malformed_assemblies_are_rejected_with_their_path() {
         ("case-seven", ASSEMBLY.replace("\"case\": 3", "\"case\": 7"), "boundary.case"),
         ("strain-below-minus-one", ASSEMBLY.replace("-0.1", "-1.5"), "continuation.to_strain"),
         ("supports-in-assembly", ASSEMBLY.replace("\"boundary\"", "\"supports\": [{\"rod\": \"R0\", \"end\": \"start\", \"translation\": \"fixed\", \"rotation\": \"free\"}], \"boundary\""), "supports"),
+        ("ribbon-negative-zeta", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"zeta\": -0.1}"), "model.zeta"),
+        ("ribbon-zero-b", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 0.0, \"zeta\": 0.1}"), "model.B"),
+        ("ribbon-negative-b2", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"B2\": -5}"), "model.B2"),
+        ("ribbon-infinite-zeta", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"zeta\": 1e999}"), "line 2"),
+        ("ribbon-rest-initial", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"rest\": \"initial\"}"), "model.rest"),
+        ("ribbon-unknown-key", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"B3\": 1.0}"), "model"),
         ("loads-in-assembly", ASSEMBLY.replace("\"boundary\"", "\"loads\": [{\"rod\": \"R0\", \"end\": \"end\", \"force\": [0, 0, 1]}], \"boundary\""), "loads"),
     ];
     for (name, text, needle) in cases {

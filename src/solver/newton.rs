@@ -358,11 +358,17 @@ impl<'a> System<'a> {
     /// nonlinear, e.g. in the edge lengths of an almost flat helix), times
     /// (target - lambda), applied with the prescribed values at `target`.
     /// Unlike moving only the prescribed values, it carries the whole structure
-    /// along to first order (multipliers included). None if K cannot be factored.
+    /// along to first order (multipliers included). None if K cannot be factored
+    /// or `st` is not a strict minimum (negative or zero eigenvalues).
     pub fn tangent_predictor(&mut self, st: &State, target: f64) -> Option<State> {
         let dl = target - st.lambda;
         let delta = 1e-4 * dl;
         let ev0 = self.evaluate(st, Order::Hessian);
+        // at a singular or unstable state the tangent is not unique (it may be a
+        // mechanism, e.g. the rigid tilt of a single stress-free helix in Case 3)
+        if self.inertia(&ev0, &st.multipliers) != (0, 0) {
+            return None;
+        }
         let vals = self.factor_with_shift(&ev0, &st.multipliers, Mode::Equilibrium, 0.0)?;
         let rhs_at = |sys: &Self, l: f64| {
             let mut t = st.clone();
