@@ -205,3 +205,38 @@ fn ribbons_in_cases_1_2_4_complete_or_stop_with_a_message() {
         }
     }
 }
+
+#[test]
+fn exact_ribbon_with_leave_finds_the_frayed_states_and_they_are_stable() {
+    let stay = solve(&scene(3, 0.0, 8, 0.99, 12, "stay"));
+    let leave = solve(&scene(3, 0.0, 8, 0.99, 12, "leave"));
+    assert_eq!(leave.status, "complete", "{:?}", leave.failure);
+    let mut left = 0;
+    for s in &leave.steps {
+        // every state reached with `leave` is stable
+        assert_eq!(s.negative_eigenvalues, 0, "h = {:?}", s.height);
+        if let Some(sad) = &s.left_saddle {
+            left += 1;
+            assert!(s.energy < sad.energy, "{} vs saddle {}", s.energy, sad.energy);
+        }
+        // never above the cylindrical branch followed with `stay` at the same height
+        if let Some(c) = stay.steps.iter().find(|c| (c.height.unwrap() - s.height.unwrap()).abs() < 1e-12) {
+            assert!(s.energy <= c.energy * (1.0 + 1e-12), "h = {:?}", s.height);
+            eprintln!(
+                "h = {:.4}: cylindrical E = {:.9} F^ = {:.6} (negative {}), leave E = {:.9} F^ = {:.6}, kappa1_hat at joints {:.4}..{:.4}",
+                s.height.unwrap(),
+                c.energy,
+                c.force_hat.unwrap(),
+                c.negative_eigenvalues,
+                s.energy,
+                s.force_hat.unwrap(),
+                s.joint_curvatures.as_ref().unwrap().kappa1_hat.iter().fold(f64::MAX, |a, &x| a.min(x.abs())),
+                s.joint_curvatures.as_ref().unwrap().kappa1_hat.iter().fold(0.0f64, |a, &x| a.max(x.abs())),
+            );
+        }
+    }
+    // the saddles of the `stay` run are where `leave` left
+    let saddles = stay.steps.iter().filter(|s| s.negative_eigenvalues > 0).count();
+    eprintln!("stay: {saddles} saddle steps; leave: left {left} times");
+    assert!(saddles == 0 || left >= 1);
+}
