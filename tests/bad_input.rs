@@ -94,7 +94,10 @@ const RIBBON_FROM: &str =
 
 #[test]
 fn malformed_assemblies_are_rejected_with_their_path() {
-    let ribbon = ASSEMBLY.replace(RIBBON_FROM, r#"{"kind": "sadowsky", "B": 1.0, "zeta": 0.0}"#);
+    let ribbon = ASSEMBLY.replace(
+        RIBBON_FROM,
+        r#"{"kind": "sadowsky", "B": 1.0, "zeta": 0.0}"#,
+    );
     assert_ne!(ribbon, ASSEMBLY);
     let (code, msg, _) = run("ribbon-good", &ribbon);
     assert_eq!(code, 0, "{msg}");

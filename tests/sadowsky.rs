@@ -74,7 +74,8 @@ fn moment_errors(r: &Results, zeta: f64) -> (f64, f64) {
         let (e1, e3) = (m1 * sign(&rod.kappa1), m3 * sign(&rod.omega));
         let norm = (e1 * e1 + e3 * e3).sqrt();
         for i in 0..rod.m1.len() {
-            let d = ((rod.m1[i] - e1).powi(2) + rod.m2[i].powi(2) + (rod.m3[i] - e3).powi(2)).sqrt();
+            let d =
+                ((rod.m1[i] - e1).powi(2) + rod.m2[i].powi(2) + (rod.m3[i] - e3).powi(2)).sqrt();
             let x = rod.s_curv[i] / joint_spacing;
             if (x - x.round()).abs() < 1e-9 {
                 half = half.max(d / norm);
@@ -96,20 +97,36 @@ fn assert_orders(errs: &[f64], what: &str) {
 #[test]
 fn regularized_ribbon_follows_the_closed_form_through_the_kink() {
     let ms = [4, 8, 16, 32];
-    let runs: Vec<Results> = ms.iter().map(|&m| solve(&scene(3, 0.2, m, 0.99, 12, "stay"))).collect();
+    let runs: Vec<Results> = ms
+        .iter()
+        .map(|&m| solve(&scene(3, 0.2, m, 0.99, 12, "stay")))
+        .collect();
     let errs: Vec<f64> = runs.iter().map(error).collect();
     eprintln!("zeta = 0.2: errors {errs:?}");
     assert!(errs[1] <= 3e-3, "err at m = 8: {}", errs[1]);
     assert_orders(&errs, "force");
     // steps bracket the kink closely on both sides (bisection of the crossing step)
     let hs: Vec<f64> = runs[1].steps.iter().map(|s| s.height.unwrap()).collect();
-    let below = hs.iter().filter(|&&h| h < FRAC_1_SQRT_2).fold(0.0f64, |a, &h| a.max(h));
-    let above = hs.iter().filter(|&&h| h > FRAC_1_SQRT_2).fold(1.0f64, |a, &h| a.min(h));
+    let below = hs
+        .iter()
+        .filter(|&&h| h < FRAC_1_SQRT_2)
+        .fold(0.0f64, |a, &h| a.max(h));
+    let above = hs
+        .iter()
+        .filter(|&&h| h > FRAC_1_SQRT_2)
+        .fold(1.0f64, |a, &h| a.min(h));
     eprintln!("kink bracketed by h = {below} and {above}");
-    assert!(above - below <= 0.99 / 12.0 / 8.0 + 1e-12, "{below} {above}");
+    assert!(
+        above - below <= 0.99 / 12.0 / 8.0 + 1e-12,
+        "{below} {above}"
+    );
     for r in &runs {
         for s in &r.steps {
-            assert_eq!(s.negative_eigenvalues, 0, "zeta = 0.2 is convex: h = {:?}", s.height);
+            assert_eq!(
+                s.negative_eigenvalues, 0,
+                "zeta = 0.2 is convex: h = {:?}",
+                s.height
+            );
         }
     }
     // internal moments: degenerate branch at h = 0.99, the other at h = 0.6
@@ -136,7 +153,13 @@ fn exact_ribbon_converges_at_every_step_and_stays_cylindrical() {
         let inertia: Vec<(f64, usize, usize)> = r
             .steps
             .iter()
-            .map(|s| (s.height.unwrap(), s.negative_eigenvalues, s.zero_eigenvalues))
+            .map(|s| {
+                (
+                    s.height.unwrap(),
+                    s.negative_eigenvalues,
+                    s.zero_eigenvalues,
+                )
+            })
             .collect();
         eprintln!("zeta = 0, m = {m}: (h, negative, zero) {inertia:?}");
         // the state stays cylindrical: no fraying of the joints' curvatures
@@ -145,7 +168,9 @@ fn exact_ribbon_converges_at_every_step_and_stays_cylindrical() {
             assert_eq!(jc.rod, "R0");
             assert_eq!(jc.s.len(), 8 - 1 + 2);
             let spread = |v: &[f64]| {
-                let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |a, &x| (a.0.min(x), a.1.max(x)));
+                let (lo, hi) = v
+                    .iter()
+                    .fold((f64::MAX, f64::MIN), |a, &x| (a.0.min(x), a.1.max(x)));
                 (hi - lo) / hi.abs().max(lo.abs())
             };
             assert!(spread(&jc.kappa1_hat) <= 1e-6, "{:?}", jc.kappa1_hat);
@@ -167,8 +192,13 @@ fn the_zeta_term_adds_no_force_in_the_limit() {
     };
     let mut spreads = vec![];
     for m in [8, 16] {
-        let f: Vec<f64> = [0.2, 0.02, 0.002, 0.0].iter().map(|&z| force(z, m)).collect();
-        let (lo, hi) = f.iter().fold((f64::MAX, f64::MIN), |a, &x| (a.0.min(x), a.1.max(x)));
+        let f: Vec<f64> = [0.2, 0.02, 0.002, 0.0]
+            .iter()
+            .map(|&z| force(z, m))
+            .collect();
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::MAX, f64::MIN), |a, &x| (a.0.min(x), a.1.max(x)));
         let spread = (hi - lo) / hi.abs();
         eprintln!("m = {m}: force_hat at h = 0.9 for zeta 0.2, 0.02, 0.002, 0: {f:?}, spread {spread:.3e}");
         spreads.push(spread);
@@ -199,7 +229,11 @@ fn ribbons_in_cases_1_2_4_complete_or_stop_with_a_message() {
             }
             for s in res["steps"].as_array().unwrap() {
                 for key in ["force_hat", "energy", "residual"] {
-                    assert!(s[key].as_f64().is_some_and(f64::is_finite), "{key}: {}", s[key]);
+                    assert!(
+                        s[key].as_f64().is_some_and(f64::is_finite),
+                        "{key}: {}",
+                        s[key]
+                    );
                 }
             }
         }
@@ -217,10 +251,19 @@ fn exact_ribbon_with_leave_finds_the_frayed_states_and_they_are_stable() {
         assert_eq!(s.negative_eigenvalues, 0, "h = {:?}", s.height);
         if let Some(sad) = &s.left_saddle {
             left += 1;
-            assert!(s.energy < sad.energy, "{} vs saddle {}", s.energy, sad.energy);
+            assert!(
+                s.energy < sad.energy,
+                "{} vs saddle {}",
+                s.energy,
+                sad.energy
+            );
         }
         // never above the cylindrical branch followed with `stay` at the same height
-        if let Some(c) = stay.steps.iter().find(|c| (c.height.unwrap() - s.height.unwrap()).abs() < 1e-12) {
+        if let Some(c) = stay
+            .steps
+            .iter()
+            .find(|c| (c.height.unwrap() - s.height.unwrap()).abs() < 1e-12)
+        {
             assert!(s.energy <= c.energy * (1.0 + 1e-12), "h = {:?}", s.height);
             eprintln!(
                 "h = {:.4}: cylindrical E = {:.9} F^ = {:.6} (negative {}), leave E = {:.9} F^ = {:.6}, kappa1_hat at joints {:.4}..{:.4}",
@@ -236,7 +279,11 @@ fn exact_ribbon_with_leave_finds_the_frayed_states_and_they_are_stable() {
         }
     }
     // the saddles of the `stay` run are where `leave` left
-    let saddles = stay.steps.iter().filter(|s| s.negative_eigenvalues > 0).count();
+    let saddles = stay
+        .steps
+        .iter()
+        .filter(|s| s.negative_eigenvalues > 0)
+        .count();
     eprintln!("stay: {saddles} saddle steps; leave: left {left} times");
     assert!(saddles == 0 || left >= 1);
 }

@@ -120,7 +120,10 @@ mod tests {
         };
         let g = grad_fd(x);
         for i in 0..3 {
-            assert!((w.g[i] - g[i]).abs() <= 1e-6 * (1.0 + g[i].abs()), "grad {i} at {x:?}");
+            assert!(
+                (w.g[i] - g[i]).abs() <= 1e-6 * (1.0 + g[i].abs()),
+                "grad {i} at {x:?}"
+            );
         }
         let mm = m.moments(x, &rest);
         assert_eq!(mm, w.g);
@@ -132,7 +135,10 @@ mod tests {
             for i in 0..3 {
                 let fd = (gp[i] - gq[i]) / (2.0 * h);
                 let an = w.h[i][j];
-                assert!((an - fd).abs() <= 1e-4 * (1.0 + fd.abs()), "hess {i}{j} at {x:?}: {an} vs {fd}");
+                assert!(
+                    (an - fd).abs() <= 1e-4 * (1.0 + fd.abs()),
+                    "hess {i}{j} at {x:?}: {an} vs {fd}"
+                );
             }
         }
     }

@@ -375,8 +375,15 @@ impl<'a> System<'a> {
             t.set_lambda(sys.s, l);
             sys.rhs(&sys.evaluate(&t, Order::Gradient), &t.multipliers)
         };
-        let (r1, r0) = (rhs_at(self, st.lambda + delta), rhs_at(self, st.lambda - delta));
-        let drhs: Vec<f64> = r1.iter().zip(&r0).map(|(a, b)| (a - b) / (2.0 * delta)).collect();
+        let (r1, r0) = (
+            rhs_at(self, st.lambda + delta),
+            rhs_at(self, st.lambda - delta),
+        );
+        let drhs: Vec<f64> = r1
+            .iter()
+            .zip(&r0)
+            .map(|(a, b)| (a - b) / (2.0 * delta))
+            .collect();
         let dz = self.fact.solve(&vals, &drhs);
         if dz.iter().any(|v| !v.is_finite()) {
             return None;
