@@ -2,3 +2,4 @@
 //! of helices.
 
 pub mod elastica;
+pub mod helix;

@@ -2,6 +2,8 @@
 //! (`rodnet bench`: speed against error, in [`bench`].)
 
 pub mod bench;
+pub mod figures;
+pub mod plot;
 
 use crate::cli::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 use crate::driver;
@@ -53,7 +55,52 @@ fn summary_row(name: &str, r: &Results) -> String {
     )
 }
 
+/// Solve one scene with a progress bar (terminal) or plain lines, and its
+/// initial configuration for the 3D views.
+fn run_scene(name: &str, scene: &Scene, dir: &Path) -> Result<figures::Run, String> {
+    use std::io::IsTerminal;
+    let pb = driver::problem(scene).map_err(|e| e.to_string())?;
+    let initial = crate::results::final_out(&pb.structure, &pb.state, &[], &[]);
+    let terminal = std::io::stderr().is_terminal();
+    let bar = indicatif::ProgressBar::new(scene.continuation.steps as u64);
+    if terminal {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{msg:40} [{bar:30}] {pos}/{len} steps {elapsed}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar.set_message(name.to_string());
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        eprintln!("reproduce: {name}");
+    }
+    let steps = scene.continuation.steps as f64;
+    let results = driver::solve(scene, Some(dir), false, |s| {
+        bar.set_position((s.lambda * steps).round() as u64)
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish();
+    if !terminal {
+        eprintln!(
+            "reproduce: {name}: {} in {:.2} s",
+            results.status, results.statistics.seconds
+        );
+    }
+    Ok(figures::Run {
+        scene: scene.clone(),
+        results,
+        initial,
+    })
+}
+
+/// Whether a scene's figure needs a Richardson error estimate (no closed form:
+/// the compression of Cases 1, 2, 4).
+fn needs_richardson(name: &str, scene: &Scene) -> bool {
+    name.starts_with("fig6-9")
+        && !matches!(scene.boundary, Some(crate::scene::format::Boundary::Case { case: 3 }))
+}
+
 pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
+    let t0 = std::time::Instant::now();
     let dir = scene_dir();
     let mut files: Vec<PathBuf> = match std::fs::read_dir(&dir) {
         Ok(rd) => rd
@@ -70,16 +117,9 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
         eprintln!("{}: {e}", out.display());
         return EXIT_OTHER;
     }
-    let mut md = String::from(
-        "# rodnet report\n\nEvery scene shipped in scenes/, solved by `rodnet reproduce`",
-    );
-    md.push_str(if quick_mode {
-        " --quick (coarse meshes, few steps).\n\n"
-    } else {
-        ".\n\n"
-    });
-    md.push_str("| scene | status | steps | final force | final energy | max residual | max constraint violation | negative eigenvalues (final) | seconds |\n|---|---|---|---|---|---|---|---|---|\n");
+    let mut table = String::from("| scene | status | steps | final force | final energy | max residual | max constraint violation | negative eigenvalues (final) | seconds |\n|---|---|---|---|---|---|---|---|---|\n");
     let mut code = EXIT_OK;
+    let mut runs = std::collections::BTreeMap::new();
     for f in &files {
         let name = f
             .file_stem()
@@ -95,13 +135,22 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
             }
         };
         let scene = if quick_mode { quick(scene) } else { scene };
-        eprintln!("reproduce: {name}");
-        match driver::solve(&scene, Some(&out.join(&name)), false, |_| {}) {
-            Ok(r) => {
-                if r.status != "complete" && code == EXIT_OK {
+        match run_scene(&name, &scene, &out.join(&name)) {
+            Ok(mut run) => {
+                if run.results.status != "complete" && code == EXIT_OK {
                     code = EXIT_INCOMPLETE;
                 }
-                let _ = writeln!(md, "{}", summary_row(&name, &r));
+                if needs_richardson(&name, &scene) {
+                    let fine = driver::refined(&scene).map_err(|e| e.to_string()).and_then(|s| {
+                        run_scene(&format!("{name} (2m)"), &s, &out.join(format!("{name}-refined")))
+                    });
+                    match fine {
+                        Ok(fine) => driver::add_richardson(&mut run.results, &fine.results),
+                        Err(e) => eprintln!("{name}: Richardson: {e}"),
+                    }
+                }
+                let _ = writeln!(table, "{}", summary_row(&name, &run.results));
+                runs.insert(name, run);
             }
             Err(e) => {
                 eprintln!("{name}: {e}");
@@ -109,13 +158,50 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
             }
         }
     }
+    let solve_seconds = t0.elapsed().as_secs_f64();
+    let figs = figures::all(&runs, out);
+    let mut md = String::from("# rodnet report: the paper's figures\n\n");
+    let _ = writeln!(
+        md,
+        "Made by `rodnet reproduce{}` from the scenes in scenes/ (n = 1, h0 = 0.64 L, K3 = 0.769, B2 = B1, m = 8 unless a scene says otherwise). Errors: the maximum over the steps of |F^ - F^exact| / max |F^exact| where a closed form exists (errata.md), else the Richardson estimate max |F_2m extrapolated - F_m| / max |F_m| from a solve on the doubled mesh.\n",
+        if quick_mode { " --quick (coarse meshes, few steps)" } else { "" }
+    );
+    md.push_str("## Summary\n\n| figure | scenes | measured error |\n|---|---|---|\n");
+    for f in figs.iter().flatten() {
+        let _ = writeln!(md, "| Fig. {} | {} | {} |", f.number, f.scenes.join(", "), f.error);
+    }
+    for f in figs.iter().filter_map(|f| f.as_ref().err()) {
+        let _ = writeln!(md, "| {f} | | not drawn |");
+        eprintln!("{f}");
+        if code == EXIT_OK {
+            code = EXIT_INCOMPLETE;
+        }
+    }
+    md.push('\n');
+    for f in figs.iter().flatten() {
+        let _ = writeln!(
+            md,
+            "## Fig. {}\n\n![Fig. {}]({})\n\n{} Scene files: {}. Error: {}.\n",
+            f.number,
+            f.number,
+            f.file,
+            f.caption,
+            f.scenes.iter().map(|s| format!("scenes/{s}.json")).collect::<Vec<_>>().join(", "),
+            f.error
+        );
+    }
+    let total = t0.elapsed().as_secs_f64();
+    let _ = writeln!(
+        md,
+        "## Runs\n\n{table}\nTotal: {total:.1} s ({solve_seconds:.1} s solving, {:.1} s drawing) on this machine.",
+        total - solve_seconds
+    );
     let report = out.join("REPORT.md");
     if let Err(e) = std::fs::write(&report, &md) {
         eprintln!("{}: {e}", report.display());
         return EXIT_OTHER;
     }
-    println!("{md}");
-    eprintln!("wrote {}", report.display());
+    eprintln!("wrote {} in {total:.1} s", report.display());
     code
 }
 
