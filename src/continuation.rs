@@ -25,6 +25,8 @@
 //! its lowest mode (inverse iteration from a fixed start vector), scaled to a
 //! largest displacement of 1e-2 L, with the sign that lowers the energy (plus if
 //! equal), and re-converged at the same lambda by descent; the saddle is recorded.
+//! With `leave`, a step on which Newton fails is retried by descent from the
+//! same predictor (a branch of stable states may end at a bifurcation).
 
 use crate::geometry::rotation::log_map;
 use crate::response::{self, Reaction};
@@ -340,10 +342,19 @@ pub fn run(
             trial = st.apply(s, &first_predictor(s, &st, target));
         }
         trial.set_lambda(s, target);
-        let (sol, rep) = match opts.method {
-            Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
-            Method::Lbfgs => crate::solver::lbfgs::solve(sys, trial, &opts.newton),
+        let (mut sol, mut rep) = match opts.method {
+            Method::Newton => sys.solve(trial.clone(), &opts.newton, Mode::Equilibrium),
+            Method::Lbfgs => crate::solver::lbfgs::solve(sys, trial.clone(), &opts.newton),
         };
+        // `leave`: a branch of stable states may end (it merges with another at a
+        // bifurcation); when Newton cannot follow it, descend to a minimum instead
+        let mut descended = false;
+        if !rep.converged && opts.on_saddle == OnSaddle::Leave && opts.method == Method::Newton {
+            let (s2, r2) = sys.solve(trial, &opts.newton, Mode::Descent);
+            if r2.converged {
+                (sol, rep, descended) = (s2, r2, true);
+            }
+        }
         if !rep.converged {
             // the smallest step is the grid step / 2^max_halvings
             if dl <= dl0 / f64::powi(2.0, opts.max_halvings as i32) * (1.0 + 1e-9) {
@@ -366,7 +377,6 @@ pub fn run(
             continue;
         }
         halvings = 0;
-        let mut sol = sol;
         let mut rec = record(sys, &sol, opts);
         let mut iterations = rep.iterations;
         let mut history = rep.residuals.clone();
@@ -390,7 +400,7 @@ pub fn run(
         rec.residual_floor = rec.residual_floor.map(|f| f.max(rep.floor));
         rec.residual_history = history;
         rec.seconds = t0.elapsed().as_secs_f64();
-        let jumped = rec.left_saddle.is_some();
+        let jumped = rec.left_saddle.is_some() || descended;
         if !jumped {
             prev = Some(st.clone());
         }

@@ -61,5 +61,40 @@ fn states_write_one_vtk_file_per_step() {
                 && text.contains("Name=\"omega\"")
         );
         assert!(text.trim_end().ends_with("</VTKFile>"));
+        assert_eq!(parsed_point_count(&text), 41);
     }
+}
+
+/// Parse a .vtp file with a real XML parser: the Piece's NumberOfPoints, checked
+/// against the number of coordinates in its Points array.
+fn parsed_point_count(text: &str) -> usize {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(text);
+    let (mut declared, mut in_points, mut coords) = (0usize, false, None);
+    loop {
+        match reader.read_event().expect("well-formed XML") {
+            Event::Start(e) if e.name().as_ref() == "Piece" => {
+                let a = e.try_get_attribute("NumberOfPoints").unwrap().unwrap();
+                declared = a.value.parse().unwrap();
+            }
+            Event::Start(e) if e.name().as_ref() == "Points" => in_points = true,
+            Event::End(e) if e.name().as_ref() == "Points" => in_points = false,
+            Event::Text(t) if in_points => {
+                let s = t.into_inner().to_string();
+                coords = Some(
+                    s.split_whitespace()
+                        .filter(|w| w.parse::<f64>().is_ok())
+                        .count(),
+                );
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    assert_eq!(
+        coords,
+        Some(3 * declared),
+        "Points array does not hold NumberOfPoints points"
+    );
+    declared
 }

@@ -79,7 +79,8 @@ mod tests {
         let (n, k3, h0) = (1.0, 0.769, 0.64);
         assert!(stress_free_force(n, k3, h0, h0).abs() < 1e-12);
         let d = 1e-6;
-        let slope = (stress_free_force(n, k3, h0, h0 + d) - stress_free_force(n, k3, h0, h0 - d)) / (2.0 * d);
+        let slope = (stress_free_force(n, k3, h0, h0 + d) - stress_free_force(n, k3, h0, h0 - d))
+            / (2.0 * d);
         let expect = 4.0 * PI * PI * (k3 + h0 * h0 / (1.0 - h0 * h0));
         assert!((slope - expect).abs() < 1e-6 * expect);
         // the ribbon is continuous at the kink, value 8 sqrt(2) pi^2 n^2
@@ -88,7 +89,10 @@ mod tests {
         assert!((ribbon_force(1.0, hk) - v).abs() < 1e-9);
         assert!((ribbon_force(1.0, hk + 1e-12) - v).abs() < 1e-9);
         // the ribbon's M1 and M3 are continuous there too (W is C^1)
-        let (a, b) = (ribbon_moments(1.0, 0.2, hk - 1e-9), ribbon_moments(1.0, 0.2, hk + 1e-9));
+        let (a, b) = (
+            ribbon_moments(1.0, 0.2, hk - 1e-9),
+            ribbon_moments(1.0, 0.2, hk + 1e-9),
+        );
         assert!((a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6);
         // K3 = 1: the plateau
         assert_eq!(straight_force(2.0, 1.0, 0.3), 0.0);

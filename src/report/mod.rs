@@ -60,13 +60,16 @@ fn summary_row(name: &str, r: &Results) -> String {
 fn run_scene(name: &str, scene: &Scene, dir: &Path) -> Result<figures::Run, String> {
     use std::io::IsTerminal;
     let pb = driver::problem(scene).map_err(|e| e.to_string())?;
-    let initial = crate::results::final_out(&pb.structure, &pb.state, &[], &[]);
+    let no_reactions = vec![[[0.0; 6]; 2]; pb.structure.joints.len()];
+    let initial = crate::results::final_out(&pb.structure, &pb.state, &[], &no_reactions);
     let terminal = std::io::stderr().is_terminal();
     let bar = indicatif::ProgressBar::new(scene.continuation.steps as u64);
     if terminal {
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{msg:40} [{bar:30}] {pos}/{len} steps {elapsed}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(
+                "{msg:40} [{bar:30}] {pos}/{len} steps {elapsed}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         bar.set_message(name.to_string());
     } else {
@@ -96,7 +99,10 @@ fn run_scene(name: &str, scene: &Scene, dir: &Path) -> Result<figures::Run, Stri
 /// the compression of Cases 1, 2, 4).
 fn needs_richardson(name: &str, scene: &Scene) -> bool {
     name.starts_with("fig6-9")
-        && !matches!(scene.boundary, Some(crate::scene::format::Boundary::Case { case: 3 }))
+        && !matches!(
+            scene.boundary,
+            Some(crate::scene::format::Boundary::Case { case: 3 })
+        )
 }
 
 pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
@@ -141,9 +147,15 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
                     code = EXIT_INCOMPLETE;
                 }
                 if needs_richardson(&name, &scene) {
-                    let fine = driver::refined(&scene).map_err(|e| e.to_string()).and_then(|s| {
-                        run_scene(&format!("{name} (2m)"), &s, &out.join(format!("{name}-refined")))
-                    });
+                    let fine = driver::refined(&scene)
+                        .map_err(|e| e.to_string())
+                        .and_then(|s| {
+                            run_scene(
+                                &format!("{name} (2m)"),
+                                &s,
+                                &out.join(format!("{name}-refined")),
+                            )
+                        });
                     match fine {
                         Ok(fine) => driver::add_richardson(&mut run.results, &fine.results),
                         Err(e) => eprintln!("{name}: Richardson: {e}"),
@@ -168,7 +180,13 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
     );
     md.push_str("## Summary\n\n| figure | scenes | measured error |\n|---|---|---|\n");
     for f in figs.iter().flatten() {
-        let _ = writeln!(md, "| Fig. {} | {} | {} |", f.number, f.scenes.join(", "), f.error);
+        let _ = writeln!(
+            md,
+            "| Fig. {} | {} | {} |",
+            f.number,
+            f.scenes.join(", "),
+            f.error.replace('|', "\\|")
+        );
     }
     for f in figs.iter().filter_map(|f| f.as_ref().err()) {
         let _ = writeln!(md, "| {f} | | not drawn |");
@@ -186,7 +204,11 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
             f.number,
             f.file,
             f.caption,
-            f.scenes.iter().map(|s| format!("scenes/{s}.json")).collect::<Vec<_>>().join(", "),
+            f.scenes
+                .iter()
+                .map(|s| format!("scenes/{s}.json"))
+                .collect::<Vec<_>>()
+                .join(", "),
             f.error
         );
     }

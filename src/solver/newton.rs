@@ -359,14 +359,15 @@ impl<'a> System<'a> {
     /// (target - lambda), applied with the prescribed values at `target`.
     /// Unlike moving only the prescribed values, it carries the whole structure
     /// along to first order (multipliers included). None if K cannot be factored
-    /// or `st` is not a strict minimum (negative or zero eigenvalues).
+    /// or `st` is singular (zero eigenvalues of the reduced Hessian).
     pub fn tangent_predictor(&mut self, st: &State, target: f64) -> Option<State> {
         let dl = target - st.lambda;
         let delta = 1e-4 * dl;
         let ev0 = self.evaluate(st, Order::Hessian);
-        // at a singular or unstable state the tangent is not unique (it may be a
-        // mechanism, e.g. the rigid tilt of a single stress-free helix in Case 3)
-        if self.inertia(&ev0, &st.multipliers) != (0, 0) {
+        // at a singular state the tangent is not unique (it may be a mechanism,
+        // e.g. the rigid tilt of a single stress-free helix in Case 3); at a
+        // regular saddle it is, and it continues the branch (`on_saddle: stay`)
+        if self.inertia(&ev0, &st.multipliers).1 > 0 {
             return None;
         }
         let vals = self.factor_with_shift(&ev0, &st.multipliers, Mode::Equilibrium, 0.0)?;
