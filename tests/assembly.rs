@@ -386,20 +386,30 @@ fn case3_pair_end_moments_follow_eq35() {
 /// axis while staying stable (no bifurcation on the path: negative_eigenvalues = 0
 /// with `leave`), the assembly stays axisymmetric and stable. Measured, not forced:
 /// the scan over n in the closing note found the same picture for n = 1 .. 3.
+/// Largest distance of the node centroid of the rods from the e3 axis.
+fn centroid_offset(pts: &[[f64; 3]]) -> f64 {
+    let (cx, cy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p[0], a.1 + p[1]));
+    (cx / pts.len() as f64).hypot(cy / pts.len() as f64)
+}
+
+fn final_points(r: &rodnet::results::Results) -> Vec<[f64; 3]> {
+    r.final_state
+        .rods
+        .iter()
+        .flat_map(|x| x.positions.iter().copied())
+        .collect()
+}
+
+/// Fig. 3 (n = 3, Case 1, eps 0 -> -0.5, `leave`): the single helix bends away
+/// from the axis (it drifts smoothly; its smallest eigenvalue stays positive,
+/// see the closing note of the scan n = 1..3), a run from a 1e-3 L imperfection
+/// along its first mode reaches the same offset, and the assembly stays on the
+/// axis and stable.
 #[test]
 fn fig3_single_helix_drifts_assembly_stays_on_axis() {
-    let centroid_offset = |r: &rodnet::results::Results| {
-        let pts: Vec<[f64; 3]> = r
-            .final_state
-            .rods
-            .iter()
-            .flat_map(|x| x.positions.iter().copied())
-            .collect();
-        let (cx, cy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p[0], a.1 + p[1]));
-        (cx / pts.len() as f64).hypot(cy / pts.len() as f64)
-    };
     let helix = Case {
         case: 1,
+        turns: 3.0,
         only: r#", "only": ["R0"]"#,
         ..C3
     };
@@ -409,14 +419,40 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     );
     let r = solve(&text);
     assert_eq!(r.status, "complete");
-    let off = centroid_offset(&r);
-    eprintln!("single helix: centroid offset {off:.4} L");
+    let off = centroid_offset(&final_points(&r));
+    eprintln!("single helix, n = 3: centroid offset {off:.4} L");
     assert!(r.steps.iter().all(|s| s.negative_eigenvalues == 0));
     assert!(off > 0.02, "single helix stayed on the axis: {off}");
+
+    // the same from a first-mode imperfection of 1e-3 L (largest lateral displacement)
+    let sc = rodnet::scene::parse(text.as_bytes()).unwrap();
+    let pb = rodnet::driver::problem(&sc).unwrap();
+    let s = &pb.structure;
+    let mut sys = rodnet::solver::System::new(s);
+    let ev = sys.evaluate(&pb.state, rodnet::system::Order::Hessian);
+    let mult = pb.state.multipliers.clone();
+    let lmin = sys.min_eigenvalue(&ev, &mult).unwrap();
+    let mode = sys.lowest_mode(&ev, &mult, lmin - 1e-3 * lmin.abs()).unwrap();
+    let dq = sys.to_full(&mode);
+    let lateral = (0..s.n_points)
+        .map(|p| dq[3 * p].hypot(dq[3 * p + 1]))
+        .fold(0.0, f64::max);
+    assert!(lateral > 0.0, "the first mode has no lateral part");
+    let scaled: Vec<f64> = dq.iter().map(|v| v * 1e-3 / lateral).collect();
+    let start = pb.state.apply(s, &scaled);
+    let out = rodnet::continuation::run(&mut sys, start, &rodnet::driver::options(&sc), |_, _, _| true);
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let pts: Vec<[f64; 3]> = (0..s.n_points)
+        .map(|p| [out.state.x[p][0], out.state.x[p][1], out.state.x[p][2]])
+        .collect();
+    let imperfect = centroid_offset(&pts);
+    eprintln!("single helix from a 1e-3 L first-mode imperfection: centroid offset {imperfect:.4} L");
+    assert!((imperfect - off).abs() <= 0.2 * off, "{imperfect} vs {off}");
+
     let assembly = Case { only: "", ..helix };
     let r = solve(&scene(&assembly, 8));
-    let off = centroid_offset(&r);
-    eprintln!("assembly: centroid offset {off:e} L");
+    let off = centroid_offset(&final_points(&r));
+    eprintln!("assembly, n = 3: centroid offset {off:e} L");
     assert!(r.steps.iter().all(|s| s.negative_eigenvalues == 0));
     assert!(off < 1e-12, "assembly left its axis: {off}");
 }
