@@ -103,13 +103,14 @@ pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepR
     let g = ev.lagrangian_gradient(&st.multipliers);
     let reactions = response::reactions(s, st, &g);
     let force = response::move_force(s, &reactions);
-    let (neg, zero) = sys.inertia(&ev, &st.multipliers);
+    let r = sys.residual(&ev, &st.multipliers);
+    let band = sys.zero_band(&r);
+    let (neg, zero) = sys.inertia_within(&ev, &st.multipliers, band);
     let min_eigenvalue = if opts.min_eigenvalue {
         sys.min_eigenvalue(&ev, &st.multipliers)
     } else {
         None
     };
-    let r = sys.residual(&ev, &st.multipliers);
     let residual = r.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
     let residual_floor = (residual > opts.newton.tolerance).then(|| sys.residual_floor(st, &ev));
     let grads = response::rod_gradients(s, st, &sys.layout);

@@ -92,6 +92,55 @@ fn case3_compression_follows_eq49_at_second_order() {
     assert_orders(&errs);
 }
 
+/// Spreads max/min - 1 over each rod (largest over the rods) of the nodes'
+/// distances to the axis, of |kappa1| and of |Omega| at eps = -0.5.
+fn cylindrical_spreads(r: &rodnet::results::Results) -> [f64; 3] {
+    let spread = |v: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = v.fold((f64::MAX, 0.0f64), |a, x| (a.0.min(x), a.1.max(x)));
+        hi / lo - 1.0
+    };
+    let mut out = [0.0f64; 3];
+    for rod in &r.final_state.rods {
+        let s = [
+            spread(&mut rod.positions.iter().map(|p| p[0].hypot(p[1]))),
+            spread(&mut rod.kappa1.iter().map(|k| k.abs())),
+            spread(&mut rod.omega.iter().map(|k| k.abs())),
+        ];
+        for k in 0..3 {
+            out[k] = out[k].max(s[k]);
+        }
+    }
+    out
+}
+
+/// Case 3 is a cylindrical deformation: the discrete state is screw-symmetric
+/// up to the cells next to joints and ends (half cells between a joint body and
+/// an edge, whose frame is tilted from the smooth frame by the chord-tangent angle).
+#[test]
+fn case3_is_cylindrical_up_to_second_order() {
+    let ms = [4, 8, 16];
+    let spreads: Vec<[f64; 3]> = ms
+        .iter()
+        .map(|&m| cylindrical_spreads(&solve(&scene(&C3, m))))
+        .collect();
+    eprintln!("Case 3 spreads (radius, kappa1, Omega) at m = 4, 8, 16: {spreads:?}");
+    for k in 0..3 {
+        let v: Vec<f64> = spreads.iter().map(|s| s[k]).collect();
+        assert!(v[1] <= 1e-3, "spread {k} at m = 8: {v:?}");
+        if v.iter().all(|&x| x <= 1e-10) {
+            continue;
+        }
+        if k == 0 {
+            // the radius spread falls faster, at third order (measured 3.0)
+            for w in v.windows(2) {
+                assert!(order(w[0], w[1]) >= 1.8, "radius spread {v:?}");
+            }
+        } else {
+            assert_orders(&v);
+        }
+    }
+}
+
 #[test]
 fn case3_extension_and_two_turns_follow_eq49() {
     let c = Case {
@@ -159,9 +208,14 @@ fn naturally_straight_rods_follow_eq57() {
         model,
         ..C3
     };
+    // at round-off at every m: the strain is the rotation vector of consecutive
+    // frames, and with B1 = B2 = B3 the energy of a cell is B theta^2/(2 l); on the
+    // screw-symmetric Case 3 state theta is the screw's turn 2 pi n/(cells per
+    // rod), whatever the height, so the discrete energy is constant
     let errs = convergence(&c, &[4, 8, 16], |_| 0.0, Some(4.0 * PI * PI));
-    assert!(errs[1] <= 3e-3, "plateau force at m = 8: {}", errs[1]);
-    assert_orders(&errs);
+    for e in &errs {
+        assert!(*e <= 1e-10, "plateau force not at round-off: {errs:?}");
+    }
 }
 
 #[test]
@@ -432,7 +486,9 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     let ev = sys.evaluate(&pb.state, rodnet::system::Order::Hessian);
     let mult = pb.state.multipliers.clone();
     let lmin = sys.min_eigenvalue(&ev, &mult).unwrap();
-    let mode = sys.lowest_mode(&ev, &mult, lmin - 1e-3 * lmin.abs()).unwrap();
+    let mode = sys
+        .lowest_mode(&ev, &mult, lmin - 1e-3 * lmin.abs())
+        .unwrap();
     let dq = sys.to_full(&mode);
     let lateral = (0..s.n_points)
         .map(|p| dq[3 * p].hypot(dq[3 * p + 1]))
@@ -440,13 +496,18 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     assert!(lateral > 0.0, "the first mode has no lateral part");
     let scaled: Vec<f64> = dq.iter().map(|v| v * 1e-3 / lateral).collect();
     let start = pb.state.apply(s, &scaled);
-    let out = rodnet::continuation::run(&mut sys, start, &rodnet::driver::options(&sc), |_, _, _| true);
+    let out =
+        rodnet::continuation::run(&mut sys, start, &rodnet::driver::options(&sc), |_, _, _| {
+            true
+        });
     assert!(out.failure.is_none(), "{:?}", out.failure);
     let pts: Vec<[f64; 3]> = (0..s.n_points)
         .map(|p| [out.state.x[p][0], out.state.x[p][1], out.state.x[p][2]])
         .collect();
     let imperfect = centroid_offset(&pts);
-    eprintln!("single helix from a 1e-3 L first-mode imperfection: centroid offset {imperfect:.4} L");
+    eprintln!(
+        "single helix from a 1e-3 L first-mode imperfection: centroid offset {imperfect:.4} L"
+    );
     assert!((imperfect - off).abs() <= 0.2 * off, "{imperfect} vs {off}");
 
     let assembly = Case { only: "", ..helix };

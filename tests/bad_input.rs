@@ -65,6 +65,7 @@ fn malformed_scenes_are_rejected_with_their_path() {
         ("joint-points-apart", GOOD.replace("\"mesh\"", "\"joints\": [{\"rods\": [\"A\", \"B\"], \"s\": [0.5, 0.2]}], \"mesh\"").replace("}}}],", "}}}, {\"name\": \"B\", \"shape\": {\"straight\": {\"from\": [0.5,-0.5,0], \"to\": [0.5,0.5,0]}}}],"), "apart"),
         ("joint-bad-kind", GOOD.replace("\"mesh\"", "\"joints\": [{\"rods\": [\"A\", \"B\"], \"s\": [0.5, 0.5], \"kind\": \"glue\"}], \"mesh\"").replace("}}}],", "}}}, {\"name\": \"B\", \"shape\": {\"straight\": {\"from\": [0.5,-0.5,0], \"to\": [0.5,0.5,0]}}}],"), "joints[0].kind"),
         ("d2-on-straight", GOOD.replace("}}}],", "}}, \"d2\": [[0,0,1]]}],"), "rods[0].d2"),
+        ("mesh-too-coarse", GOOD.replace("{\"straight\": {\"from\": [0,0,0], \"to\": [1,0,0]}}", "{\"helix\": {\"radius\": 0.1, \"pitch\": 0.3, \"turns\": 3.5}}"), "too coarse"),
         ("helix-base-overflow", GOOD.replace("{\"straight\": {\"from\": [0,0,0], \"to\": [1,0,0]}}", "{\"helix\": {\"radius\": 1e308, \"pitch\": 1, \"turns\": 1}}"), "rods[0].shape"),
     ];
     assert!(cases.len() >= 12);

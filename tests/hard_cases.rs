@@ -127,12 +127,35 @@ fn almost_straight_and_single_step() {
     assert!(e <= 5e-3, "{e}");
     // Case 1 in one step: the tangent predictor is not enough, the step control
     // halves, and the equilibrium reached is the one of the 25-step path
-    let one = solve(&assembly(1, 4, 1.0, r#""to_strain": -0.5"#, 1, 1.0, 0.769, 8, ""));
-    let many = solve(&assembly(1, 4, 1.0, r#""to_strain": -0.5"#, 25, 1.0, 0.769, 8, ""));
+    let one = solve(&assembly(
+        1,
+        4,
+        1.0,
+        r#""to_strain": -0.5"#,
+        1,
+        1.0,
+        0.769,
+        8,
+        "",
+    ));
+    let many = solve(&assembly(
+        1,
+        4,
+        1.0,
+        r#""to_strain": -0.5"#,
+        25,
+        1.0,
+        0.769,
+        8,
+        "",
+    ));
     assert_eq!(one.status, "complete", "{:?}", one.failure);
     finite(&one);
     report("single step, Case 1", &one, None);
-    assert!(one.steps.len() > 1, "no halving needed: the test no longer tests the step control");
+    assert!(
+        one.steps.len() > 1,
+        "no halving needed: the test no longer tests the step control"
+    );
     let (f1, f25) = (
         one.steps.last().unwrap().force.unwrap(),
         many.steps.last().unwrap().force.unwrap(),

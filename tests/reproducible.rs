@@ -45,7 +45,9 @@ fn results_are_bit_identical_across_runs_and_threads() {
 #[test]
 fn states_write_one_vtk_file_per_step() {
     let (code, v, dir) = run_cli(
-        &SCENE.replace("\"edges\": 2500", "\"edges\": 40"),
+        &SCENE
+            .replace("\"edges\": 2500", "\"edges\": 40")
+            .replace("\"turns\": 20", "\"turns\": 2"),
         &["--states"],
     );
     assert_eq!(code, Some(0));

@@ -6,22 +6,25 @@
 //! reference frame transported from the last state, material angle theta) or the
 //! frame of a rigid body (a support or a joint: rotation vector w about its own
 //! axes, and an optional pin angle beta about its d2). With l the Voronoi length
-//! (half of each adjacent edge; half an edge when one side is a body):
+//! (half of each adjacent edge; half an edge when one side is a body), the
+//! strains are the rotation vector of the relative rotation from A to B, per l:
 //!
-//!   kb     = 2 dA3 x dB3 / (1 + dA3.dB3)              (curvature binormal)
-//!   kappa1 = kb.(dA1 + dB1)/(2 l),   kappa2 = kb.(dA2 + dB2)/(2 l)
-//!   m      = signed angle from P(dA1) to dB1 about dB3 (P: parallel transport dA3 -> dB3)
-//!   Omega  = m / l,                  E = l W(kappa1, kappa2, Omega)
+//!   Q_ij = dA_i . dB_j,   w = theta/(2 sin theta) (Q32 - Q23, Q13 - Q31, Q21 - Q12)
+//!   (kappa1, kappa2, Omega) = w / l,    E = l W(kappa1, kappa2, Omega)
 //!
-//! kb approximates l (kappa1 d1 + kappa2 d2) = l d3 x d3', so kappa1 = d2'.d3 and
-//! kappa2 = d3'.d1; m > 0 when d1 turns towards d2, so Omega = d1'.d2.
+//! With d_i' = u x d_i and u = kappa1 d1 + kappa2 d2 + Omega d3 this gives
+//! kappa1 = d2'.d3, kappa2 = d3'.d1, Omega = d1'.d2 (the paper's signs). Unlike the
+//! curvature binormal 2 tan(phi/2) and the parallel-transport twist of Bergou et
+//! al., it is exact for frames turning at a constant rate, so the half cells at
+//! joints and ends (length h/2) and the full cells (h) agree on a helix, and the
+//! discrete Case 3 state is screw-symmetric up to the chord-tangent tilt of the
+//! edge frames. Both measures are O(h^2) accurate.
 
 use crate::energy::model::Material;
 use crate::energy::scalar::Scalar;
 use crate::geometry::rotation::{rotate_about, rotate_truncated};
 use crate::geometry::vec3::{transport, V3};
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::PI;
 
 /// The four local variables of one side of a stencil and where its frame comes from.
 #[derive(Clone, Debug)]
@@ -90,27 +93,61 @@ impl FrameData {
     }
 }
 
-/// Strains (kappa1, kappa2, Omega) between two frames with Voronoi length l;
-/// `winding` adds 2 pi winding to the twist angle.
-pub fn strains<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3], l: f64, winding: i32) -> [T; 3] {
-    let kb = fa[2]
-        .cross(&fb[2])
-        .scale(T::cst(2.0) / (fa[2].dot(&fb[2]) + 1.0));
-    let k1 = kb.dot(&fa[0].add(&fb[0])) / (2.0 * l);
-    let k2 = kb.dot(&fa[1].add(&fb[1])) / (2.0 * l);
-    let p = transport(&fa[2], &fb[2], &fa[0]);
-    let m = p.cross(&fb[0]).dot(&fb[2]).atan2(p.dot(&fb[0])) + 2.0 * PI * winding as f64;
-    [k1, k2, m / l]
+/// theta/(2 sin theta) as a smooth function of c = cos theta, theta in [0, pi):
+/// near c = 1 by its series in x = 1 - c, theta/sin theta = sum_k a_k x^k with
+/// a_k = 2^k (k!)^2/(2k+1)! (truncation error below 1e-19 for x < 1e-2, also in
+/// the first two derivatives), else atan2(sin, cos)/sin.
+fn half_angle_ratio<T: Scalar>(c: T) -> T {
+    let x = T::cst(1.0) - c;
+    if x.val() < 1e-2 {
+        const A: [f64; 8] = [
+            1.0,
+            1.0 / 3.0,
+            2.0 / 15.0,
+            2.0 / 35.0,
+            8.0 / 315.0,
+            8.0 / 693.0,
+            16.0 / 3003.0,
+            16.0 / 6435.0,
+        ];
+        let mut p = T::cst(A[7]);
+        for a in A[..7].iter().rev() {
+            p = p * x + *a;
+        }
+        p * 0.5
+    } else {
+        let sin = (T::cst(1.0) - c * c).sqrt();
+        sin.atan2(c) / sin * 0.5
+    }
 }
 
-/// One stencil: the two frame sources, Voronoi length, rest strains, winding.
+/// Strains (kappa1, kappa2, Omega) between two frames with Voronoi length l: the
+/// rotation vector w of the relative rotation Q = A^T B (Q_ij = dA_i . dB_j, the
+/// rotation from frame A to frame B in A's material axes, which are also its
+/// components in B's), divided by l:
+///   w = theta/(2 sin theta) (Q32 - Q23, Q13 - Q31, Q21 - Q12),  cos theta = (tr Q - 1)/2.
+/// For frames that turn with a constant Darboux vector u (d_i' = u x d_i) this is
+/// exactly u = (kappa1, kappa2, Omega) whatever l, so cells of different lengths
+/// (the half cells at joints and ends) agree on a helix. Valid for relative
+/// rotations below pi per cell.
+pub fn strains<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3], l: f64) -> [T; 3] {
+    let q = |i: usize, j: usize| fa[i].dot(&fb[j]);
+    let c = (q(0, 0) + q(1, 1) + q(2, 2) - 1.0) * 0.5;
+    let f = half_angle_ratio(c) / l;
+    [
+        (q(2, 1) - q(1, 2)) * f,
+        (q(0, 2) - q(2, 0)) * f,
+        (q(1, 0) - q(0, 1)) * f,
+    ]
+}
+
+/// One stencil: the two frame sources, Voronoi length, rest strains.
 #[derive(Clone, Debug)]
 pub struct StencilInput<'a> {
     pub a: FrameData,
     pub b: FrameData,
     pub l: f64,
     pub rest: [f64; 3],
-    pub winding: i32,
     pub material: &'a Material,
 }
 
@@ -124,7 +161,7 @@ impl StencilInput<'_> {
     pub fn strains_of<T: Scalar>(&self, v: &[T; 8]) -> [T; 3] {
         let fa = self.a.frame(&v[0..4]);
         let fb = self.b.frame(&v[4..8]);
-        strains(&fa, &fb, self.l, self.winding)
+        strains(&fa, &fb, self.l)
     }
 
     /// E = l W(strains): the stencil's energy as a function of its 8 variables.
@@ -247,7 +284,7 @@ mod tests {
             (0.3, 0.2, false),
             (2.6, 1.1, false),  // strongly bent
             (1e-5, 0.0, false), // almost aligned
-            (1e-7, 3.0, false), // almost aligned, strongly twisted
+            (1e-7, 2.0, false), // almost aligned, strongly twisted
             (1.2, -2.9, true),  // rest far from the current state
             (0.7, 0.4, true),
         ];
@@ -273,7 +310,6 @@ mod tests {
                     b,
                     l,
                     rest,
-                    winding: 0,
                     material: &m,
                 };
                 let (eg, eh) = check(&inp);
@@ -306,7 +342,6 @@ mod tests {
                         b: bb,
                         l: 0.5 * l,
                         rest: [1.0, -3.0, 2.0],
-                        winding: 0,
                         material: &m,
                     };
                     let (eg, eh) = check(&inp);
@@ -328,21 +363,37 @@ mod tests {
         let rot = |w: Vector3<f64>| exp_map(&w) * fa;
         let as_v3 =
             |m: Matrix3<f64>| -> [V3<f64>; 3] { [0, 1, 2].map(|k| V3::cst(&m.column(k).into())) };
-        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(a, 0.0, 0.0))), l, 0);
+        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(a, 0.0, 0.0))), l);
         // rotating about d1 by +a sends d2 towards +d3: d2'.d3 = a/l
-        // (the discrete curvature is 2 tan(a/2)/l: relative error a^2/12 ~ 1e-7)
         assert!(
-            (k[0] - a / l).abs() < 1e-6 * a / l && k[1].abs() < 1e-12 && k[2].abs() < 1e-9,
+            (k[0] - a / l).abs() < 1e-12 * a / l && k[1].abs() < 1e-12 && k[2].abs() < 1e-9,
             "{k:?}"
         );
         // about d2 by +a sends d3 towards +d1: kappa2 = d3'.d1 = a/l
-        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, a, 0.0))), l, 0);
+        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, a, 0.0))), l);
         assert!(
-            (k[1] - a / l).abs() < 1e-6 * a / l && k[0].abs() < 1e-12,
+            (k[1] - a / l).abs() < 1e-12 * a / l && k[0].abs() < 1e-12,
             "{k:?}"
         );
         // about d3 by +a sends d1 towards +d2: Omega = d1'.d2 = a/l
-        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, 0.0, a))), l, 0);
+        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, 0.0, a))), l);
         assert!((k[2] - a / l).abs() < 1e-12 && k[0].abs() < 1e-12, "{k:?}");
+        // any rotation, also a large one and from a turned frame: the strains are
+        // exactly its rotation vector in A's axes over l (both branches of theta/sin theta)
+        let base = exp_map(&Vector3::new(0.4, -1.1, 0.7));
+        for w in [
+            Vector3::new(0.3, -0.2, 0.5),
+            Vector3::new(1e-3, 2e-3, -1e-3),
+            Vector3::new(-1.5, 0.9, 1.2),
+        ] {
+            let fb = base * exp_map(&w);
+            let k = strains(&as_v3(base), &as_v3(fb), l);
+            for i in 0..3 {
+                assert!(
+                    (k[i] - w[i] / l).abs() < 1e-12 * w.norm() / l,
+                    "{k:?} vs {w:?}"
+                );
+            }
+        }
     }
 }

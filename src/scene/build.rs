@@ -73,6 +73,35 @@ pub fn curve(r: &RodDef) -> Curve {
 
 /// Build the structure of a scene.
 pub fn structure(scene: &Scene) -> Result<(Structure, State), SceneError> {
+    let (s, st) = structure_unchecked(scene)?;
+    check_mesh_resolution(&s, &st)?;
+    Ok((s, st))
+}
+
+/// Largest relative rotation of consecutive frames in the initial state (rad)
+/// that a mesh may have: the strain measure (the rotation vector of the relative
+/// rotation) needs it below pi, and a cell turning by more than about 2.5 rad
+/// does not resolve the curve anyway.
+pub const MAX_CELL_ROTATION: f64 = 2.5;
+
+fn check_mesh_resolution(s: &Structure, st: &State) -> Result<(), SceneError> {
+    for (i, x) in s.stencils.iter().enumerate() {
+        let k = st.strains(s, i);
+        let angle = (k[0] * k[0] + k[1] * k[1] + k[2] * k[2]).sqrt() * x.length;
+        if !(angle <= MAX_CELL_ROTATION) {
+            return Err(SceneError::new(
+                "mesh",
+                format!(
+                    "too coarse for rod {}: consecutive frames at s = {:.4} turn by {angle:.2} rad (at most {MAX_CELL_ROTATION}); use more edges",
+                    s.rods[x.rod].name, x.s
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> {
     if let Some(a) = &scene.assembly {
         return super::assembly::structure(scene, a);
     }

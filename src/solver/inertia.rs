@@ -6,6 +6,7 @@
 //! count_below(sigma) = (negative pivots of the KKT matrix with K - sigma D) - m
 //! is the number of eigenvalues below sigma. With tau = [`ZERO_TOLERANCE`]:
 //! negative_eigenvalues = count_below(-tau), zero_eigenvalues = count_below(tau) - count_below(-tau).
+//! For a converged step tau is widened by the residual (see [`System::zero_band`]).
 //! The smallest eigenvalue is found by bisection on count_below, and its mode by
 //! inverse iteration from a fixed start vector (no random numbers).
 
@@ -27,10 +28,25 @@ impl System<'_> {
         )
     }
 
-    /// (negative_eigenvalues, zero_eigenvalues).
+    /// (negative_eigenvalues, zero_eigenvalues) with the zero band +-tau.
     pub fn inertia(&mut self, ev: &Evaluation, mult: &[f64]) -> (usize, usize) {
-        let neg = self.count_below(ev, mult, -ZERO_TOLERANCE);
-        let below = self.count_below(ev, mult, ZERO_TOLERANCE);
+        self.inertia_within(ev, mult, ZERO_TOLERANCE)
+    }
+
+    /// The zero band of a state with scaled residual r: tau + |r|_1. At a state
+    /// that is not an exact equilibrium, the Hessian along an exact symmetry of
+    /// the energy (e.g. turning a buckled rod with B1 = B2 about its end-to-end
+    /// axis) is not zero but -g.y'' (from d^2/dt^2 E(R(t) y) = 0), of the order of
+    /// the residual summed over the degrees of freedom: such an eigenvalue cannot
+    /// be told from zero. For Newton's states (|r|_1 ~ 1e-9) this is tau.
+    pub fn zero_band(&self, residual: &[f64]) -> f64 {
+        ZERO_TOLERANCE + residual.iter().map(|v| v.abs()).sum::<f64>()
+    }
+
+    /// (negative_eigenvalues, zero_eigenvalues) with the zero band +-tau.
+    pub fn inertia_within(&mut self, ev: &Evaluation, mult: &[f64], tau: f64) -> (usize, usize) {
+        let neg = self.count_below(ev, mult, -tau);
+        let below = self.count_below(ev, mult, tau);
         match (neg, below) {
             (Some(n), Some(b)) => (n, b.saturating_sub(n)),
             (Some(n), None) => (n, 1),

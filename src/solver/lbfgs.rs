@@ -124,6 +124,18 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         let r = sys.residual(&ev, &st.multipliers);
         let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         if sys.stop(&st, &ev, rn, opts.tolerance, floor, &mut rep) {
+            // the least-squares multipliers of the final state, if they explain
+            // its forces better (the inertia of the state depends on them)
+            if let Some(mu) = sys.multiplier_estimate(&st, &ev) {
+                let norm = |m: &[f64]| {
+                    sys.residual(&ev, m)
+                        .iter()
+                        .fold(0.0f64, |a, v| a.max(v.abs()))
+                };
+                if norm(&mu) < rn {
+                    st.multipliers = mu;
+                }
+            }
             return (st, rep);
         }
         // Jacobi scaling from the diagonal of the augmented Hessian
@@ -182,7 +194,7 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         let ls = HagerZhangLineSearch::new();
         let solver = match LBFGS::new(ls, 10)
             .with_tolerance_grad(gtol)
-            .and_then(|s| s.with_tolerance_cost(1e-17 * cost_scale))
+            .and_then(|s| s.with_tolerance_cost(0.0))
         {
             Ok(s) => s,
             Err(e) => {

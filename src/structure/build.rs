@@ -576,7 +576,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     };
     let n_st = structure.stencils.len();
     let n_c = structure.constraints.len();
-    let mut state = State {
+    let state = State {
         lambda: 0.0,
         x,
         theta: vec![0.0; n_edges],
@@ -584,13 +584,8 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         u_ref: frames.iter().map(|f| f.column(0).into()).collect(),
         body_frames,
         pin_angles: vec![0.0; n_bodies],
-        windings: vec![0; n_st],
-        twist: vec![0.0; n_st],
         multipliers: vec![0.0; n_c],
     };
-    for i in 0..n_st {
-        state.twist[i] = state.strains(&structure, i)[2] * structure.stencils[i].length;
-    }
     if net.rest == Rest::Initial {
         for i in 0..n_st {
             structure.stencils[i].rest = state.strains(&structure, i);

@@ -5,15 +5,13 @@
 //! one (Bergou et al. 2010), so every evaluation happens at a transported reference
 //! and the stencil's derivatives (which differentiate through this transport) are
 //! those of the energy as a function of the unknowns. Body frames are rotated by
-//! the exponential map of their rotation increments. Twist windings are updated
-//! so that each stencil's twist angle changes continuously.
+//! the exponential map of their rotation increments.
 
 use super::{Side, Structure};
 use crate::energy::stencil::{FrameData, StencilInput};
 use crate::geometry::curves::transport_f64;
 use crate::geometry::rotation::{exp_map, orthonormalize};
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use std::f64::consts::PI;
 
 #[derive(Clone, Debug)]
 pub struct State {
@@ -24,8 +22,6 @@ pub struct State {
     pub u_ref: Vec<Vector3<f64>>,
     pub body_frames: Vec<Matrix3<f64>>,
     pub pin_angles: Vec<f64>,
-    pub windings: Vec<i32>,
-    pub twist: Vec<f64>,
     pub multipliers: Vec<f64>,
 }
 
@@ -71,7 +67,6 @@ impl State {
             b: self.frame_data(s, &st.b),
             l: st.length,
             rest: st.rest,
-            winding: self.windings[i],
             material: &s.material,
         }
     }
@@ -116,7 +111,6 @@ impl State {
             n.pin_angles[b] += dq[d.body(b, 3)];
         }
         n.transport_references(s);
-        n.update_windings(s);
         n
     }
 
@@ -127,16 +121,6 @@ impl State {
             let u = transport_f64(&self.t_ref[e], &t, &self.u_ref[e]);
             self.u_ref[e] = (u - t * t.dot(&u)).normalize();
             self.t_ref[e] = t;
-        }
-    }
-
-    /// Choose each stencil's winding so that its twist angle moves by less than pi.
-    pub fn update_windings(&mut self, s: &Structure) {
-        for i in 0..s.stencils.len() {
-            let m = self.strains(s, i)[2] * s.stencils[i].length;
-            let jump = ((m - self.twist[i]) / (2.0 * PI)).round() as i32;
-            self.windings[i] -= jump;
-            self.twist[i] = m - 2.0 * PI * jump as f64;
         }
     }
 
@@ -154,6 +138,5 @@ impl State {
         }
         self.lambda = lambda;
         self.transport_references(s);
-        self.update_windings(s);
     }
 }
