@@ -94,6 +94,31 @@ impl<const N: usize> Dual1<N> {
     }
 }
 
+impl<const N: usize> Dual1<N> {
+    /// A value depending on M variables, as one depending on N: variable i becomes offset + i.
+    pub fn lift<const M: usize>(x: Dual1<M>, offset: usize) -> Self {
+        let mut g = [0.0; N];
+        g[offset..offset + M].copy_from_slice(&x.g);
+        Self { v: x.v, g }
+    }
+}
+
+impl<const N: usize> Dual2<N> {
+    /// A value depending on M variables, as one depending on N: variable i becomes offset + i.
+    pub fn lift<const M: usize>(x: Dual2<M>, offset: usize) -> Self {
+        let mut out = Self {
+            v: x.v,
+            g: [0.0; N],
+            h: [[0.0; N]; N],
+        };
+        out.g[offset..offset + M].copy_from_slice(&x.g);
+        for i in 0..M {
+            out.h[offset + i][offset..offset + M].copy_from_slice(&x.h[i]);
+        }
+        out
+    }
+}
+
 impl<const N: usize> Dual2<N> {
     /// The i-th independent variable with value v.
     pub fn var(v: f64, i: usize) -> Self {
@@ -106,20 +131,19 @@ impl<const N: usize> Dual2<N> {
         }
     }
     #[inline]
-    fn chain(self, f: f64, df: f64, d2f: f64) -> Self {
-        let mut out = Self {
-            v: f,
-            g: [0.0; N],
-            h: [[0.0; N]; N],
-        };
+    fn chain(mut self, f: f64, df: f64, d2f: f64) -> Self {
+        // in place, upper triangle mirrored (row i reads g[j], j >= i, not yet scaled)
         for i in 0..N {
-            out.g[i] = df * self.g[i];
             let gi = d2f * self.g[i];
-            for j in 0..N {
-                out.h[i][j] = df * self.h[i][j] + gi * self.g[j];
+            for j in i..N {
+                let x = df * self.h[i][j] + gi * self.g[j];
+                self.h[i][j] = x;
+                self.h[j][i] = x;
             }
+            self.g[i] *= df;
         }
-        out
+        self.v = f;
+        self
     }
 }
 
@@ -272,22 +296,23 @@ impl<const N: usize> Mul<f64> for Dual2<N> {
 impl<const N: usize> Mul for Dual2<N> {
     type Output = Self;
     #[inline]
-    fn mul(self, b: Self) -> Self {
-        let mut out = Self {
-            v: self.v * b.v,
-            g: [0.0; N],
-            h: [[0.0; N]; N],
-        };
+    fn mul(self, mut b: Self) -> Self {
+        // in place in b (no zeroed temporary); the Hessian is symmetric, so the
+        // upper triangle is computed and mirrored
+        let (bv, bg) = (b.v, b.g);
         for i in 0..N {
-            out.g[i] = self.v * b.g[i] + b.v * self.g[i];
-            for j in 0..N {
-                out.h[i][j] = self.v * b.h[i][j]
-                    + b.v * self.h[i][j]
-                    + self.g[i] * b.g[j]
-                    + b.g[i] * self.g[j];
+            for j in i..N {
+                let x = self.v * b.h[i][j]
+                    + bv * self.h[i][j]
+                    + self.g[i] * bg[j]
+                    + bg[i] * self.g[j];
+                b.h[i][j] = x;
+                b.h[j][i] = x;
             }
+            b.g[i] = self.v * bg[i] + bv * self.g[i];
         }
-        out
+        b.v = self.v * bv;
+        b
     }
 }
 

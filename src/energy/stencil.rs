@@ -21,7 +21,7 @@
 //! edge frames. Both measures are O(h^2) accurate.
 
 use crate::energy::model::Material;
-use crate::energy::scalar::Scalar;
+use crate::energy::scalar::{Dual1, Dual2, Scalar};
 use crate::geometry::rotation::{rotate_about, rotate_truncated};
 use crate::geometry::vec3::{transport, V3};
 use nalgebra::{Matrix3, Vector3};
@@ -166,15 +166,42 @@ impl StencilInput<'_> {
 
     /// E = l W(strains): the stencil's energy as a function of its 8 variables.
     pub fn energy_of<T: Scalar>(&self, v: &[T; 8]) -> T {
-        let [k1, k2, om] = self.strains_of(v);
+        let fa = self.a.frame(&v[0..4]);
+        let fb = self.b.frame(&v[4..8]);
+        self.energy_from_frames(&fa, &fb)
+    }
+
+    fn energy_from_frames<T: Scalar>(&self, fa: &[V3<T>; 3], fb: &[V3<T>; 3]) -> T {
+        let [k1, k2, om] = strains(fa, fb, self.l);
         self.material.density(k1, k2, om, &self.rest) * self.l
+    }
+
+    /// E with its gradient, the same as `energy_of` on `Dual1<8>` variables but
+    /// cheaper: each frame depends only on its own side's 4 variables, so it is
+    /// computed with 4-variable duals and lifted into 8 for the strains.
+    pub fn with_gradient(&self) -> Dual1<8> {
+        let side = |f: &FrameData, offset: usize| {
+            let v = f.values();
+            let x: [Dual1<4>; 4] = std::array::from_fn(|k| Dual1::var(v[k], k));
+            f.frame(&x).map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c, offset))))
+        };
+        self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
+    }
+
+    /// E with its gradient and Hessian (as `with_gradient`, second order).
+    pub fn with_hessian(&self) -> Dual2<8> {
+        let side = |f: &FrameData, offset: usize| {
+            let v = f.values();
+            let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
+            f.frame(&x).map(|d| V3(d.0.map(|c| Dual2::<8>::lift(c, offset))))
+        };
+        self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::energy::scalar::{Dual1, Dual2};
     use crate::geometry::curves::frame_from;
     use crate::geometry::rotation::exp_map;
     use crate::testing::{derivative, SplitMix64};
@@ -349,6 +376,37 @@ mod tests {
                         eg < 1e-6 && eh < 1e-6,
                         "pinned {pinned} bend {bend}: gradient {eg:e}, Hessian {eh:e}"
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn side_by_side_derivatives_equal_the_full_ones() {
+        let mut rng = SplitMix64(11);
+        let m = material();
+        for pinned in [false, true] {
+            let ea = Vector3::new(0.3, 0.05, 0.02);
+            let eb = Vector3::new(0.28, 0.09, -0.04);
+            for b_side in [edge(eb, 0.4, &mut rng), body(&mut rng, pinned, &eb.normalize())] {
+                let inp = StencilInput {
+                    a: edge(ea, -0.2, &mut rng),
+                    b: b_side,
+                    l: 0.3,
+                    rest: [0.1, -0.2, 0.3],
+                    material: &m,
+                };
+                let v = inp.values();
+                let full1 = inp.energy_of(&std::array::from_fn::<Dual1<8>, 8, _>(|k| Dual1::var(v[k], k)));
+                let full2 = inp.energy_of(&std::array::from_fn::<Dual2<8>, 8, _>(|k| Dual2::var(v[k], k)));
+                let (g, h) = (inp.with_gradient(), inp.with_hessian());
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+                assert!(close(g.v, full1.v) && close(h.v, full2.v));
+                for i in 0..8 {
+                    assert!(close(g.g[i], full1.g[i]) && close(h.g[i], full2.g[i]));
+                    for j in 0..8 {
+                        assert!(close(h.h[i][j], full2.h[i][j]), "{i} {j}");
+                    }
                 }
             }
         }

@@ -4,7 +4,6 @@
 //! result does not depend on the number of threads).
 
 use super::layout::Layout;
-use crate::energy::scalar::{Dual1, Dual2};
 use crate::structure::{constraints, State, Structure};
 use rayon::prelude::*;
 
@@ -49,8 +48,7 @@ fn local(s: &Structure, layout: &Layout, st: &State, i: usize, order: Order) -> 
             h: vec![],
         },
         Order::Gradient => {
-            let vars: [Dual1<8>; 8] = std::array::from_fn(|k| Dual1::var(v[k], k));
-            let r = inp.energy_of(&vars);
+            let r = inp.with_gradient();
             let mut g = vec![0.0; n];
             for &(k, p, c) in &map.terms {
                 g[p] += c * r.g[k];
@@ -62,8 +60,7 @@ fn local(s: &Structure, layout: &Layout, st: &State, i: usize, order: Order) -> 
             }
         }
         Order::Hessian => {
-            let vars: [Dual2<8>; 8] = std::array::from_fn(|k| Dual2::var(v[k], k));
-            let r = inp.energy_of(&vars);
+            let r = inp.with_hessian();
             let mut g = vec![0.0; n];
             let mut h = vec![0.0; n * n];
             for &(k, p, c) in &map.terms {
