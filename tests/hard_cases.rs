@@ -108,7 +108,24 @@ fn almost_straight_and_single_step() {
     ));
     assert_eq!(r.status, "complete");
     finite(&r);
-    report("extension to 0.999", &r, Some(err(&r, 1.0, 0.769)));
+    let e8 = err(&r, 1.0, 0.769);
+    report("extension to 0.999", &r, Some(e8));
+    // the error is amplified by 1/(1 - h^2) = 500 near the straight state but it
+    // falls at second order (measured 0.152, 0.0325, 0.0078 at m = 8, 16, 32)
+    let r16 = solve(&assembly(
+        3,
+        4,
+        1.0,
+        r#""to_height": 0.999"#,
+        40,
+        1.0,
+        0.769,
+        16,
+        "",
+    ));
+    let e16 = err(&r16, 1.0, 0.769);
+    report("extension to 0.999, m = 16", &r16, Some(e16));
+    assert!((e8 / e16).log2() >= 1.8, "{e8} {e16}");
     // one step from eps = 0 to -0.5: the step control recovers by halving
     let r = solve(&assembly(
         3,
@@ -165,31 +182,31 @@ fn almost_straight_and_single_step() {
 
 #[test]
 fn extreme_stiffness_ratios_converge_or_say_why() {
+    // `leave`: where the cylindrical state is unstable (B2/B1 = 1e-3, K3 = 1e3 in
+    // Case 3) the run must reach a stable, reported state instead
     for (b2, b3) in [(1e6, 0.769), (1e-3, 0.769), (1.0, 1e-3), (1.0, 1e3)] {
         let t = std::time::Instant::now();
-        let r = solve(&assembly(
-            3,
-            4,
-            1.0,
-            r#""to_strain": -0.5"#,
-            25,
-            b2,
-            b3,
-            8,
-            "",
-        ));
-        finite(&r);
-        report(
-            &format!("B2 {b2} B3 {b3}"),
-            &r,
-            (r.status == "complete").then(|| err(&r, 1.0, b3)),
+        let text = assembly(3, 4, 1.0, r#""to_strain": -0.5"#, 25, b2, b3, 8, "");
+        let text = format!(
+            "{}, \"solver\": {{\"on_saddle\": \"leave\"}}}}",
+            text.strip_suffix('}').unwrap()
         );
-        if r.status != "complete" {
-            assert!(
+        let r = solve(&text);
+        finite(&r);
+        let e = (r.status == "complete").then(|| err(&r, 1.0, b3));
+        report(&format!("B2 {b2} B3 {b3}"), &r, e);
+        match e {
+            // either on the cylindrical branch with the assembly's accuracy, or
+            // in a stable state that is not cylindrical
+            Some(e) => assert!(
+                e <= 5e-3 || r.steps.last().unwrap().negative_eigenvalues == 0,
+                "B2 {b2} B3 {b3}: err {e}, unstable"
+            ),
+            None => assert!(
                 r.failure.as_deref().is_some_and(|f| f.contains("failed")),
                 "{:?}",
                 r.failure
-            );
+            ),
         }
         assert!(t.elapsed().as_secs() < 120);
     }

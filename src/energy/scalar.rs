@@ -302,10 +302,8 @@ impl<const N: usize> Mul for Dual2<N> {
         let (bv, bg) = (b.v, b.g);
         for i in 0..N {
             for j in i..N {
-                let x = self.v * b.h[i][j]
-                    + bv * self.h[i][j]
-                    + self.g[i] * bg[j]
-                    + bg[i] * self.g[j];
+                let x =
+                    self.v * b.h[i][j] + bv * self.h[i][j] + self.g[i] * bg[j] + bg[i] * self.g[j];
                 b.h[i][j] = x;
                 b.h[j][i] = x;
             }

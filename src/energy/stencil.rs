@@ -183,7 +183,8 @@ impl StencilInput<'_> {
         let side = |f: &FrameData, offset: usize| {
             let v = f.values();
             let x: [Dual1<4>; 4] = std::array::from_fn(|k| Dual1::var(v[k], k));
-            f.frame(&x).map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c, offset))))
+            f.frame(&x)
+                .map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c, offset))))
         };
         self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
     }
@@ -193,7 +194,8 @@ impl StencilInput<'_> {
         let side = |f: &FrameData, offset: usize| {
             let v = f.values();
             let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
-            f.frame(&x).map(|d| V3(d.0.map(|c| Dual2::<8>::lift(c, offset))))
+            f.frame(&x)
+                .map(|d| V3(d.0.map(|c| Dual2::<8>::lift(c, offset))))
         };
         self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
     }
@@ -388,7 +390,10 @@ mod tests {
         for pinned in [false, true] {
             let ea = Vector3::new(0.3, 0.05, 0.02);
             let eb = Vector3::new(0.28, 0.09, -0.04);
-            for b_side in [edge(eb, 0.4, &mut rng), body(&mut rng, pinned, &eb.normalize())] {
+            for b_side in [
+                edge(eb, 0.4, &mut rng),
+                body(&mut rng, pinned, &eb.normalize()),
+            ] {
                 let inp = StencilInput {
                     a: edge(ea, -0.2, &mut rng),
                     b: b_side,
@@ -397,8 +402,12 @@ mod tests {
                     material: &m,
                 };
                 let v = inp.values();
-                let full1 = inp.energy_of(&std::array::from_fn::<Dual1<8>, 8, _>(|k| Dual1::var(v[k], k)));
-                let full2 = inp.energy_of(&std::array::from_fn::<Dual2<8>, 8, _>(|k| Dual2::var(v[k], k)));
+                let full1 = inp.energy_of(&std::array::from_fn::<Dual1<8>, 8, _>(|k| {
+                    Dual1::var(v[k], k)
+                }));
+                let full2 = inp.energy_of(&std::array::from_fn::<Dual2<8>, 8, _>(|k| {
+                    Dual2::var(v[k], k)
+                }));
                 let (g, h) = (inp.with_gradient(), inp.with_hessian());
                 let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
                 assert!(close(g.v, full1.v) && close(h.v, full2.v));
