@@ -261,10 +261,9 @@ fn large_structures() {
     assert!(e <= 1e-4, "err at 2000 edges {e}");
 }
 
-/// The full-size hard cases (`cargo test --release -- --ignored`): 2000 edges per
-/// rod in the eight-rod assembly, 16 pairs and 10 turns at m = 8.
+/// The full-size hard cases: 2000 edges per rod in the eight-rod assembly,
+/// 16 pairs and 10 turns at m = 8 (about 20 s together), each against Eq. 49.
 #[test]
-#[ignore]
 fn full_size_structures() {
     for (name, text) in [
         (
@@ -290,12 +289,8 @@ fn full_size_structures() {
             (r.status == "complete").then(|| err(&r, n, 0.769)),
         );
         eprintln!("{name}: {:.1} s", t.elapsed().as_secs_f64());
-        if r.status != "complete" {
-            assert!(
-                r.failure.as_deref().is_some_and(|f| f.contains("failed")),
-                "{:?}",
-                r.failure
-            );
-        }
+        assert_eq!(r.status, "complete", "{name}: {:?}", r.failure);
+        let e = err(&r, n, 0.769);
+        assert!(e <= 5e-3, "{name}: err {e}");
     }
 }

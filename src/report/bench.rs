@@ -1,13 +1,27 @@
-//! `rodnet bench`: speed against error on problems with closed forms.
-//! The clamped-clamped elastica at Delta/L = 0.1, meshes 16..256 (16..64 with
-//! --quick): force error against 16 K(k)^2, Newton iterations and wall time,
-//! written as a Markdown table. Times are ratios within one run.
+//! `rodnet bench`: speed against error, written to BENCHMARKS.md (with a plot
+//! beside it). Every number is measured in the run that writes it; times are
+//! medians of repeated runs on this machine, to be read as ratios.
+//!
+//! - Case 3 compression of the assembly (eps = -0.5, 25 steps), m = 2..64:
+//!   unknowns, time, Newton iterations, error against the corrected Eq. 49.
+//! - The clamped-clamped elastica at Delta/L = 0.1, 16..256 edges, against 16 K(k)^2.
+//! - One Newton iteration split into assembly, numeric factorization and solve,
+//!   per unknown, for a helical rod of 1e3..1e5 edges, on 1 and 2 threads.
+//! - Newton against L-BFGS on the same elastica (64 edges) to the same tolerance.
+//! - The Fig. 9 workload (Cases 1-4, eps 0 -> -0.5 in 50 steps, m = 8) on one thread.
+//! - Richardson extrapolation on Case 3: the estimate against the true error.
 
+use super::plot::{Chart, Figure, Panel, Series, Style, BLUE_C, ORANGE};
 use crate::analytic::elastica::force_for_shortening;
+use crate::analytic::helix;
 use crate::cli::{EXIT_OK, EXIT_OTHER};
 use crate::driver;
+use crate::results::Results;
+use crate::solver::System;
+use crate::system::Order;
 use std::fmt::Write as _;
 use std::path::Path;
+use std::time::Instant;
 
 /// The elastica scene used by the benchmark and tests.
 pub fn elastica_scene(edges: usize, shortening: f64, steps: usize, method: &str) -> String {
@@ -22,45 +36,281 @@ pub fn elastica_scene(edges: usize, shortening: f64, steps: usize, method: &str)
     )
 }
 
+/// The paper's compression in a given end case (n = 1, h0 = 0.64 L, K3 = 0.769).
+pub fn case_scene(case: u32, m: usize, steps: usize) -> String {
+    format!(
+        r#"{{"assembly": {{"pairs": 4, "turns": 1.0, "length": 1.0, "height": 0.64}},
+  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"}},
+  "boundary": {{"case": {case}}}, "mesh": {{"edges_between_joints": {m}}},
+  "continuation": {{"to_strain": -0.5, "steps": {steps}}}}}"#
+    )
+}
+
+/// A helical rod of `edges` edges (one turn per 100 edges), clamped, its top moved down.
+pub fn helix_rod_scene(edges: usize) -> String {
+    let turns = edges as f64 / 100.0;
+    format!(
+        r#"{{"rods": [{{"name": "H", "shape": {{"helix": {{"radius": 0.1, "pitch": 0.3, "turns": {turns}}}}}}}],
+  "supports": [{{"rod": "H", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+               {{"rod": "H", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [0, 0, -0.1]}}],
+  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "initial"}},
+  "mesh": {{"edges": {edges}}}}}"#
+    )
+}
+
+fn run(text: &str) -> Result<(Results, f64), String> {
+    let scene = crate::scene::parse(text.as_bytes()).map_err(|e| e.to_string())?;
+    let t = Instant::now();
+    let r = driver::solve(&scene, None, false, |_| {}).map_err(|e| e.to_string())?;
+    Ok((r, t.elapsed().as_secs_f64()))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median wall time of `reps` runs of `f`.
+fn timed(reps: usize, mut f: impl FnMut()) -> f64 {
+    median(
+        (0..reps)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
+}
+
+fn on_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> Result<T, String> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map(|p| p.install(f))
+        .map_err(|e| e.to_string())
+}
+
+/// (assembly, factorization, solve) seconds of one Newton iteration, medians.
+fn newton_split(text: &str, reps: usize) -> Result<(usize, [f64; 3]), String> {
+    let scene = crate::scene::parse(text.as_bytes()).map_err(|e| e.to_string())?;
+    let pb = driver::problem(&scene).map_err(|e| e.to_string())?;
+    let mut st = pb.state.clone();
+    st.set_lambda(&pb.structure, 0.1);
+    let mut sys = System::new(&pb.structure);
+    let mut vals = vec![];
+    let mut rhs = vec![];
+    let assembly = timed(reps, || {
+        let ev = sys.evaluate(&st, Order::Hessian);
+        vals = sys.kkt_values(&ev, &st.multipliers, 0.0);
+        rhs = sys.rhs(&ev, &st.multipliers);
+    });
+    let factor = timed(reps, || {
+        let _ = sys.fact.factor(&vals);
+    });
+    let solve = timed(reps, || {
+        let _ = sys.fact.solve(&vals, &rhs);
+    });
+    Ok((sys.n_unknowns(), [assembly, factor, solve]))
+}
+
+fn case3_error(r: &Results) -> f64 {
+    let exact = |h: f64| helix::stress_free_force(1.0, 0.769, 0.64, h);
+    let (mut num, mut den) = (0.0f64, 0.0f64);
+    for s in &r.steps {
+        if let (Some(h), Some(f)) = (s.height, s.force_hat) {
+            num = num.max((f - exact(h)).abs());
+            den = den.max(exact(h).abs());
+        }
+    }
+    num / den
+}
+
 pub fn bench(out: &Path, quick: bool) -> i32 {
+    match write_bench(out, quick) {
+        Ok(md) => {
+            println!("{md}");
+            EXIT_OK
+        }
+        Err(e) => {
+            eprintln!("bench: {e}");
+            EXIT_OTHER
+        }
+    }
+}
+
+fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
+    let t_all = Instant::now();
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let reps = if quick { 1 } else { 3 };
+    let mut md = String::from("# rodnet benchmarks\n\nMeasured by `rodnet bench` on this machine (2 cores); times are medians, to be compared as ratios.\n\n");
+
+    // 1. Case 3: speed against error
+    let ms: &[usize] = if quick {
+        &[2, 4, 8]
+    } else {
+        &[2, 4, 8, 16, 32, 64]
+    };
+    md.push_str("## Case 3 compression (eps = -0.5, 25 steps) against Eq. 49\n\n| m | unknowns | seconds | Newton iterations | max error |\n|---|---|---|---|---|\n");
+    let mut curve = vec![];
+    for &m in ms {
+        let text = case_scene(3, m, 25);
+        let runs = (0..reps)
+            .map(|_| run(&text))
+            .collect::<Result<Vec<_>, _>>()?;
+        let secs = median(runs.iter().map(|x| x.1).collect());
+        let r = &runs[0].0;
+        let its: usize = r.steps.iter().map(|s| s.iterations).sum();
+        let err = case3_error(r);
+        curve.push((secs.log10(), err.log10()));
+        let _ = writeln!(
+            md,
+            "| {m} | {} | {secs:.3} | {its} | {err:.3e} |",
+            r.statistics.unknowns
+        );
+    }
+
+    // 2. elastica
     let sizes: &[usize] = if quick {
         &[16, 32, 64]
     } else {
         &[16, 32, 64, 128, 256]
     };
-    let delta = 0.1;
-    let exact = force_for_shortening(delta);
-    let mut md = String::from("# rodnet benchmarks\n\nClamped-clamped elastica, Delta/L = 0.1, 10 continuation steps, Newton.\n\n| edges | force error (relative) | Newton iterations | seconds | seconds per edge |\n|---|---|---|---|---|\n");
+    let exact = force_for_shortening(0.1);
+    md.push_str("\n## Clamped-clamped elastica, Delta/L = 0.1, 10 steps\n\n| edges | seconds | Newton iterations | force error |\n|---|---|---|---|\n");
+    let mut ecurve = vec![];
     for &n in sizes {
-        let scene = match crate::scene::parse(elastica_scene(n, delta, 10, "newton").as_bytes()) {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("bench scene: {e}");
-                return EXIT_OTHER;
-            }
-        };
-        let t = std::time::Instant::now();
-        let r = match driver::solve(&scene, None, false, |_| {}) {
-            Ok(r) => r,
-            Err(e) => {
-                eprintln!("bench: {e}");
-                return EXIT_OTHER;
-            }
-        };
-        let secs = t.elapsed().as_secs_f64();
+        let (r, secs) = run(&elastica_scene(n, 0.1, 10, "newton"))?;
         let f = r.steps.last().and_then(|s| s.force).unwrap_or(f64::NAN);
         let its: usize = r.steps.iter().map(|s| s.iterations).sum();
-        let _ = writeln!(
-            md,
-            "| {n} | {:.3e} | {its} | {secs:.4} | {:.3e} |",
-            (f - exact).abs() / exact,
-            secs / n as f64
-        );
+        let err = (f - exact).abs() / exact;
+        ecurve.push((secs.log10(), err.log10()));
+        let _ = writeln!(md, "| {n} | {secs:.4} | {its} | {err:.3e} |");
     }
-    if let Err(e) = std::fs::write(out, &md) {
-        eprintln!("{}: {e}", out.display());
-        return EXIT_OTHER;
+    let fig = Figure {
+        panels: vec![Panel::Chart(Chart {
+            title: "Error against wall time".into(),
+            x_label: "log10 seconds".into(),
+            y_label: "log10 relative force error".into(),
+            series: vec![
+                Series::new("Case 3 assembly, m = 2..64", curve, BLUE_C, Style::Line),
+                Series::new("elastica, 16..256 edges", ecurve, ORANGE, Style::Line),
+            ],
+            ..Default::default()
+        })],
+        cols: 1,
+        size: (800, 600),
+    };
+    let stem = out.with_extension("");
+    fig.save(&stem)?;
+    let _ = writeln!(
+        md,
+        "\n![speed against error]({}.png)\n",
+        stem.file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("BENCHMARKS")
+    );
+
+    // 3. one Newton iteration, split, per unknown, 1 and 2 threads
+    let rods: &[usize] = if quick {
+        &[1_000, 10_000]
+    } else {
+        &[1_000, 10_000, 100_000]
+    };
+    md.push_str("## One Newton iteration (helical rod), split\n\n| edges | unknowns | threads | assembly s | factorization s | solve s | total per unknown (us) | (assembly + solve) / factorization |\n|---|---|---|---|---|---|---|---|\n");
+    for &n in rods {
+        let mut assembly_1 = 0.0;
+        for threads in [1, 2] {
+            let (unknowns, [a, f, s]) =
+                on_threads(threads, || newton_split(&helix_rod_scene(n), reps.max(3)))??;
+            if threads == 1 {
+                assembly_1 = a;
+            }
+            let _ = writeln!(
+                md,
+                "| {n} | {unknowns} | {threads} | {a:.4} | {f:.4} | {s:.5} | {:.2} | {:.2} |{}",
+                (a + f + s) / unknowns as f64 * 1e6,
+                (a + s) / f,
+                if threads == 2 {
+                    format!(" assembly speed-up {:.2}x", assembly_1 / a)
+                } else {
+                    String::new()
+                }
+            );
+        }
     }
-    println!("{md}");
-    EXIT_OK
+
+    // 4. Newton against L-BFGS
+    let (rn, tn) = run(&elastica_scene(64, 0.1, 10, "newton"))?;
+    let (rl, tl) = run(&elastica_scene(64, 0.1, 10, "lbfgs"))?;
+    let (fn_, fl) = (
+        rn.steps.last().and_then(|s| s.force).unwrap_or(f64::NAN),
+        rl.steps.last().and_then(|s| s.force).unwrap_or(f64::NAN),
+    );
+    let _ = writeln!(
+        md,
+        "\n## Newton against L-BFGS (elastica, 64 edges, Delta/L = 0.1, 10 steps)\n\nNewton {tn:.3} s, L-BFGS {tl:.3} s: L-BFGS / Newton = {:.0}; forces differ by {:.1e} relative (errors against the closed form {:.2e} and {:.2e}).\n",
+        tl / tn,
+        (fn_ - fl).abs() / fn_.abs(),
+        (fn_ - exact).abs() / exact,
+        (fl - exact).abs() / exact
+    );
+
+    // 5. the Fig. 9 workload on one thread
+    let workload = on_threads(1, || -> Result<(f64, Vec<f64>), String> {
+        let t = Instant::now();
+        let mut each = vec![];
+        for case in 1..=4 {
+            each.push(run(&case_scene(case, 8, 50))?.1);
+        }
+        Ok((t.elapsed().as_secs_f64(), each))
+    })??;
+    let _ = writeln!(
+        md,
+        "## The Fig. 9 workload (Cases 1-4, eps 0 -> -0.5 in 50 steps, m = 8, one thread)\n\n{:.2} s in total (cases: {}); target 0.5 s.\n",
+        workload.0,
+        workload.1.iter().map(|s| format!("{s:.2} s")).collect::<Vec<_>>().join(", ")
+    );
+
+    // 6. Richardson on Case 3
+    let m = if quick { 4 } else { 8 };
+    let scene = crate::scene::parse(case_scene(3, m, 25).as_bytes()).map_err(|e| e.to_string())?;
+    let mut coarse = driver::solve(&scene, None, false, |_| {}).map_err(|e| e.to_string())?;
+    let fine_scene = driver::refined(&scene).map_err(|e| e.to_string())?;
+    let fine = driver::solve(&fine_scene, None, false, |_| {}).map_err(|e| e.to_string())?;
+    driver::add_richardson(&mut coarse, &fine);
+    let scale = 1.0 / (coarse.rod_count as f64 * coarse.reference_stiffness);
+    let (mut worst_ratio, mut raw, mut ext) = (0.0f64, 0.0f64, 0.0f64);
+    for s in &coarse.steps {
+        let (Some(h), Some(f), Some(fe), Some(est)) = (
+            s.height,
+            s.force_hat,
+            s.force_extrapolated,
+            s.force_error_estimate,
+        ) else {
+            continue;
+        };
+        let exact = helix::stress_free_force(1.0, 0.769, 0.64, h);
+        let true_err = (f - exact).abs();
+        if true_err > 0.0 {
+            worst_ratio = worst_ratio.max((est * scale / true_err - 1.0).abs());
+        }
+        raw = raw.max(true_err);
+        ext = ext.max((fe * scale - exact).abs());
+    }
+    let _ = writeln!(
+        md,
+        "## Richardson extrapolation (Case 3, m = {m} and {})\n\nThe estimated error is within {:.1}% of the true error at every step; the largest error of the raw force is {raw:.2e}, of the extrapolated force {ext:.2e} (F^ units).\n",
+        2 * m,
+        100.0 * worst_ratio
+    );
+    let _ = writeln!(
+        md,
+        "Total time of this benchmark run: {:.1} s.",
+        t_all.elapsed().as_secs_f64()
+    );
+    std::fs::write(out, &md).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(md)
 }

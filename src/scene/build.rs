@@ -88,7 +88,7 @@ fn check_mesh_resolution(s: &Structure, st: &State) -> Result<(), SceneError> {
     for (i, x) in s.stencils.iter().enumerate() {
         let k = st.strains(s, i);
         let angle = (k[0] * k[0] + k[1] * k[1] + k[2] * k[2]).sqrt() * x.length;
-        if !(angle <= MAX_CELL_ROTATION) {
+        if angle.is_nan() || angle > MAX_CELL_ROTATION {
             return Err(SceneError::new(
                 "mesh",
                 format!(
