@@ -55,36 +55,39 @@ fn error(r: &Results) -> f64 {
     num / den
 }
 
-/// Largest relative error of the internal moment vector (M1, M2, M3) along the
-/// rods of the final state against Eq. 62 (M2 = 0), signs from the rod's own
-/// curvature and twist: (over the full cells, over the half cells at joints).
+/// Relative errors of the internal moments along the rods of the final state
+/// against Eq. 62, signs from the rod's own curvature and twist, relative to
+/// |(M1, M3)|: (M1 and M3 over every cell, M2 over the full cells, M2 over the
+/// half cells at joints and ends).
 ///
-/// The half cells between a joint body (the frame at the node) and an edge are
-/// off by O(h): an edge frame of a discrete helix is the smooth frame turned by
-/// O(h^2) about d2 (the chord is flatter than the tangent), which a full cell
-/// cancels between its two edges but a half cell divides by h/2; the two half
-/// cells at a joint get opposite kappa2, so the joint body cannot absorb it.
-fn moment_errors(r: &Results, zeta: f64) -> (f64, f64) {
+/// Eq. 62's M2 is zero. The half cells between a joint body (the frame at the
+/// node) and an edge carry an O(h) kappa2: an edge frame of a discrete helix is
+/// the smooth frame turned by O(h^2) about d2 (the chord is flatter than the
+/// tangent), which a full cell cancels between its two edges but a half cell
+/// divides by h/2; the two half cells at a joint get opposite kappa2, so the
+/// joint body cannot absorb it.
+fn moment_errors(r: &Results, zeta: f64) -> (f64, f64, f64) {
     let h = r.steps.last().unwrap().height.unwrap();
     let (m1, m3) = eq62(h, zeta);
-    let (mut bulk, mut half) = (0.0f64, 0.0f64);
+    let (mut main, mut bulk2, mut half2) = (0.0f64, 0.0f64, 0.0f64);
     let joint_spacing = 1.0 / 8.0;
     for rod in &r.final_state.rods {
         let sign = |v: &[f64]| v.iter().sum::<f64>().signum();
         let (e1, e3) = (m1 * sign(&rod.kappa1), m3 * sign(&rod.omega));
         let norm = (e1 * e1 + e3 * e3).sqrt();
         for i in 0..rod.m1.len() {
-            let d =
-                ((rod.m1[i] - e1).powi(2) + rod.m2[i].powi(2) + (rod.m3[i] - e3).powi(2)).sqrt();
+            let d = (rod.m1[i] - e1).hypot(rod.m3[i] - e3);
+            main = main.max(d / norm);
             let x = rod.s_curv[i] / joint_spacing;
+            let m2 = rod.m2[i].abs() / norm;
             if (x - x.round()).abs() < 1e-9 {
-                half = half.max(d / norm);
+                half2 = half2.max(m2);
             } else {
-                bulk = bulk.max(d / norm);
+                bulk2 = bulk2.max(m2);
             }
         }
     }
-    (bulk, half)
+    (main, bulk2, half2)
 }
 
 fn assert_orders(errs: &[f64], what: &str) {
@@ -130,16 +133,23 @@ fn regularized_ribbon_follows_the_closed_form_through_the_kink() {
         }
     }
     // internal moments: degenerate branch at h = 0.99, the other at h = 0.6
-    let upper: Vec<(f64, f64)> = runs.iter().map(|r| moment_errors(r, 0.2)).collect();
-    let lower: Vec<(f64, f64)> = [4, 8, 16]
+    let upper: Vec<(f64, f64, f64)> = runs.iter().map(|r| moment_errors(r, 0.2)).collect();
+    let lower: Vec<(f64, f64, f64)> = [4, 8, 16]
         .iter()
         .map(|&m| moment_errors(&solve(&scene(3, 0.2, m, 0.6, 6, "stay")), 0.2))
         .collect();
-    eprintln!("moment errors (full cells, joint half cells) at h = 0.99: {upper:?}; at h = 0.6: {lower:?}");
+    eprintln!("moment errors (M1 and M3 in every cell, M2 in full cells, M2 in joint half cells) at h = 0.99: {upper:?}; at h = 0.6: {lower:?}");
     for errs in [&upper[..3], &lower[..]] {
-        let bulk: Vec<f64> = errs.iter().map(|e| e.0).collect();
-        assert!(bulk[1] <= 3e-3, "{bulk:?}");
-        assert_orders(&bulk, "moments");
+        let main: Vec<f64> = errs.iter().map(|e| e.0).collect();
+        assert!(main[1] <= 3e-3, "{main:?}");
+        assert_orders(&main, "moments M1, M3");
+        // M2 (zero in Eq. 62) is small in the full cells and falls with the mesh
+        for w in errs.windows(2) {
+            assert!(
+                w[0].1 <= 1e-5 && w[1].1 < w[0].1,
+                "M2 in the full cells: {errs:?}"
+            );
+        }
     }
 }
 
