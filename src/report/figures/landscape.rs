@@ -120,7 +120,7 @@ pub(super) fn fig12(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
                 y_range: Some(zoom.1),
                 ..Default::default()
             },
-            [0.55, 0.08, 0.97, 0.48],
+            [0.2, 0.5, 0.62, 0.9],
         )],
         series,
     };
