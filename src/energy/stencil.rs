@@ -176,28 +176,54 @@ impl StencilInput<'_> {
         self.material.density(k1, k2, om, &self.rest) * self.l
     }
 
-    /// E with its gradient, the same as `energy_of` on `Dual1<8>` variables but
-    /// cheaper: each frame depends only on its own side's 4 variables, so it is
-    /// computed with 4-variable duals and lifted into 8 for the strains.
-    pub fn with_gradient(&self) -> Dual1<8> {
+    /// E with its derivatives as a dual number D of the 8 variables, the same
+    /// as `energy_of` on 8-variable duals but cheaper: each frame depends only on
+    /// its own side's 4 variables, so it is computed with 4-variable duals and
+    /// lifted into 8 for the strains.
+    pub fn with_derivatives<D: SplitDual>(&self) -> D {
         let side = |f: &FrameData, offset: usize| {
             let v = f.values();
-            let x: [Dual1<4>; 4] = std::array::from_fn(|k| Dual1::var(v[k], k));
-            f.frame(&x)
-                .map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c, offset))))
+            let x: [D::Side; 4] = std::array::from_fn(|k| D::side_var(v[k], k));
+            f.frame(&x).map(|d| V3(d.0.map(|c| D::lift(c, offset))))
         };
         self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
     }
 
-    /// E with its gradient and Hessian (as `with_gradient`, second order).
+    /// E with its gradient.
+    pub fn with_gradient(&self) -> Dual1<8> {
+        self.with_derivatives()
+    }
+
+    /// E with its gradient and Hessian.
     pub fn with_hessian(&self) -> Dual2<8> {
-        let side = |f: &FrameData, offset: usize| {
-            let v = f.values();
-            let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
-            f.frame(&x)
-                .map(|d| V3(d.0.map(|c| Dual2::<8>::lift(c, offset))))
-        };
-        self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
+        self.with_derivatives()
+    }
+}
+
+/// An 8-variable dual number built from two 4-variable ones (the two sides of a stencil).
+pub trait SplitDual: Scalar {
+    type Side: Scalar;
+    fn side_var(v: f64, i: usize) -> Self::Side;
+    fn lift(x: Self::Side, offset: usize) -> Self;
+}
+
+impl SplitDual for Dual1<8> {
+    type Side = Dual1<4>;
+    fn side_var(v: f64, i: usize) -> Dual1<4> {
+        Dual1::var(v, i)
+    }
+    fn lift(x: Dual1<4>, offset: usize) -> Self {
+        Dual1::lift(x, offset)
+    }
+}
+
+impl SplitDual for Dual2<8> {
+    type Side = Dual2<4>;
+    fn side_var(v: f64, i: usize) -> Dual2<4> {
+        Dual2::var(v, i)
+    }
+    fn lift(x: Dual2<4>, offset: usize) -> Self {
+        Dual2::lift(x, offset)
     }
 }
 
