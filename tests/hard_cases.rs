@@ -111,7 +111,7 @@ fn almost_straight_and_single_step() {
     let e8 = err(&r, 1.0, 0.769);
     report("extension to 0.999", &r, Some(e8));
     // the error is amplified by 1/(1 - h^2) = 500 near the straight state but it
-    // falls at second order (measured 0.152, 0.0325, 0.0078 at m = 8, 16, 32)
+    // falls at second order (measured 0.152, 0.0325, 0.0078, 0.0035 at m = 8, 16, 32, 48)
     let r16 = solve(&assembly(
         3,
         4,
@@ -126,6 +126,21 @@ fn almost_straight_and_single_step() {
     let e16 = err(&r16, 1.0, 0.769);
     report("extension to 0.999, m = 16", &r16, Some(e16));
     assert!((e8 / e16).log2() >= 1.8, "{e8} {e16}");
+    // and reaches the assembly's accuracy (5e-3) once the mesh resolves it: m = 48
+    let r48 = solve(&assembly(
+        3,
+        4,
+        1.0,
+        r#""to_height": 0.999"#,
+        40,
+        1.0,
+        0.769,
+        48,
+        "",
+    ));
+    let e48 = err(&r48, 1.0, 0.769);
+    report("extension to 0.999, m = 48", &r48, Some(e48));
+    assert!(e48 <= 5e-3, "{e48}");
     // one step from eps = 0 to -0.5: the step control recovers by halving
     let r = solve(&assembly(
         3,
