@@ -1,7 +1,7 @@
 //! Speed benchmarks of the assembly problem (`cargo bench --bench assembly`):
 //! - one Newton iteration (assembly of E, gradient and Hessian into the KKT
 //!   values; numeric LDL^T factorization; solve; and all three), for the 8-rod
-//!   assembly growing along the rods (m = 8, 64, 512: about 1.6e4 to 1.3e6
+//!   assembly growing along the rods (m = 64, 512, 4096: about 1.6e4 to 1.05e6
 //!   unknowns) and growing in pairs (p = 4, 8, 16, 32 at m = 8);
 //! - the Fig. 9 workload: each end case, eps 0 -> -0.5 in 50 steps, m = 8 and 16;
 //! - Newton against L-BFGS on the clamped elastica (64 edges, Delta/L = 0.1).
@@ -62,7 +62,7 @@ fn along_rods(c: &mut Criterion) {
     iteration_parts(
         c,
         "newton_iteration_along_rods",
-        &[(4, 8), (4, 64), (4, 512)],
+        &[(4, 64), (4, 512), (4, 4096)],
     );
 }
 
