@@ -107,11 +107,18 @@ pub fn evaluate(s: &Structure, layout: &Layout, st: &State, order: Order) -> Eva
         }
     }
     let q = |d: usize| st.q(s, d);
-    let constraints = s
-        .constraints
-        .iter()
-        .map(|c| constraints::evaluate(c, s, &st.x, q))
-        .collect();
+    // in parallel like the stencils (collect keeps the order: no dependence on threads)
+    let constraints = if s.constraints.len() >= PARALLEL_STENCILS {
+        s.constraints
+            .par_iter()
+            .map(|c| constraints::evaluate(c, s, &st.x, q))
+            .collect()
+    } else {
+        s.constraints
+            .iter()
+            .map(|c| constraints::evaluate(c, s, &st.x, q))
+            .collect()
+    };
     Evaluation {
         energy,
         load_potential,
