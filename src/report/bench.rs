@@ -10,6 +10,8 @@
 //! - Newton against L-BFGS on the same elastica (64 edges) to the same tolerance.
 //! - The Fig. 9 workload (Cases 1-4, eps 0 -> -0.5 in 50 steps, m = 8) on one thread.
 //! - Richardson extrapolation on Case 3: the estimate against the true error.
+//! - The large-deflection cantilever: edges for a 1e-4 L tip error, and the wall
+//!   time of the whole `rodnet run` process.
 
 use super::plot::{Chart, Figure, Panel, Series, Style, BLUE_C, ORANGE};
 use crate::analytic::elastica::force_for_shortening;
@@ -124,6 +126,63 @@ fn case3_error(r: &Results) -> f64 {
         }
     }
     num / den
+}
+
+/// The large-deflection cantilever (P L^2/B1 = 1): the fewest edges whose tip is
+/// within 1e-4 L of the shooting solution, and the wall time of the whole
+/// `rodnet run` process on that scene (median of `reps` runs of this executable).
+fn cantilever_section(reps: usize) -> Result<String, String> {
+    let (xe, ye) = crate::analytic::cantilever::tip(1.0);
+    let base = std::fs::read_to_string(super::scene_dir().join("cantilever-tip-load.json"))
+        .map_err(|e| format!("cantilever scene: {e}"))?;
+    let mut md = String::from("## Large-deflection cantilever (clamped, dead tip load P L^2/B1 = 1, 4 load steps)\n\n| edges | tip error / L | seconds (solve) |\n|---|---|---|\n");
+    let mut chosen = None;
+    for n in [16usize, 24, 32, 40, 48, 64] {
+        let text = base.replace("\"edges\": 64", &format!("\"edges\": {n}"));
+        let (r, secs) = run(&text)?;
+        let p = r.final_state.rods[0]
+            .positions
+            .last()
+            .copied()
+            .unwrap_or([f64::NAN; 3]);
+        let err = (p[0] - xe).hypot(p[1] - ye);
+        let _ = writeln!(md, "| {n} | {err:.2e} | {secs:.4} |");
+        if err <= 1e-4 && chosen.is_none() {
+            chosen = Some((n, text));
+        }
+    }
+    let Some((n, text)) = chosen else {
+        md.push_str("\nNo mesh up to 64 edges reaches 1e-4.\n\n");
+        return Ok(md);
+    };
+    let dir = std::env::temp_dir().join(format!("rodnet-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let scene = dir.join("cantilever.json");
+    std::fs::write(&scene, &text).map_err(|e| e.to_string())?;
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let mut times = vec![];
+    for _ in 0..reps {
+        let t = Instant::now();
+        let status = std::process::Command::new(&exe)
+            .arg("run")
+            .arg(&scene)
+            .arg("--out")
+            .arg(dir.join("out"))
+            .arg("--quiet")
+            .status()
+            .map_err(|e| e.to_string())?;
+        times.push(t.elapsed().as_secs_f64());
+        if !status.success() {
+            return Err(format!("rodnet run on the cantilever: {status}"));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = writeln!(
+        md,
+        "\n{n} edges reach a tip error below 1e-4 L; the whole `rodnet run` process (start, parse, solve, write results.json) takes {:.3} s (median of {reps}).\n",
+        median(times)
+    );
+    Ok(md)
 }
 
 pub fn bench(out: &Path, quick: bool) -> i32 {
@@ -306,6 +365,7 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
         2 * m,
         100.0 * worst_ratio
     );
+    md.push_str(&cantilever_section(reps.max(3))?);
     let _ = writeln!(
         md,
         "Total time of this benchmark run: {:.1} s.",
