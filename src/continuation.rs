@@ -315,6 +315,8 @@ pub fn run(
             st = sol;
         }
     }
+    // the regime count of the current state (kept, not recomputed per attempt)
+    let mut st_degenerate = degenerate_cells(s, &st);
     while st.lambda < 1.0 - 1e-14 {
         let t0 = Instant::now();
         // next target: not past the next grid point
@@ -343,15 +345,17 @@ pub fn run(
             trial = st.apply(s, &first_predictor(s, &st, target));
         }
         trial.set_lambda(s, target);
-        let (mut sol, mut rep) = match opts.method {
-            Method::Newton => sys.solve(trial.clone(), &opts.newton, Mode::Equilibrium),
-            Method::Lbfgs => crate::solver::lbfgs::solve(sys, trial.clone(), &opts.newton),
-        };
         // `leave`: a branch of stable states may end (it merges with another at a
         // bifurcation); when Newton cannot follow it, descend to a minimum instead
+        let descent_start = (opts.on_saddle == OnSaddle::Leave && opts.method == Method::Newton)
+            .then(|| trial.clone());
+        let (mut sol, mut rep) = match opts.method {
+            Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
+            Method::Lbfgs => crate::solver::lbfgs::solve(sys, trial, &opts.newton),
+        };
         let mut descended = false;
-        if !rep.converged && opts.on_saddle == OnSaddle::Leave && opts.method == Method::Newton {
-            let (s2, r2) = sys.solve(trial, &opts.newton, Mode::Descent);
+        if let (false, Some(start)) = (rep.converged, descent_start) {
+            let (s2, r2) = sys.solve(start, &opts.newton, Mode::Descent);
             if r2.converged {
                 (sol, rep, descended) = (s2, r2, true);
             }
@@ -372,7 +376,7 @@ pub fn run(
         // resolve a change of regime of the density (the Sadowsky kink) by
         // bisecting the step that crosses it, down to grid step / 2^KINK_HALVINGS
         if dl > dl0 / f64::powi(2.0, KINK_HALVINGS) * (1.0 + 1e-9)
-            && degenerate_cells(s, &sol) != degenerate_cells(s, &st)
+            && degenerate_cells(s, &sol) != st_degenerate
         {
             dl *= 0.5;
             continue;
@@ -406,6 +410,7 @@ pub fn run(
             prev = Some(st.clone());
         }
         st = sol;
+        st_degenerate = degenerate_cells(s, &st);
         steps.push(rec);
         if !on_step(&st, steps.last().unwrap(), &steps) {
             failure = Some("interrupted".into());

@@ -120,6 +120,23 @@ pub struct RodOut {
     pub end_force: [f64; 3],
 }
 
+impl Results {
+    /// The error measure of a force curve against a closed form F^(h^):
+    /// max over the steps |force_hat - exact| / max |exact| (or / `norm` where
+    /// the exact force vanishes), h^ = height/L. Steps without a height are skipped.
+    pub fn max_force_error(&self, exact: impl Fn(f64) -> f64, norm: Option<f64>) -> f64 {
+        let (mut num, mut den) = (0.0f64, 0.0f64);
+        for s in &self.steps {
+            if let (Some(h), Some(f)) = (s.height, s.force_hat) {
+                let e = exact(h / self.length);
+                num = num.max((f - e).abs());
+                den = den.max(e.abs());
+            }
+        }
+        num / norm.unwrap_or(den)
+    }
+}
+
 /// How the continuation parameter maps to a height (assemblies) or not (explicit rods).
 #[derive(Clone, Copy, Debug)]
 pub enum Drive {

@@ -83,6 +83,22 @@ mod tests {
             / (2.0 * d);
         let expect = 4.0 * PI * PI * (k3 + h0 * h0 / (1.0 - h0 * h0));
         assert!((slope - expect).abs() < 1e-6 * expect);
+        // the general form reduces to errata.md's corrected Eq. 49 as printed there
+        for (n, k3, h0, h) in [
+            (1.0f64, 0.769f64, 0.64f64, 0.32f64),
+            (2.0, 1.3, 0.3, 0.8),
+            (1.5, 0.5, 0.01, 0.5),
+        ] {
+            let printed = 4.0
+                * PI
+                * PI
+                * n
+                * n
+                * (k3 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0));
+            assert!(
+                (stress_free_force(n, k3, h0, h) - printed).abs() < 1e-12 * (1.0 + printed.abs())
+            );
+        }
         // the ribbon is continuous at the kink, value 8 sqrt(2) pi^2 n^2
         let hk = std::f64::consts::FRAC_1_SQRT_2;
         let v = 8.0 * 2f64.sqrt() * PI * PI;

@@ -116,18 +116,6 @@ fn newton_split(text: &str, reps: usize) -> Result<(usize, [f64; 3]), String> {
     Ok((sys.n_unknowns(), [assembly, factor, solve]))
 }
 
-fn case3_error(r: &Results) -> f64 {
-    let exact = |h: f64| helix::stress_free_force(1.0, 0.769, 0.64, h);
-    let (mut num, mut den) = (0.0f64, 0.0f64);
-    for s in &r.steps {
-        if let (Some(h), Some(f)) = (s.height, s.force_hat) {
-            num = num.max((f - exact(h)).abs());
-            den = den.max(exact(h).abs());
-        }
-    }
-    num / den
-}
-
 /// The large-deflection cantilever (P L^2/B1 = 1): the fewest edges whose tip is
 /// within 1e-4 L of the shooting solution, and the wall time of the whole
 /// `rodnet run` process on that scene (median of `reps` runs of this executable).
@@ -222,7 +210,7 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
         let secs = median(runs.iter().map(|x| x.1).collect());
         let r = &runs[0].0;
         let its: usize = r.steps.iter().map(|s| s.iterations).sum();
-        let err = case3_error(r);
+        let err = r.max_force_error(|h| helix::stress_free_force(1.0, 0.769, 0.64, h), None);
         curve.push((secs.log10(), err.log10()));
         let _ = writeln!(
             md,

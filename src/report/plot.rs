@@ -134,12 +134,20 @@ impl Figure {
     }
 }
 
+/// (min, max) of the values; (f64::MAX, f64::MIN) when there are none.
+pub fn min_max(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values
+        .into_iter()
+        .fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v), a.1.max(v)))
+}
+
 fn range_of(series: &[Series], f: impl Fn(&(f64, f64)) -> f64) -> (f64, f64) {
-    let (lo, hi) = series
-        .iter()
-        .flat_map(|s| s.points.iter().map(&f))
-        .filter(|v| v.is_finite())
-        .fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v), a.1.max(v)));
+    let (lo, hi) = min_max(
+        series
+            .iter()
+            .flat_map(|s| s.points.iter().map(&f))
+            .filter(|v| v.is_finite()),
+    );
     if lo > hi {
         return (0.0, 1.0);
     }
@@ -188,11 +196,7 @@ fn draw_chart_in<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart, m
     }
     if let Some(h) = &c.heat {
         let (nx, ny) = (h.values.len(), h.values.first().map_or(0, |v| v.len()));
-        let (lo, hi) = h
-            .values
-            .iter()
-            .flatten()
-            .fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
+        let (lo, hi) = min_max(h.values.iter().flatten().copied());
         let (dx, dy) = ((x.1 - x.0) / nx as f64, (y.1 - y.0) / ny as f64);
         chart
             .draw_series(
@@ -321,11 +325,7 @@ fn draw_view<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, v: &View3d) -> R
     if pts.is_empty() {
         return Ok(());
     }
-    let fold = |f: fn(&(f64, f64, f64)) -> f64| {
-        pts.iter()
-            .map(f)
-            .fold((f64::MAX, f64::MIN), |a, x| (a.0.min(x), a.1.max(x)))
-    };
+    let fold = |f: fn(&(f64, f64, f64)) -> f64| min_max(pts.iter().map(f));
     let ((r0, r1), (u0, u1), (w0, w1)) = (fold(|p| p.0), fold(|p| p.1), fold(|p| p.2));
     let scale = ((w as f64 - 20.0) / (r1 - r0).max(1e-12))
         .min((h as f64 - title_h as f64 - 20.0) / (u1 - u0).max(1e-12));

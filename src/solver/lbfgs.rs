@@ -29,7 +29,7 @@
 
 use super::newton::{NewtonOptions, NewtonReport, System};
 use crate::structure::State;
-use crate::system::Order;
+use crate::system::{Evaluation, Order};
 use argmin::core::{CostFunction, Executor, Gradient};
 use argmin::solver::linesearch::HagerZhangLineSearch;
 use argmin::solver::quasinewton::LBFGS;
@@ -107,16 +107,7 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
     // first-order multipliers if they explain the forces better than the given ones
     {
         let ev = sys.evaluate(&st, Order::Gradient);
-        if let Some(mu) = sys.multiplier_estimate(&st, &ev) {
-            let norm = |m: &[f64]| {
-                sys.residual(&ev, m)
-                    .iter()
-                    .fold(0.0f64, |a, v| a.max(v.abs()))
-            };
-            if norm(&mu) < norm(&st.multipliers) {
-                st.multipliers = mu;
-            }
-        }
+        adopt_better_multipliers(sys, &mut st, &ev);
     }
     for outer in 0..max_outer {
         let rho = if outer == 0 { 10.0 * sys.rho } else { sys.rho };
@@ -124,18 +115,8 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         let r = sys.residual(&ev, &st.multipliers);
         let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         if sys.stop(&st, &ev, rn, opts.tolerance, floor, &mut rep) {
-            // the least-squares multipliers of the final state, if they explain
-            // its forces better (the inertia of the state depends on them)
-            if let Some(mu) = sys.multiplier_estimate(&st, &ev) {
-                let norm = |m: &[f64]| {
-                    sys.residual(&ev, m)
-                        .iter()
-                        .fold(0.0f64, |a, v| a.max(v.abs()))
-                };
-                if norm(&mu) < rn {
-                    st.multipliers = mu;
-                }
-            }
+            // the same for the final state (its inertia depends on the multipliers)
+            adopt_better_multipliers(sys, &mut st, &ev);
             return (st, rep);
         }
         // Jacobi scaling from the diagonal of the augmented Hessian
@@ -228,6 +209,21 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
     }
     rep.message = format!("L-BFGS: no convergence in {max_outer} multiplier updates");
     (st, rep)
+}
+
+/// Replace the multipliers of `st` by their least-squares estimate when that
+/// explains the forces better (smaller scaled residual, max norm).
+fn adopt_better_multipliers(sys: &mut System, st: &mut State, ev: &Evaluation) {
+    if let Some(mu) = sys.multiplier_estimate(st, ev) {
+        let norm = |m: &[f64]| {
+            sys.residual(ev, m)
+                .iter()
+                .fold(0.0f64, |a, v| a.max(v.abs()))
+        };
+        if norm(&mu) < norm(&st.multipliers) {
+            st.multipliers = mu;
+        }
+    }
 }
 
 #[cfg(test)]

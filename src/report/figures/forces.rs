@@ -23,7 +23,7 @@ pub(super) fn fig9(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
             let exact = |h: f64| helix::stress_free_force(n, k, h0, h);
             errors.push(format!(
                 "Case 3: {:.2e} (closed form)",
-                max_error(&r.results, exact, None)
+                r.results.max_force_error(exact, None)
             ));
             let pts = (0..=50)
                 .map(|i| {
@@ -117,8 +117,12 @@ pub(super) fn fig10(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
         cols: 2,
         size: (1400, 620),
     };
-    let ea = max_error(&a.results, |h| helix::straight_force(n, ka, h), None);
-    let eb = max_error(&b.results, |_| 0.0, Some(4.0 * PI * PI * n * n));
+    let ea = a
+        .results
+        .max_force_error(|h| helix::straight_force(n, ka, h), None);
+    let eb = b
+        .results
+        .max_force_error(|_| 0.0, Some(4.0 * PI * PI * n * n));
     Ok(FigureOut {
         number: "10".into(),
         caption: format!(
@@ -140,8 +144,12 @@ pub(super) fn fig11(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
     let (n, _) = n_h0(&rod.scene);
     let kr = k3(&rod.scene);
     let grid: Vec<f64> = (0..=98).map(|i| 0.01 * (i as f64 + 1.0)).collect();
-    let er = max_error(&rod.results, |h| helix::straight_force(n, kr, h), None);
-    let eb = max_error(&rib.results, |h| helix::ribbon_force(n, h), None);
+    let er = rod
+        .results
+        .max_force_error(|h| helix::straight_force(n, kr, h), None);
+    let eb = rib
+        .results
+        .max_force_error(|h| helix::ribbon_force(n, h), None);
     // shapes at equal force: the rod's final force, and the ribbon step closest to it
     let f_rod = rod
         .results

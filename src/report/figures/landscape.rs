@@ -84,12 +84,7 @@ pub(super) fn fig12(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
     let zoom = if frayed.is_empty() {
         ((0.0, top), (0.0, top))
     } else {
-        let f = |g: fn(&(f64, f64)) -> f64| {
-            frayed
-                .iter()
-                .map(g)
-                .fold((f64::MAX, f64::MIN), |a, v| (a.0.min(v), a.1.max(v)))
-        };
+        let f = |g: fn(&(f64, f64)) -> f64| min_max(frayed.iter().map(g));
         let ((k0, k1), (o0, o1)) = (f(|p| p.0), f(|p| p.1));
         let pk = 0.1 * (k1 - k0).max(0.05);
         let po = 0.1 * (o1 - o0).max(0.05);
@@ -135,7 +130,9 @@ pub(super) fn fig12(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
         .iter()
         .filter(|s| s.left_saddle.is_some())
         .count();
-    let e = max_error(&r.results, |h| helix::ribbon_force(n, h), None);
+    let e = r
+        .results
+        .max_force_error(|h| helix::ribbon_force(n, h), None);
     Ok(FigureOut {
         number: "12".into(),
         caption: format!(

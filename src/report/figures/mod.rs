@@ -74,18 +74,6 @@ pub fn mesh_text(r: &Run) -> String {
     )
 }
 
-/// max over steps |F^ - exact| / max |exact| (or / `norm`).
-fn max_error(r: &Results, exact: impl Fn(f64) -> f64, norm: Option<f64>) -> f64 {
-    let (mut num, mut den) = (0.0f64, 0.0f64);
-    for s in &r.steps {
-        if let (Some(h), Some(f)) = (s.height, s.force_hat) {
-            num = num.max((f - exact(h / r.length)).abs());
-            den = den.max(exact(h / r.length).abs());
-        }
-    }
-    num / norm.unwrap_or(den)
-}
-
 fn richardson_error(r: &Results) -> Option<f64> {
     let scale = r.length * r.length / (r.rod_count as f64 * r.reference_stiffness);
     let est = r

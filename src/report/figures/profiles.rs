@@ -54,9 +54,7 @@ pub(super) fn fig6(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
                     .map(|p| p.0)
             })
             .collect();
-        let (lo, hi) = pts
-            .iter()
-            .fold((exact_r, exact_r), |a, &v| (a.0.min(v), a.1.max(v)));
+        let (lo, hi) = min_max(pts.iter().copied().chain([exact_r]));
         let pad = 0.1 * (hi - lo).max(1e-6);
         Chart {
             title: title.into(),
