@@ -39,24 +39,17 @@ fn scene(c: &Case, m: usize) -> String {
     )
 }
 
-/// Corrected Eq. 49: stress-free helix, per helix.
-fn eq49(n: f64, k3: f64, h0: f64, h: f64) -> f64 {
-    4.0 * PI * PI * n * n * (k3 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0))
-}
+use rodnet::analytic::helix::stress_free_force as eq49;
 
-/// err(m) = max |force_hat - exact| / max |exact| over the steps; also the
-/// largest negative_eigenvalues seen.
+/// err(m) = max |force_hat - exact| / max |exact| over the steps (L = 1), with
+/// the constraint check at every step.
 fn error(r: &rodnet::results::Results, exact: impl Fn(f64) -> f64, norm: Option<f64>) -> f64 {
     assert_eq!(r.status, "complete", "{:?}", r.failure);
-    let mut num: f64 = 0.0;
-    let mut den: f64 = 0.0;
     for s in &r.steps {
-        let e = exact(s.height.unwrap());
-        num = num.max((s.force_hat.unwrap() - e).abs());
-        den = den.max(e.abs());
+        assert!(s.height.is_some() && s.force_hat.is_some());
         assert!(s.constraint_violation <= 1e-9);
     }
-    num / norm.unwrap_or(den)
+    r.max_force_error(exact, norm)
 }
 
 fn convergence(

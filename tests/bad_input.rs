@@ -69,20 +69,7 @@ fn malformed_scenes_are_rejected_with_their_path() {
         ("helix-base-overflow", GOOD.replace("{\"straight\": {\"from\": [0,0,0], \"to\": [1,0,0]}}", "{\"helix\": {\"radius\": 1e308, \"pitch\": 1, \"turns\": 1}}"), "rods[0].shape"),
     ];
     assert!(cases.len() >= 12);
-    for (name, text, needle) in cases {
-        let (code, msg, written) = run(name, &text);
-        assert_eq!(code, 2, "{name}: exit {code}, message {msg}");
-        assert!(
-            msg.contains(&format!("{name}.json")),
-            "{name}: message without the file name: {msg}"
-        );
-        assert!(
-            msg.contains(needle),
-            "{name}: message without {needle:?}: {msg}"
-        );
-        assert!(!msg.contains("panicked"), "{name}: {msg}");
-        assert!(!written, "{name}: output written");
-    }
+    assert_rejected(&cases);
 }
 
 const ASSEMBLY: &str = r#"{"assembly": {"pairs": 4, "turns": 1.0, "length": 1.0, "height": 0.64},
@@ -122,13 +109,24 @@ fn malformed_assemblies_are_rejected_with_their_path() {
         ("ribbon-unknown-key", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"B3\": 1.0}"), "model"),
         ("loads-in-assembly", ASSEMBLY.replace("\"boundary\"", "\"loads\": [{\"rod\": \"R0\", \"end\": \"end\", \"force\": [0, 0, 1]}], \"boundary\""), "loads"),
     ];
+    assert_rejected(&cases);
+}
+
+/// Each scene exits 2 with a message naming its file and containing the
+/// needle (the JSON path or line:column), without a panic, writing nothing.
+fn assert_rejected(cases: &[(&str, String, &str)]) {
     for (name, text, needle) in cases {
-        let (code, msg, written) = run(name, &text);
+        let (code, msg, written) = run(name, text);
         assert_eq!(code, 2, "{name}: exit {code}, message {msg}");
         assert!(
-            msg.contains(&format!("{name}.json")) && msg.contains(needle),
-            "{name}: {msg}"
+            msg.contains(&format!("{name}.json")),
+            "{name}: message without the file name: {msg}"
         );
+        assert!(
+            msg.contains(needle),
+            "{name}: message without {needle:?}: {msg}"
+        );
+        assert!(!msg.contains("panicked"), "{name}: {msg}");
         assert!(!written, "{name}: output written");
     }
 }

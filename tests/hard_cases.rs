@@ -5,7 +5,6 @@
 
 mod common;
 use common::*;
-use std::f64::consts::PI;
 
 #[allow(clippy::too_many_arguments)]
 fn assembly(
@@ -27,11 +26,6 @@ fn assembly(
     )
 }
 
-/// Corrected Eq. 49 per helix, stress-free at h0.
-fn eq49(n: f64, k3: f64, h0: f64, h: f64) -> f64 {
-    4.0 * PI * PI * n * n * (k3 * (h - h0) + h * (((1.0 - h0 * h0) / (1.0 - h * h)).sqrt() - 1.0))
-}
-
 fn finite(r: &rodnet::results::Results) {
     for s in &r.steps {
         assert!(s.force.unwrap().is_finite() && s.energy.is_finite() && s.residual.is_finite());
@@ -42,15 +36,16 @@ fn err(r: &rodnet::results::Results, n: f64, k3: f64) -> f64 {
     err_from(r, n, k3, 0.64)
 }
 
-/// Error measure of the assembly tests against Eq. 49 stress-free at h0.
+/// Error measure of the assembly tests against Eq. 49 stress-free at h0 (L = 1).
 fn err_from(r: &rodnet::results::Results, n: f64, k3: f64, h0: f64) -> f64 {
-    let (mut a, mut b): (f64, f64) = (0.0, 0.0);
-    for s in &r.steps {
-        let e = eq49(n, k3, h0, s.height.unwrap());
-        a = a.max((s.force_hat.unwrap() - e).abs());
-        b = b.max(e.abs());
-    }
-    a / b
+    assert!(r
+        .steps
+        .iter()
+        .all(|s| s.height.is_some() && s.force_hat.is_some()));
+    r.max_force_error(
+        |h| rodnet::analytic::helix::stress_free_force(n, k3, h0, h),
+        None,
+    )
 }
 
 fn report(name: &str, r: &rodnet::results::Results, e: Option<f64>) {
@@ -94,53 +89,33 @@ fn near_the_flat_ring_all_cases_converge() {
 
 #[test]
 fn almost_straight_and_single_step() {
-    // h^ = 0.999: kappa1 -> 0; the O(h^2) error is amplified as 1 - h^2 -> 0 (see the note)
-    let r = solve(&assembly(
-        3,
-        4,
-        1.0,
-        r#""to_height": 0.999"#,
-        40,
-        1.0,
-        0.769,
-        8,
-        "",
-    ));
-    assert_eq!(r.status, "complete");
-    finite(&r);
-    let e8 = err(&r, 1.0, 0.769);
-    report("extension to 0.999", &r, Some(e8));
-    // the error is amplified by 1/(1 - h^2) = 500 near the straight state but it
-    // falls at second order (measured 0.152, 0.0325, 0.0078, 0.0035 at m = 8, 16, 32, 48)
-    let r16 = solve(&assembly(
-        3,
-        4,
-        1.0,
-        r#""to_height": 0.999"#,
-        40,
-        1.0,
-        0.769,
-        16,
-        "",
-    ));
-    let e16 = err(&r16, 1.0, 0.769);
-    report("extension to 0.999, m = 16", &r16, Some(e16));
-    assert!((e8 / e16).log2() >= 1.8, "{e8} {e16}");
-    // and reaches the assembly's accuracy (5e-3) once the mesh resolves it: m = 48
-    let r48 = solve(&assembly(
-        3,
-        4,
-        1.0,
-        r#""to_height": 0.999"#,
-        40,
-        1.0,
-        0.769,
-        48,
-        "",
-    ));
-    let e48 = err(&r48, 1.0, 0.769);
-    report("extension to 0.999, m = 48", &r48, Some(e48));
-    assert!(e48 <= 5e-3, "{e48}");
+    // h^ = 0.999: kappa1 -> 0. The error is amplified by 1/(1 - h^2) = 500 near
+    // the straight state but it falls at second order (measured 0.152, 0.0325,
+    // 0.0078, 0.0035 at m = 8, 16, 32, 48) and reaches the assembly's accuracy
+    // (5e-3) once the mesh resolves it
+    let e: Vec<f64> = [8, 16, 48]
+        .iter()
+        .map(|&m| {
+            let r = solve(&assembly(
+                3,
+                4,
+                1.0,
+                r#""to_height": 0.999"#,
+                40,
+                1.0,
+                0.769,
+                m,
+                "",
+            ));
+            assert_eq!(r.status, "complete", "m = {m}: {:?}", r.failure);
+            finite(&r);
+            let e = err(&r, 1.0, 0.769);
+            report(&format!("extension to 0.999, m = {m}"), &r, Some(e));
+            e
+        })
+        .collect();
+    assert!((e[0] / e[1]).log2() >= 1.8, "{e:?}");
+    assert!(e[2] <= 5e-3, "{e:?}");
     // one step from eps = 0 to -0.5: the step control recovers by halving
     let r = solve(&assembly(
         3,

@@ -5,8 +5,9 @@
 
 mod common;
 use common::*;
+use rodnet::analytic::helix;
 use rodnet::results::Results;
-use std::f64::consts::{FRAC_1_SQRT_2, PI};
+use std::f64::consts::FRAC_1_SQRT_2;
 
 /// The paper's Fig. 11 set-up: Case 3, n = 1, h0 = 0.01 L, extension to `h1`.
 fn scene(case: u32, zeta: f64, m: usize, h1: f64, steps: usize, saddle: &str) -> String {
@@ -21,38 +22,23 @@ fn scene(case: u32, zeta: f64, m: usize, h1: f64, steps: usize, saddle: &str) ->
 
 /// errata.md: F^ per ribbon (L = B = 1, n = 1).
 fn closed_form(h: f64) -> f64 {
-    if h <= FRAC_1_SQRT_2 {
-        4.0 * PI * PI * h / (1.0 - h * h).powi(2)
-    } else {
-        16.0 * PI * PI * h
-    }
+    helix::ribbon_force(1.0, h)
 }
 
-/// Eq. 62 with Eq. 63 (n = 1, L = B = 1): (M1, M3) of the cylindrical state.
+/// Eq. 62 with Eq. 63 (n = 1, L = B = 1): |M1|, |M3| of the cylindrical state.
 fn eq62(h: f64, zeta: f64) -> (f64, f64) {
-    let (k1, om) = (2.0 * PI * (1.0 - h * h).sqrt(), 2.0 * PI * h);
-    if k1 < om {
-        (2.0 * zeta * k1, 2.0 * om * (2.0 + zeta))
-    } else {
-        let mu = om / k1;
-        (
-            k1 * (1.0 - mu.powi(4) + 2.0 * zeta),
-            2.0 * om * (1.0 + mu * mu + zeta),
-        )
-    }
+    let (m1, m3) = helix::ribbon_moments(1.0, zeta, h);
+    (m1.abs(), m3.abs())
 }
 
 /// err = max |force_hat - F^| / max |F^| over the steps, with the constraint checks.
 fn error(r: &Results) -> f64 {
     assert_eq!(r.status, "complete", "{:?}", r.failure);
-    let (mut num, mut den) = (0.0f64, 0.0f64);
     for s in &r.steps {
-        let e = closed_form(s.height.unwrap());
-        num = num.max((s.force_hat.unwrap() - e).abs());
-        den = den.max(e.abs());
+        assert!(s.height.is_some() && s.force_hat.is_some());
         assert!(s.constraint_violation <= 1e-9, "{}", s.constraint_violation);
     }
-    num / den
+    r.max_force_error(closed_form, None)
 }
 
 /// Relative errors of the internal moments along the rods of the final state
