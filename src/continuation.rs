@@ -33,7 +33,7 @@ use crate::response::{self, Reaction};
 use crate::scene::format::Method;
 use crate::solver::{Mode, NewtonOptions, System};
 use crate::structure::{State, Structure};
-use crate::system::Order;
+use crate::system::{Evaluation, Order};
 use std::time::Instant;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -96,10 +96,16 @@ pub struct Outcome {
     pub symbolic_factorizations: usize,
 }
 
-/// Post-processing of a converged state.
-pub fn record(sys: &mut System, st: &State, opts: &ContinuationOptions) -> StepRecord {
+/// Post-processing of a converged state; `ev` is its evaluation with Hessians
+/// when the solver has it (else it is evaluated here).
+pub fn record(
+    sys: &mut System,
+    st: &State,
+    opts: &ContinuationOptions,
+    ev: Option<Evaluation>,
+) -> StepRecord {
     let s = sys.s;
-    let ev = sys.evaluate(st, Order::Hessian);
+    let ev = ev.unwrap_or_else(|| sys.evaluate(st, Order::Hessian));
     let g = ev.lagrangian_gradient(&st.multipliers);
     let reactions = response::reactions(s, st, &g);
     let force = response::move_force(s, &reactions);
@@ -382,7 +388,7 @@ pub fn run(
             continue;
         }
         halvings = 0;
-        let mut rec = record(sys, &sol, opts);
+        let mut rec = record(sys, &sol, opts, rep.evaluation.take());
         let mut iterations = rep.iterations;
         let mut history = rep.residuals.clone();
         if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
@@ -392,7 +398,7 @@ pub fn run(
             };
             if let Some(left) = leave_saddle(sys, &sol, opts) {
                 sol = left;
-                rec = record(sys, &sol, opts);
+                rec = record(sys, &sol, opts, None);
                 rec.left_saddle = Some(saddle);
                 iterations += 1;
                 history.push(rec.residual);

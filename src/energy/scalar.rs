@@ -120,6 +120,15 @@ impl<const N: usize> Dual2<N> {
 }
 
 impl<const N: usize> Dual2<N> {
+    /// The value and gradient alone.
+    #[inline]
+    pub fn first(&self) -> Dual1<N> {
+        Dual1 {
+            v: self.v,
+            g: self.g,
+        }
+    }
+
     /// The i-th independent variable with value v.
     pub fn var(v: f64, i: usize) -> Self {
         let mut g = [0.0; N];

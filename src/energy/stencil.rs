@@ -20,6 +20,7 @@
 //! discrete Case 3 state is screw-symmetric up to the chord-tangent tilt of the
 //! edge frames. Both measures are O(h^2) accurate.
 
+use crate::energy::jet;
 use crate::energy::model::Material;
 use crate::energy::scalar::{Dual1, Dual2, Scalar};
 use crate::geometry::rotation::{rotate_about, rotate_truncated};
@@ -131,14 +132,27 @@ fn half_angle_ratio<T: Scalar>(c: T) -> T {
 /// (the half cells at joints and ends) agree on a helix. Valid for relative
 /// rotations below pi per cell.
 pub fn strains<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3], l: f64) -> [T; 3] {
+    strains_from_invariants(invariants(fa, fb), l)
+}
+
+/// The invariants of Q = A^T B the strains depend on:
+/// u = (Q32 - Q23, Q13 - Q31, Q21 - Q12, tr Q) (1-based indices).
+pub fn invariants<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3]) -> [T; 4] {
     let q = |i: usize, j: usize| fa[i].dot(&fb[j]);
-    let c = (q(0, 0) + q(1, 1) + q(2, 2) - 1.0) * 0.5;
-    let f = half_angle_ratio(c) / l;
     [
-        (q(2, 1) - q(1, 2)) * f,
-        (q(0, 2) - q(2, 0)) * f,
-        (q(1, 0) - q(0, 1)) * f,
+        q(2, 1) - q(1, 2),
+        q(0, 2) - q(2, 0),
+        q(1, 0) - q(0, 1),
+        q(0, 0) + q(1, 1) + q(2, 2),
     ]
+}
+
+/// The strains from the invariants u of [`invariants`]:
+/// (kappa1, kappa2, Omega) = theta/(2 sin theta) (u1, u2, u3) / l, cos theta = (u4 - 1)/2.
+pub fn strains_from_invariants<T: Scalar>(u: [T; 4], l: f64) -> [T; 3] {
+    let c = (u[3] - 1.0) * 0.5;
+    let f = half_angle_ratio(c) / l;
+    [u[0] * f, u[1] * f, u[2] * f]
 }
 
 /// One stencil: the two frame sources, Voronoi length, rest strains.
@@ -172,58 +186,42 @@ impl StencilInput<'_> {
     }
 
     fn energy_from_frames<T: Scalar>(&self, fa: &[V3<T>; 3], fb: &[V3<T>; 3]) -> T {
-        let [k1, k2, om] = strains(fa, fb, self.l);
+        self.energy_of_invariants(invariants(fa, fb))
+    }
+
+    /// E = l W as a function of the invariants u of Q = A^T B.
+    fn energy_of_invariants<T: Scalar>(&self, u: [T; 4]) -> T {
+        let [k1, k2, om] = strains_from_invariants(u, self.l);
         self.material.density(k1, k2, om, &self.rest) * self.l
     }
 
-    /// E with its derivatives as a dual number D of the 8 variables, the same
-    /// as `energy_of` on 8-variable duals but cheaper: each frame depends only on
-    /// its own side's 4 variables, so it is computed with 4-variable duals and
-    /// lifted into 8 for the strains.
-    pub fn with_derivatives<D: SplitDual>(&self) -> D {
+    /// E with its gradient in the 8 variables: each frame is computed in its own
+    /// side's 4-variable duals and lifted into 8 for the invariants.
+    pub fn with_gradient(&self) -> Dual1<8> {
         let side = |f: &FrameData, offset: usize| {
             let v = f.values();
-            let x: [D::Side; 4] = std::array::from_fn(|k| D::side_var(v[k], k));
-            f.frame(&x).map(|d| V3(d.0.map(|c| D::lift(c, offset))))
+            let x: [Dual1<4>; 4] = std::array::from_fn(|k| Dual1::var(v[k], k));
+            f.frame(&x)
+                .map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c, offset))))
         };
         self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
     }
 
-    /// E with its gradient.
-    pub fn with_gradient(&self) -> Dual1<8> {
-        self.with_derivatives()
-    }
-
-    /// E with its gradient and Hessian.
+    /// E with its gradient and Hessian in the 8 variables, through the invariants
+    /// (`energy::jet`): the same derivatives as `energy_of` on `Dual2<8>`.
     pub fn with_hessian(&self) -> Dual2<8> {
-        self.with_derivatives()
-    }
-}
-
-/// An 8-variable dual number built from two 4-variable ones (the two sides of a stencil).
-pub trait SplitDual: Scalar {
-    type Side: Scalar;
-    fn side_var(v: f64, i: usize) -> Self::Side;
-    fn lift(x: Self::Side, offset: usize) -> Self;
-}
-
-impl SplitDual for Dual1<8> {
-    type Side = Dual1<4>;
-    fn side_var(v: f64, i: usize) -> Dual1<4> {
-        Dual1::var(v, i)
-    }
-    fn lift(x: Dual1<4>, offset: usize) -> Self {
-        Dual1::lift(x, offset)
-    }
-}
-
-impl SplitDual for Dual2<8> {
-    type Side = Dual2<4>;
-    fn side_var(v: f64, i: usize) -> Dual2<4> {
-        Dual2::var(v, i)
-    }
-    fn lift(x: Dual2<4>, offset: usize) -> Self {
-        Dual2::lift(x, offset)
+        let side = |f: &FrameData| {
+            let v = f.values();
+            let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
+            f.frame(&x)
+        };
+        let (fa, fb) = (side(&self.a), side(&self.b));
+        let first = |f: &[V3<Dual2<4>>; 3], offset: usize| {
+            f.map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c.first(), offset))))
+        };
+        let u = invariants(&first(&fa, 0), &first(&fb, 4));
+        let e = self.energy_of_invariants(std::array::from_fn(|k| Dual2::<4>::var(u[k].v, k)));
+        jet::hessian(&e, &u, &jet::FrameJet::new(&fa), &jet::FrameJet::new(&fb))
     }
 }
 
@@ -256,14 +254,13 @@ mod tests {
         }
     }
 
-    /// Relative error of the AD gradient against central differences of the value,
-    /// and of the AD Hessian against central differences of the AD gradient.
+    /// Relative error of the production gradient (`with_gradient`) against central
+    /// differences of the value, and of the production Hessian (`with_hessian`, through
+    /// the invariants) against central differences of the full 8-variable AD gradient.
     fn check(inp: &StencilInput) -> (f64, f64) {
         let v0 = inp.values();
-        let g: [Dual1<8>; 8] = std::array::from_fn(|k| Dual1::var(v0[k], k));
-        let grad = inp.energy_of(&g).g;
-        let h2: [Dual2<8>; 8] = std::array::from_fn(|k| Dual2::var(v0[k], k));
-        let hess = inp.energy_of(&h2).h;
+        let grad = inp.with_gradient().g;
+        let hess = inp.with_hessian().h;
         let scale: Vec<f64> = (0..8)
             .map(|k| {
                 if k % 4 == 3 {
@@ -412,8 +409,17 @@ mod tests {
     #[test]
     fn side_by_side_derivatives_equal_the_full_ones() {
         let mut rng = SplitMix64(11);
-        let m = material();
-        for pinned in [false, true] {
+        let ribbon = Material::Sadowsky {
+            b: 1.3,
+            zeta: 0.2,
+            b2: 50.0,
+        };
+        for (m, rest, pinned) in [
+            (material(), [0.1, -0.2, 0.3], false),
+            (material(), [0.1, -0.2, 0.3], true),
+            (ribbon.clone(), [0.0; 3], false),
+            (ribbon, [0.0; 3], true),
+        ] {
             let ea = Vector3::new(0.3, 0.05, 0.02);
             let eb = Vector3::new(0.28, 0.09, -0.04);
             for b_side in [
@@ -424,7 +430,7 @@ mod tests {
                     a: edge(ea, -0.2, &mut rng),
                     b: b_side,
                     l: 0.3,
-                    rest: [0.1, -0.2, 0.3],
+                    rest,
                     material: &m,
                 };
                 let v = inp.values();

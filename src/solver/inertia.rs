@@ -44,9 +44,13 @@ impl System<'_> {
     }
 
     /// (negative_eigenvalues, zero_eigenvalues) with the zero band +-tau.
+    /// One factorization when no eigenvalue lies below +tau (the usual stable state), two otherwise.
     pub fn inertia_within(&mut self, ev: &Evaluation, mult: &[f64], tau: f64) -> (usize, usize) {
-        let neg = self.count_below(ev, mult, -tau);
         let below = self.count_below(ev, mult, tau);
+        if below == Some(0) {
+            return (0, 0);
+        }
+        let neg = self.count_below(ev, mult, -tau);
         match (neg, below) {
             (Some(n), Some(b)) => (n, b.saturating_sub(n)),
             (Some(n), None) => (n, 1),

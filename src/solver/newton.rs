@@ -48,6 +48,9 @@ pub struct NewtonReport {
     pub floor: f64,
     pub converged: bool,
     pub message: String,
+    /// The evaluation (with Hessians) at the returned state, when Newton converged
+    /// there: post-processing reuses it instead of evaluating again.
+    pub evaluation: Option<Evaluation>,
 }
 
 /// The system of one structure: layout, KKT pattern with slot maps, factorization.
@@ -488,11 +491,18 @@ impl<'a> System<'a> {
         if mode == Mode::Descent {
             max_it *= 10;
         }
+        // the evaluation at the accepted full step of the line search, at Hessian order
+        let mut pending: Option<Evaluation> = None;
         loop {
-            let ev = self.evaluate(&st, Order::Hessian);
+            let ev = pending
+                .take()
+                .unwrap_or_else(|| self.evaluate(&st, Order::Hessian));
             let r = self.residual(&ev, &st.multipliers);
             let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             if self.stop(&st, &ev, rn, opts.tolerance, 0.0, &mut rep) {
+                if rep.converged {
+                    rep.evaluation = Some(ev);
+                }
                 return (st, rep);
             }
             if rep.iterations >= max_it {
@@ -523,10 +533,19 @@ impl<'a> System<'a> {
             let mut best: Option<(f64, State)> = None;
             for _ in 0..30 {
                 let t = self.trial(&st, &dz, alpha);
+                // the full step is usually accepted: evaluate it with Hessians, for the next iteration
+                let mut evt = None;
                 let merit = match mode {
                     Mode::Equilibrium => {
-                        let evt = self.evaluate(&t, Order::Gradient);
-                        norm2(&self.residual(&evt, &t.multipliers))
+                        let order = if alpha == 1.0 {
+                            Order::Hessian
+                        } else {
+                            Order::Gradient
+                        };
+                        let e = self.evaluate(&t, order);
+                        let merit = norm2(&self.residual(&e, &t.multipliers));
+                        evt = (order == Order::Hessian).then_some(e);
+                        merit
                     }
                     Mode::Descent => self.augmented(&t),
                 };
@@ -536,6 +555,7 @@ impl<'a> System<'a> {
                 };
                 if ok && merit.is_finite() {
                     accepted = Some(t);
+                    pending = evt;
                     break;
                 }
                 if merit.is_finite() && best.as_ref().is_none_or(|b| merit < b.0) {

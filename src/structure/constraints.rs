@@ -19,6 +19,7 @@ pub enum Constraint {
 }
 
 /// A constraint's value, gradient on its full DOFs, and Hessian (row-major, same DOFs).
+#[derive(Clone, Debug)]
 pub struct ConstraintEval {
     pub value: f64,
     pub dofs: Vec<usize>,

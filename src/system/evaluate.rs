@@ -14,6 +14,7 @@ pub enum Order {
     Hessian,
 }
 
+#[derive(Clone, Debug)]
 pub struct Evaluation {
     /// Elastic energy (without the loads' potential).
     pub energy: f64,
