@@ -340,9 +340,20 @@ pub fn run(
                     }
                 }
                 None => {
+                    // the tangent, unless the simple predictor starts closer to
+                    // equilibrium (near a singular state the tangent can be huge)
+                    let mut simple = st.apply(s, &first_predictor(s, &st, target));
+                    simple.set_lambda(s, target);
                     trial = match sys.tangent_predictor(&st, target) {
-                        Some(t) => t.apply(s, &straight_seed(s, &st, target)),
-                        None => st.apply(s, &first_predictor(s, &st, target)),
+                        Some(t) => {
+                            let t = t.apply(s, &straight_seed(s, &st, target));
+                            if sys.residual_norm(&t) <= sys.residual_norm(&simple) {
+                                t
+                            } else {
+                                simple
+                            }
+                        }
+                        None => simple,
                     }
                 }
             }

@@ -52,7 +52,156 @@ pub struct FrameJet {
     pub h: [[[Vec3; 4]; 4]; 3],
 }
 
+#[inline]
+fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline]
+fn comb(a: f64, x: &Vec3, b: f64, y: &Vec3) -> Vec3 {
+    [
+        a * x[0] + b * y[0],
+        a * x[1] + b * y[1],
+        a * x[2] + b * y[2],
+    ]
+}
+
 impl FrameJet {
+    /// The jet of an edge's material frame (variables e_x, e_y, e_z, theta) at a
+    /// state whose reference frame has been transported to the edge, t_ref = e/|e|
+    /// (as after every update, `State::transport_references`). With l = |e|,
+    /// t = e/l, u = u_ref, v = t x u:
+    ///
+    ///   d1 = R(t) m1, d2 = R(t) m2, d3 = t,  m1 = u cos theta + v sin theta,
+    ///   m2 = -u sin theta + v cos theta,
+    ///
+    /// R(t) the parallel transport from t_ref to t, R w = c w + b x w + (b.w)/(1 + c) b
+    /// with c = t_ref.t, b = t_ref x t. At t = t_ref, for w perpendicular to t:
+    ///   DR w [dt] = w (t.dt) - t (w.dt),
+    ///   D2R w [dt1, dt2] = ((t x dt1).w (t x dt2) + (t x dt2).w (t x dt1))/2,
+    /// and dt/de_j = (e_j - t t_j)/l,
+    /// d2t/de_j de_k = -(e_j t_k + e_k t_j + delta_jk t - 3 t t_j t_k)/l^2.
+    /// None when the reference is not at the edge (then the caller differentiates
+    /// the general formula).
+    pub fn edge(e: &[f64; 3], theta: f64, t_ref: &Vec3, u_ref: &Vec3) -> Option<Self> {
+        let l = dot(e, e).sqrt();
+        let t = [e[0] / l, e[1] / l, e[2] / l];
+        let dev = [t[0] - t_ref[0], t[1] - t_ref[1], t[2] - t_ref[2]];
+        if dot(&dev, &dev) > 1e-24 {
+            return None;
+        }
+        let u = *u_ref;
+        let v = cross(&t, &u);
+        let (sn, cs) = theta.sin_cos();
+        let m1 = comb(cs, &u, sn, &v);
+        let m2 = comb(-sn, &u, cs, &v);
+        // dt/de_j and d2t/de_j de_k
+        let t1: [Vec3; 3] = std::array::from_fn(|j| {
+            std::array::from_fn(|i| (f64::from(u8::from(i == j)) - t[i] * t[j]) / l)
+        });
+        let delta = |i: usize, j: usize| f64::from(u8::from(i == j));
+        let t2 = |j: usize, k: usize| -> Vec3 {
+            std::array::from_fn(|i| {
+                -(delta(i, j) * t[k] + delta(i, k) * t[j] + delta(j, k) * t[i]
+                    - 3.0 * t[i] * t[j] * t[k])
+                    / (l * l)
+            })
+        };
+        let dr = |w: &Vec3, dt: &Vec3| comb(dot(&t, dt), w, -dot(w, dt), &t);
+        let txt1: [Vec3; 3] = std::array::from_fn(|j| cross(&t, &t1[j]));
+        let d2r = |w: &Vec3, j: usize, k: usize| {
+            comb(
+                0.5 * dot(&txt1[j], w),
+                &txt1[k],
+                0.5 * dot(&txt1[k], w),
+                &txt1[j],
+            )
+        };
+        let mut out = FrameJet {
+            d: [m1, m2, t],
+            g: [[[0.0; 3]; 4]; 3],
+            h: [[[[0.0; 3]; 4]; 4]; 3],
+        };
+        // d1, d2: w and its theta derivatives w' (m1' = m2, m2' = -m1), w'' = -w
+        let neg = |x: &Vec3| [-x[0], -x[1], -x[2]];
+        for (i, (w, wp)) in [(m1, m2), (m2, neg(&m1))].into_iter().enumerate() {
+            for j in 0..3 {
+                out.g[i][j] = dr(&w, &t1[j]);
+                for k in j..3 {
+                    let a = d2r(&w, j, k);
+                    let b = dr(&w, &t2(j, k));
+                    out.h[i][j][k] = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+                    out.h[i][k][j] = out.h[i][j][k];
+                }
+                out.h[i][j][3] = dr(&wp, &t1[j]);
+                out.h[i][3][j] = out.h[i][j][3];
+            }
+            out.g[i][3] = wp;
+            out.h[i][3][3] = neg(&w);
+        }
+        for j in 0..3 {
+            out.g[2][j] = t1[j];
+            for k in 0..3 {
+                out.h[2][j][k] = t2(j, k);
+            }
+        }
+        Some(out)
+    }
+
+    /// The jet of a rod's frame on a rigid body (variables w1, w2, w3 in the body
+    /// basis b_a, and the pin angle beta about b_2 when pinned), at w = 0, beta = 0,
+    /// where column c of the frame is exp([w]x) R_pin(beta) c:
+    ///   d/dw_a = b_a x c,  d2/dw_a dw_b = (b_a x (b_b x c) + b_b x (b_a x c))/2,
+    ///   d/dbeta = b_2 x c, d2/dbeta2 = b_2 x (b_2 x c), d2/dw_a dbeta = b_a x (b_2 x c).
+    pub fn body(basis: &[Vec3; 3], frame: &[Vec3; 3], pinned: bool) -> Self {
+        let mut out = FrameJet {
+            d: *frame,
+            g: [[[0.0; 3]; 4]; 3],
+            h: [[[[0.0; 3]; 4]; 4]; 3],
+        };
+        for (i, c) in frame.iter().enumerate() {
+            let bc: [Vec3; 3] = std::array::from_fn(|a| cross(&basis[a], c));
+            for a in 0..3 {
+                out.g[i][a] = bc[a];
+                for b in a..3 {
+                    let x = cross(&basis[a], &bc[b]);
+                    let y = cross(&basis[b], &bc[a]);
+                    out.h[i][a][b] = comb(0.5, &x, 0.5, &y);
+                    out.h[i][b][a] = out.h[i][a][b];
+                }
+            }
+            if pinned {
+                let pc = bc[1];
+                out.g[i][3] = pc;
+                out.h[i][3][3] = cross(&basis[1], &pc);
+                for a in 0..3 {
+                    out.h[i][a][3] = cross(&basis[a], &pc);
+                    out.h[i][3][a] = out.h[i][a][3];
+                }
+            }
+        }
+        out
+    }
+
+    /// The frame with its first derivatives, as duals of the stencil's eight
+    /// variables (this side's four at `offset`).
+    pub fn first(&self, offset: usize) -> [V3<Dual1<8>>; 3] {
+        std::array::from_fn(|i| {
+            V3(std::array::from_fn(|c| {
+                let mut g = [0.0; 8];
+                for k in 0..4 {
+                    g[offset + k] = self.g[i][k][c];
+                }
+                Dual1 { v: self.d[i][c], g }
+            }))
+        })
+    }
+
+    /// The jet of any frame by forward differentiation of its formula.
     pub fn new(f: &[V3<Dual2<4>>; 3]) -> Self {
         let mut out = FrameJet {
             d: [[0.0; 3]; 3],

@@ -56,6 +56,34 @@ impl FrameData {
         }
     }
 
+    /// The frame with its first and second derivatives in the four variables at
+    /// their current values: in closed form (`FrameJet::edge`, `FrameJet::body`),
+    /// or by forward differentiation of [`FrameData::frame`] for an edge whose
+    /// reference has not been transported to it.
+    pub fn jet(&self) -> jet::FrameJet {
+        let cols = |m: &Matrix3<f64>| -> [[f64; 3]; 3] {
+            std::array::from_fn(|k| [m[(0, k)], m[(1, k)], m[(2, k)]])
+        };
+        let fast = match self {
+            FrameData::Edge {
+                e,
+                theta,
+                t_ref,
+                u_ref,
+            } => jet::FrameJet::edge(&(*e).into(), *theta, &(*t_ref).into(), &(*u_ref).into()),
+            FrameData::Body {
+                basis,
+                frame,
+                pinned,
+            } => Some(jet::FrameJet::body(&cols(basis), &cols(frame), *pinned)),
+        };
+        fast.unwrap_or_else(|| {
+            let v = self.values();
+            let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
+            jet::FrameJet::new(&self.frame(&x))
+        })
+    }
+
     /// The frame (d1, d2, d3) as a function of the local variables v.
     pub fn frame<T: Scalar>(&self, v: &[T]) -> [V3<T>; 3] {
         match self {
@@ -210,18 +238,15 @@ impl StencilInput<'_> {
     /// E with its gradient and Hessian in the 8 variables, through the invariants
     /// (`energy::jet`): the same derivatives as `energy_of` on `Dual2<8>`.
     pub fn with_hessian(&self) -> Dual2<8> {
-        let side = |f: &FrameData| {
-            let v = f.values();
-            let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
-            f.frame(&x)
-        };
-        let (fa, fb) = (side(&self.a), side(&self.b));
-        let first = |f: &[V3<Dual2<4>>; 3], offset: usize| {
-            f.map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c.first(), offset))))
-        };
-        let u = invariants(&first(&fa, 0), &first(&fb, 4));
+        self.hessian_from_jets(&self.a.jet(), &self.b.jet())
+    }
+
+    /// As [`StencilInput::with_hessian`], from the two frames' jets (which may be shared
+    /// between the two stencils of an edge).
+    pub fn hessian_from_jets(&self, ja: &jet::FrameJet, jb: &jet::FrameJet) -> Dual2<8> {
+        let u = invariants(&ja.first(0), &jb.first(4));
         let e = self.energy_of_invariants(std::array::from_fn(|k| Dual2::<4>::var(u[k].v, k)));
-        jet::hessian(&e, &u, &jet::FrameJet::new(&fa), &jet::FrameJet::new(&fb))
+        jet::hessian(&e, &u, ja, jb)
     }
 }
 
@@ -232,16 +257,38 @@ mod tests {
     use crate::geometry::rotation::exp_map;
     use crate::testing::{derivative, SplitMix64};
 
-    fn edge(e: Vector3<f64>, theta: f64, rng: &mut SplitMix64) -> FrameData {
-        // a reference frame transported from a nearby tangent, as after an update
-        let t_ref = (e.normalize() + rng.vector(0.05)).normalize();
-        let u_ref = frame_from(&t_ref, &rng.vector(1.0)).column(0).into();
+    /// An edge frame whose reference is transported to the edge (t_ref = e/|e|, as
+    /// at every evaluation of a state: closed-form jets) or comes from a nearby
+    /// tangent (forward differentiation of the general formula).
+    fn edge_with(
+        e: Vector3<f64>,
+        theta: f64,
+        rng: &mut SplitMix64,
+        transported: bool,
+    ) -> FrameData {
+        let t_ref = if transported {
+            e.normalize()
+        } else {
+            (e.normalize() + rng.vector(0.05)).normalize()
+        };
+        // transported references of neighbouring edges are close (a random one could
+        // make the relative rotation nearly pi, where its rotation vector is ill-conditioned)
+        let hint = if transported {
+            Vector3::new(0.3, -0.5, 0.8)
+        } else {
+            rng.vector(1.0)
+        };
+        let u_ref = frame_from(&t_ref, &hint).column(0).into();
         FrameData::Edge {
             e,
             theta,
             t_ref,
             u_ref,
         }
+    }
+
+    fn edge(e: Vector3<f64>, theta: f64, rng: &mut SplitMix64) -> FrameData {
+        edge_with(e, theta, rng, false)
     }
 
     fn body(rng: &mut SplitMix64, pinned: bool, t: &Vector3<f64>) -> FrameData {
@@ -341,13 +388,14 @@ mod tests {
             (0.7, 0.4, true),
         ];
         for &(bend, twist, far) in cases {
-            for _ in 0..4 {
+            for k in 0..4 {
                 let l = rng.uniform(0.05, 0.3);
                 let ea = rng.vector(1.0).normalize() * l;
                 let axis = ea.cross(&rng.vector(1.0)).normalize();
                 let eb = exp_map(&(axis * bend)) * ea * rng.uniform(0.8, 1.2);
-                let a = edge(ea, rng.uniform(-1.0, 1.0), &mut rng);
-                let b = edge(eb, rng.uniform(-1.0, 1.0) + twist, &mut rng);
+                let transported = k % 2 == 0;
+                let a = edge_with(ea, rng.uniform(-1.0, 1.0), &mut rng, transported);
+                let b = edge_with(eb, rng.uniform(-1.0, 1.0) + twist, &mut rng, transported);
                 let rest = if far {
                     [
                         rng.uniform(-20.0, 20.0),
@@ -377,17 +425,30 @@ mod tests {
     fn body_edge_derivatives_match_finite_differences() {
         let mut rng = SplitMix64(11);
         let m = material();
-        for pinned in [false, true] {
+        for (pinned, transported) in [(false, false), (true, false), (false, true), (true, true)] {
             for bend in [0.0, 0.4, 2.0] {
                 let l = 0.1;
                 let b = body(&mut rng, pinned, &Vector3::z());
-                let t = match &b {
-                    FrameData::Body { frame, .. } => Vector3::from(frame.column(2)),
+                let (t, d2) = match &b {
+                    FrameData::Body { frame, .. } => (
+                        Vector3::from(frame.column(2)),
+                        Vector3::from(frame.column(1)),
+                    ),
                     _ => unreachable!(),
                 };
                 let axis = t.cross(&rng.vector(1.0)).normalize();
                 let e = exp_map(&(axis * bend)) * t * l;
-                let ed = edge(e, rng.uniform(-2.0, 2.0), &mut rng);
+                let ed = if transported {
+                    // the reference transported along with the body's frame
+                    FrameData::Edge {
+                        e,
+                        theta: rng.uniform(-1.0, 1.0),
+                        t_ref: e.normalize(),
+                        u_ref: frame_from(&e, &d2).column(0).into(),
+                    }
+                } else {
+                    edge(e, rng.uniform(-2.0, 2.0), &mut rng)
+                };
                 for (a, bb) in [(b.clone(), ed.clone()), (ed, b)] {
                     let inp = StencilInput {
                         a,
@@ -422,12 +483,14 @@ mod tests {
         ] {
             let ea = Vector3::new(0.3, 0.05, 0.02);
             let eb = Vector3::new(0.28, 0.09, -0.04);
-            for b_side in [
-                edge(eb, 0.4, &mut rng),
-                body(&mut rng, pinned, &eb.normalize()),
+            for (b_side, transported) in [
+                (edge(eb, 0.4, &mut rng), false),
+                (edge_with(eb, 0.4, &mut rng, true), true),
+                (body(&mut rng, pinned, &eb.normalize()), false),
+                (body(&mut rng, pinned, &eb.normalize()), true),
             ] {
                 let inp = StencilInput {
-                    a: edge(ea, -0.2, &mut rng),
+                    a: edge_with(ea, -0.2, &mut rng, transported),
                     b: b_side,
                     l: 0.3,
                     rest,
@@ -451,6 +514,58 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The closed-form frame jets equal forward differentiation of the frame formula.
+    #[test]
+    fn closed_form_frame_jets_equal_forward_differentiation() {
+        let mut rng = SplitMix64(5);
+        let close = |a: &jet::FrameJet, b: &jet::FrameJet, what: &str| {
+            for i in 0..3 {
+                for c in 0..3 {
+                    assert!((a.d[i][c] - b.d[i][c]).abs() < 1e-12, "{what} d");
+                    for k in 0..4 {
+                        let s = 1.0 + b.g[i][k][c].abs();
+                        assert!((a.g[i][k][c] - b.g[i][k][c]).abs() < 1e-11 * s, "{what} g");
+                        for l in 0..4 {
+                            let s = 1.0 + b.h[i][k][l][c].abs();
+                            assert!(
+                                (a.h[i][k][l][c] - b.h[i][k][l][c]).abs() < 1e-10 * s,
+                                "{what} h {i} {k} {l} {c}: {} vs {}",
+                                a.h[i][k][l][c],
+                                b.h[i][k][l][c]
+                            );
+                        }
+                    }
+                }
+            }
+        };
+        let ad = |f: &FrameData| {
+            let v = f.values();
+            let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
+            jet::FrameJet::new(&f.frame(&x))
+        };
+        for _ in 0..20 {
+            // an edge whose reference has been transported to it
+            let e = rng.vector(1.0) * rng.uniform(0.05, 2.0);
+            let t_ref = e.normalize();
+            let u_ref: Vector3<f64> = frame_from(&t_ref, &rng.vector(1.0)).column(0).into();
+            let f = FrameData::Edge {
+                e,
+                theta: rng.uniform(-3.0, 3.0),
+                t_ref,
+                u_ref,
+            };
+            close(&f.jet(), &ad(&f), "edge");
+            for pinned in [false, true] {
+                let axis = rng.vector(1.0).normalize();
+                let b = body(&mut rng, pinned, &axis);
+                close(&b.jet(), &ad(&b), "body");
+            }
+        }
+        // a reference that is not at the edge: forward differentiation
+        let f = edge(Vector3::new(0.3, 0.1, -0.2), 0.4, &mut rng);
+        close(&f.jet(), &ad(&f), "untransported edge");
     }
 
     #[test]

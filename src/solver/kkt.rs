@@ -23,6 +23,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, supernodal::SupernodalLdltRef, CholeskySymbolicParams,
     SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -85,6 +86,12 @@ impl Pattern {
     }
 }
 
+/// Supernodal (dense-block) LDL^T when the factorization does more than 10 flops
+/// per factor nonzero (faer's default switches at 40): measured faster for the
+/// assemblies' KKT systems (13 to 24 flops per nonzero at m = 4 to 16; at m = 8,
+/// 0.51 ms against 0.68 ms), while a single rod (banded, 7) stays simplicial.
+const SUPERNODAL_THRESHOLD: SupernodalThreshold = SupernodalThreshold(10.0 / 40.0);
+
 /// Why a factorization failed.
 #[derive(Debug)]
 pub struct Singular;
@@ -122,7 +129,10 @@ impl Factorization {
             symbolic_matrix.as_ref(),
             Side::Upper,
             SymmetricOrdering::Custom(pref),
-            CholeskySymbolicParams::default(),
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SUPERNODAL_THRESHOLD,
+                ..Default::default()
+            },
         )
         .expect("symbolic factorization");
         let par = Par::Seq;

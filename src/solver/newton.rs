@@ -397,6 +397,12 @@ impl<'a> System<'a> {
         Some(self.trial(&out, &dz, dl))
     }
 
+    /// The merit of Newton's equilibrium mode at a state: the 2-norm of the scaled residual.
+    pub fn residual_norm(&self, st: &State) -> f64 {
+        let ev = self.evaluate(st, Order::Gradient);
+        norm2(&self.residual(&ev, &st.multipliers))
+    }
+
     /// Augmented Lagrangian merit Pi + mu.c + rho/2 |c|^2.
     fn augmented(&self, st: &State) -> f64 {
         let ev = self.evaluate(st, Order::Energy);
