@@ -28,6 +28,7 @@
 //! arithmetic of the frames.
 
 use crate::energy::scalar::{Dual1, Dual2};
+use crate::energy::stencil::INVARIANTS;
 use crate::geometry::vec3::V3;
 
 type Vec3 = [f64; 3];
@@ -87,7 +88,13 @@ impl FrameJet {
     /// d2t/de_j de_k = -(e_j t_k + e_k t_j + delta_jk t - 3 t t_j t_k)/l^2.
     /// None when the reference is not at the edge (then the caller differentiates
     /// the general formula).
-    pub fn edge(e: &[f64; 3], theta: f64, t_ref: &Vec3, u_ref: &Vec3) -> Option<Self> {
+    pub fn edge(
+        e: &[f64; 3],
+        theta: f64,
+        t_ref: &Vec3,
+        u_ref: &Vec3,
+        second: bool,
+    ) -> Option<Self> {
         let l = dot(e, e).sqrt();
         let t = [e[0] / l, e[1] / l, e[2] / l];
         let dev = [t[0] - t_ref[0], t[1] - t_ref[1], t[2] - t_ref[2]];
@@ -99,55 +106,71 @@ impl FrameJet {
         let (sn, cs) = theta.sin_cos();
         let m1 = comb(cs, &u, sn, &v);
         let m2 = comb(-sn, &u, cs, &v);
-        // dt/de_j and d2t/de_j de_k
-        let t1: [Vec3; 3] = std::array::from_fn(|j| {
-            std::array::from_fn(|i| (f64::from(u8::from(i == j)) - t[i] * t[j]) / l)
-        });
-        let delta = |i: usize, j: usize| f64::from(u8::from(i == j));
-        let t2 = |j: usize, k: usize| -> Vec3 {
-            std::array::from_fn(|i| {
-                -(delta(i, j) * t[k] + delta(i, k) * t[j] + delta(j, k) * t[i]
-                    - 3.0 * t[i] * t[j] * t[k])
-                    / (l * l)
-            })
-        };
-        let dr = |w: &Vec3, dt: &Vec3| comb(dot(&t, dt), w, -dot(w, dt), &t);
-        let txt1: [Vec3; 3] = std::array::from_fn(|j| cross(&t, &t1[j]));
-        let d2r = |w: &Vec3, j: usize, k: usize| {
-            comb(
-                0.5 * dot(&txt1[j], w),
-                &txt1[k],
-                0.5 * dot(&txt1[k], w),
-                &txt1[j],
-            )
-        };
         let mut out = FrameJet {
             d: [m1, m2, t],
             g: [[[0.0; 3]; 4]; 3],
             h: [[[[0.0; 3]; 4]; 4]; 3],
         };
-        // d1, d2: w and its theta derivatives w' (m1' = m2, m2' = -m1), w'' = -w
-        let neg = |x: &Vec3| [-x[0], -x[1], -x[2]];
-        for (i, (w, wp)) in [(m1, m2), (m2, neg(&m1))].into_iter().enumerate() {
-            for j in 0..3 {
-                out.g[i][j] = dr(&w, &t1[j]);
-                for k in j..3 {
-                    let a = d2r(&w, j, k);
-                    let b = dr(&w, &t2(j, k));
-                    out.h[i][j][k] = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-                    out.h[i][k][j] = out.h[i][j][k];
-                }
-                out.h[i][j][3] = dr(&wp, &t1[j]);
-                out.h[i][3][j] = out.h[i][j][3];
+        // dt/de_j = (e_j - t t_j)/l
+        let mut t1 = [[0.0; 3]; 3];
+        for (j, row) in t1.iter_mut().enumerate() {
+            for i in 0..3 {
+                row[i] = -t[i] * t[j] / l;
             }
-            out.g[i][3] = wp;
-            out.h[i][3][3] = neg(&w);
+            row[j] += 1.0 / l;
         }
-        for j in 0..3 {
-            out.g[2][j] = t1[j];
-            for k in 0..3 {
-                out.h[2][j][k] = t2(j, k);
+        // d1, d2 (w = m1, m2; w' = m2, -m1; w'' = -w): DR w [dt1_j] = -t (w.dt1_j)
+        let neg = |x: &Vec3| [-x[0], -x[1], -x[2]];
+        let sides = [(m1, m2), (m2, neg(&m1))];
+        for (i, (w, wp)) in sides.iter().enumerate() {
+            for j in 0..3 {
+                out.g[i][j] = comb(-dot(w, &t1[j]), &t, 0.0, &t);
             }
+            out.g[i][3] = *wp;
+        }
+        out.g[2][..3].copy_from_slice(&t1);
+        if !second {
+            return Some(out);
+        }
+        let txt1 = [cross(&t, &t1[0]), cross(&t, &t1[1]), cross(&t, &t1[2])];
+        let l2 = l * l;
+        for j in 0..3 {
+            for k in j..3 {
+                // d2t/de_j de_k = -(e_j t_k + e_k t_j + delta_jk t - 3 t t_j t_k)/l^2
+                let mut t2 = [0.0; 3];
+                for (i, x) in t2.iter_mut().enumerate() {
+                    *x = (3.0 * t[i] * t[j] * t[k]) / l2;
+                }
+                t2[j] -= t[k] / l2;
+                t2[k] -= t[j] / l2;
+                if j == k {
+                    for (i, x) in t2.iter_mut().enumerate() {
+                        *x -= t[i] / l2;
+                    }
+                }
+                let tt2 = dot(&t, &t2);
+                for (i, (w, _)) in sides.iter().enumerate() {
+                    // D2R w [dt1_j, dt1_k] + DR w [d2t_jk]
+                    let (a, b) = (0.5 * dot(&txt1[j], w), 0.5 * dot(&txt1[k], w));
+                    let wt2 = dot(w, &t2);
+                    let mut x = [0.0; 3];
+                    for c in 0..3 {
+                        x[c] = a * txt1[k][c] + b * txt1[j][c] + tt2 * w[c] - wt2 * t[c];
+                    }
+                    out.h[i][j][k] = x;
+                    out.h[i][k][j] = x;
+                }
+                out.h[2][j][k] = t2;
+                out.h[2][k][j] = t2;
+            }
+        }
+        for (i, (w, wp)) in sides.iter().enumerate() {
+            for j in 0..3 {
+                let x = comb(-dot(wp, &t1[j]), &t, 0.0, &t);
+                out.h[i][j][3] = x;
+                out.h[i][3][j] = x;
+            }
+            out.h[i][3][3] = neg(w);
         }
         Some(out)
     }
@@ -157,7 +180,7 @@ impl FrameJet {
     /// where column c of the frame is exp([w]x) R_pin(beta) c:
     ///   d/dw_a = b_a x c,  d2/dw_a dw_b = (b_a x (b_b x c) + b_b x (b_a x c))/2,
     ///   d/dbeta = b_2 x c, d2/dbeta2 = b_2 x (b_2 x c), d2/dw_a dbeta = b_a x (b_2 x c).
-    pub fn body(basis: &[Vec3; 3], frame: &[Vec3; 3], pinned: bool) -> Self {
+    pub fn body(basis: &[Vec3; 3], frame: &[Vec3; 3], pinned: bool, second: bool) -> Self {
         let mut out = FrameJet {
             d: *frame,
             g: [[[0.0; 3]; 4]; 3],
@@ -167,6 +190,9 @@ impl FrameJet {
             let bc: [Vec3; 3] = std::array::from_fn(|a| cross(&basis[a], c));
             for a in 0..3 {
                 out.g[i][a] = bc[a];
+                if !second {
+                    continue;
+                }
                 for b in a..3 {
                     let x = cross(&basis[a], &bc[b]);
                     let y = cross(&basis[b], &bc[a]);
@@ -177,6 +203,9 @@ impl FrameJet {
             if pinned {
                 let pc = bc[1];
                 out.g[i][3] = pc;
+                if !second {
+                    continue;
+                }
                 out.h[i][3][3] = cross(&basis[1], &pc);
                 for a in 0..3 {
                     out.h[i][a][3] = cross(&basis[a], &pc);
@@ -187,18 +216,23 @@ impl FrameJet {
         out
     }
 
-    /// The frame with its first derivatives, as duals of the stencil's eight
-    /// variables (this side's four at `offset`).
-    pub fn first(&self, offset: usize) -> [V3<Dual1<8>>; 3] {
-        std::array::from_fn(|i| {
-            V3(std::array::from_fn(|c| {
-                let mut g = [0.0; 8];
+    /// The first-order jet (h = 0) of any frame by forward differentiation of its formula.
+    pub fn first_order(f: &[V3<Dual1<4>>; 3]) -> Self {
+        let mut out = FrameJet {
+            d: [[0.0; 3]; 3],
+            g: [[[0.0; 3]; 4]; 3],
+            h: [[[[0.0; 3]; 4]; 4]; 3],
+        };
+        for i in 0..3 {
+            for c in 0..3 {
+                let x = &f[i].0[c];
+                out.d[i][c] = x.v;
                 for k in 0..4 {
-                    g[offset + k] = self.g[i][k][c];
+                    out.g[i][k][c] = x.g[k];
                 }
-                Dual1 { v: self.d[i][c], g }
-            }))
-        })
+            }
+        }
+        out
     }
 
     /// The jet of any frame by forward differentiation of its formula.
@@ -224,16 +258,47 @@ impl FrameJet {
     }
 }
 
-/// E, dE/dv and d2E/dv2 from E(u) with its derivatives (`e`), the invariants
-/// with their gradients in the eight variables (`u`) and the frames' jets (module doc).
-pub fn hessian(e: &Dual2<4>, u: &[Dual1<8>; 4], a: &FrameJet, b: &FrameJet) -> Dual2<8> {
-    let ju: [[f64; 8]; 4] = std::array::from_fn(|k| u[k].g);
+/// The invariants u of `stencil::INVARIANTS` of the two frames and their
+/// gradients du_k/dv in the eight variables: dQ_ij/dv_k = ddA_i/dv_k . dB_j (k < 4),
+/// dA_i . ddB_j/dv_(k-4) (k >= 4). The values are summed in the order of
+/// `stencil::invariants`, so they equal its f64 evaluation bit for bit.
+pub fn invariants(a: &FrameJet, b: &FrameJet) -> ([f64; 4], [[f64; 8]; 4]) {
+    let mut u = [0.0; 4];
+    let mut ju = [[0.0; 8]; 4];
+    for (k, terms) in INVARIANTS.iter().enumerate() {
+        for (n, &(i, j, c)) in terms.iter().enumerate() {
+            let q = dot(&a.d[i], &b.d[j]);
+            u[k] = if n == 0 {
+                q
+            } else if c > 0.0 {
+                u[k] + q
+            } else {
+                u[k] - q
+            };
+            for l in 0..4 {
+                ju[k][l] += c * dot(&a.g[i][l], &b.d[j]);
+                ju[k][4 + l] += c * dot(&a.d[i], &b.g[j][l]);
+            }
+        }
+    }
+    (u, ju)
+}
+
+/// E and dE/dv from E(u) with its gradient (`e`) and the invariants' gradients `ju`.
+pub fn gradient(e: &Dual1<4>, ju: &[[f64; 8]; 4]) -> Dual1<8> {
     let mut g = [0.0; 8];
     for (k, row) in ju.iter().enumerate() {
         for p in 0..8 {
             g[p] += e.g[k] * row[p];
         }
     }
+    Dual1 { v: e.v, g }
+}
+
+/// E, dE/dv and d2E/dv2 from E(u) with its derivatives (`e`), the invariants'
+/// gradients in the eight variables (`ju`) and the frames' jets (module doc).
+pub fn hessian(e: &Dual2<4>, ju: &[[f64; 8]; 4], a: &FrameJet, b: &FrameJet) -> Dual2<8> {
+    let g = gradient(&e.first(), ju).g;
     let mut h = [[0.0; 8]; 8];
     // J^T E_uu J
     let mut m = [[0.0; 8]; 4];
@@ -246,30 +311,26 @@ pub fn hessian(e: &Dual2<4>, u: &[Dual1<8>; 4], a: &FrameJet, b: &FrameJet) -> D
     }
     for p in 0..8 {
         for q in p..8 {
-            h[p][q] = (0..4).map(|k| ju[k][p] * m[k][q]).sum();
+            h[p][q] =
+                ju[0][p] * m[0][q] + ju[1][p] * m[1][q] + ju[2][p] * m[2][q] + ju[3][p] * m[3][q];
         }
     }
     // G = dE/dQ
     let mut gm = [[0.0; 3]; 3];
-    gm[2][1] = e.g[0];
-    gm[1][2] = -e.g[0];
-    gm[0][2] = e.g[1];
-    gm[2][0] = -e.g[1];
-    gm[1][0] = e.g[2];
-    gm[0][1] = -e.g[2];
-    for (i, row) in gm.iter_mut().enumerate() {
-        row[i] = e.g[3];
+    for (k, terms) in INVARIANTS.iter().enumerate() {
+        for &(i, j, c) in terms.iter() {
+            gm[i][j] += c * e.g[k];
+        }
     }
-    let (fa, fb) = (a, b);
     for i in 0..3 {
         // P_i = sum_j G_ij dB_j, R_i = sum_j G_ji dA_j, S_i,l = sum_j G_ij ddB_j/dv_l
         let (mut p, mut r) = ([0.0; 3], [0.0; 3]);
         let mut s = [[0.0; 3]; 4];
         for j in 0..3 {
-            axpy(&mut p, gm[i][j], &fb.d[j]);
-            axpy(&mut r, gm[j][i], &fa.d[j]);
+            axpy(&mut p, gm[i][j], &b.d[j]);
+            axpy(&mut r, gm[j][i], &a.d[j]);
             for (l, sl) in s.iter_mut().enumerate() {
-                axpy(sl, gm[i][j], &fb.g[j][l]);
+                axpy(sl, gm[i][j], &b.g[j][l]);
             }
         }
         for k in 0..4 {
@@ -278,7 +339,7 @@ pub fn hessian(e: &Dual2<4>, u: &[Dual1<8>; 4], a: &FrameJet, b: &FrameJet) -> D
                 h[4 + k][4 + l] += dot(&b.h[i][k][l], &r);
             }
             for l in 0..4 {
-                h[k][4 + l] += dot(&fa.g[i][k], &s[l]);
+                h[k][4 + l] += dot(&a.g[i][k], &s[l]);
             }
         }
     }

@@ -56,11 +56,11 @@ impl FrameData {
         }
     }
 
-    /// The frame with its first and second derivatives in the four variables at
-    /// their current values: in closed form (`FrameJet::edge`, `FrameJet::body`),
-    /// or by forward differentiation of [`FrameData::frame`] for an edge whose
-    /// reference has not been transported to it.
-    pub fn jet(&self) -> jet::FrameJet {
+    /// The frame with its first (and, if `second`, second) derivatives in the four
+    /// variables at their current values: in closed form (`FrameJet::edge`,
+    /// `FrameJet::body`), or by forward differentiation of [`FrameData::frame`] for
+    /// an edge whose reference has not been transported to it.
+    pub fn jet(&self, second: bool) -> jet::FrameJet {
         let cols = |m: &Matrix3<f64>| -> [[f64; 3]; 3] {
             std::array::from_fn(|k| [m[(0, k)], m[(1, k)], m[(2, k)]])
         };
@@ -70,17 +70,33 @@ impl FrameData {
                 theta,
                 t_ref,
                 u_ref,
-            } => jet::FrameJet::edge(&(*e).into(), *theta, &(*t_ref).into(), &(*u_ref).into()),
+            } => jet::FrameJet::edge(
+                &(*e).into(),
+                *theta,
+                &(*t_ref).into(),
+                &(*u_ref).into(),
+                second,
+            ),
             FrameData::Body {
                 basis,
                 frame,
                 pinned,
-            } => Some(jet::FrameJet::body(&cols(basis), &cols(frame), *pinned)),
+            } => Some(jet::FrameJet::body(
+                &cols(basis),
+                &cols(frame),
+                *pinned,
+                second,
+            )),
         };
         fast.unwrap_or_else(|| {
             let v = self.values();
-            let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
-            jet::FrameJet::new(&self.frame(&x))
+            if second {
+                let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
+                jet::FrameJet::new(&self.frame(&x))
+            } else {
+                let x: [Dual1<4>; 4] = std::array::from_fn(|k| Dual1::var(v[k], k));
+                jet::FrameJet::first_order(&self.frame(&x))
+            }
         })
     }
 
@@ -163,16 +179,28 @@ pub fn strains<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3], l: f64) -> [T; 3] {
     strains_from_invariants(invariants(fa, fb), l)
 }
 
-/// The invariants of Q = A^T B the strains depend on:
-/// u = (Q32 - Q23, Q13 - Q31, Q21 - Q12, tr Q) (1-based indices).
+/// The invariants of Q = A^T B the strains depend on, u_k = sum c Q_ij over the
+/// entries (i, j, c) of row k (0-based indices):
+/// u = (Q32 - Q23, Q13 - Q31, Q21 - Q12, tr Q) in 1-based ones.
+pub const INVARIANTS: [&[(usize, usize, f64)]; 4] = [
+    &[(2, 1, 1.0), (1, 2, -1.0)],
+    &[(0, 2, 1.0), (2, 0, -1.0)],
+    &[(1, 0, 1.0), (0, 1, -1.0)],
+    &[(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0)],
+];
+
+/// The invariants u of [`INVARIANTS`] of two frames.
 pub fn invariants<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3]) -> [T; 4] {
-    let q = |i: usize, j: usize| fa[i].dot(&fb[j]);
-    [
-        q(2, 1) - q(1, 2),
-        q(0, 2) - q(2, 0),
-        q(1, 0) - q(0, 1),
-        q(0, 0) + q(1, 1) + q(2, 2),
-    ]
+    INVARIANTS.map(|terms| {
+        let q = |&(i, j, _): &(usize, usize, f64)| fa[i].dot(&fb[j]);
+        terms[1..].iter().fold(q(&terms[0]), |acc, t| {
+            if t.2 > 0.0 {
+                acc + q(t)
+            } else {
+                acc - q(t)
+            }
+        })
+    })
 }
 
 /// The strains from the invariants u of [`invariants`]:
@@ -223,30 +251,30 @@ impl StencilInput<'_> {
         self.material.density(k1, k2, om, &self.rest) * self.l
     }
 
-    /// E with its gradient in the 8 variables: each frame is computed in its own
-    /// side's 4-variable duals and lifted into 8 for the invariants.
+    /// E with its gradient in the 8 variables, through the invariants (`energy::jet`).
     pub fn with_gradient(&self) -> Dual1<8> {
-        let side = |f: &FrameData, offset: usize| {
-            let v = f.values();
-            let x: [Dual1<4>; 4] = std::array::from_fn(|k| Dual1::var(v[k], k));
-            f.frame(&x)
-                .map(|d| V3(d.0.map(|c| Dual1::<8>::lift(c, offset))))
-        };
-        self.energy_from_frames(&side(&self.a, 0), &side(&self.b, 4))
+        self.gradient_from_jets(&self.a.jet(false), &self.b.jet(false))
+    }
+
+    /// As [`StencilInput::with_gradient`], from the two frames' jets (first order suffices).
+    pub fn gradient_from_jets(&self, ja: &jet::FrameJet, jb: &jet::FrameJet) -> Dual1<8> {
+        let (u, ju) = jet::invariants(ja, jb);
+        let e = self.energy_of_invariants(std::array::from_fn(|k| Dual1::<4>::var(u[k], k)));
+        jet::gradient(&e, &ju)
     }
 
     /// E with its gradient and Hessian in the 8 variables, through the invariants
     /// (`energy::jet`): the same derivatives as `energy_of` on `Dual2<8>`.
     pub fn with_hessian(&self) -> Dual2<8> {
-        self.hessian_from_jets(&self.a.jet(), &self.b.jet())
+        self.hessian_from_jets(&self.a.jet(true), &self.b.jet(true))
     }
 
     /// As [`StencilInput::with_hessian`], from the two frames' jets (which may be shared
     /// between the two stencils of an edge).
     pub fn hessian_from_jets(&self, ja: &jet::FrameJet, jb: &jet::FrameJet) -> Dual2<8> {
-        let u = invariants(&ja.first(0), &jb.first(4));
-        let e = self.energy_of_invariants(std::array::from_fn(|k| Dual2::<4>::var(u[k].v, k)));
-        jet::hessian(&e, &u, ja, jb)
+        let (u, ju) = jet::invariants(ja, jb);
+        let e = self.energy_of_invariants(std::array::from_fn(|k| Dual2::<4>::var(u[k], k)));
+        jet::hessian(&e, &ju, ja, jb)
     }
 }
 
@@ -556,16 +584,16 @@ mod tests {
                 t_ref,
                 u_ref,
             };
-            close(&f.jet(), &ad(&f), "edge");
+            close(&f.jet(true), &ad(&f), "edge");
             for pinned in [false, true] {
                 let axis = rng.vector(1.0).normalize();
                 let b = body(&mut rng, pinned, &axis);
-                close(&b.jet(), &ad(&b), "body");
+                close(&b.jet(true), &ad(&b), "body");
             }
         }
         // a reference that is not at the edge: forward differentiation
         let f = edge(Vector3::new(0.3, 0.1, -0.2), 0.4, &mut rng);
-        close(&f.jet(), &ad(&f), "untransported edge");
+        close(&f.jet(true), &ad(&f), "untransported edge");
     }
 
     #[test]

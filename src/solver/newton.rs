@@ -58,8 +58,9 @@ pub struct System<'a> {
     pub s: &'a Structure,
     pub layout: Layout,
     pub fact: Factorization,
-    /// Per stencil: (index into its local Hessian, slot) for stored entries.
-    stencil_slots: Vec<Vec<(usize, usize)>>,
+    /// Per stencil: (index k*8+l into its 8 x 8 local Hessian, slot, coefficient)
+    /// for every stored entry it contributes to (the chain rule of `Layout` terms).
+    stencil_slots: Vec<Vec<(usize, usize, f64)>>,
     /// Per constraint: (local index p, slot of (unknown, multiplier)) and
     /// (local index p*n+q, slot) for its Hessian / rho terms.
     cons_a_slots: Vec<Vec<(usize, usize)>>,
@@ -107,13 +108,12 @@ impl<'a> System<'a> {
             .stencils
             .iter()
             .map(|st| {
-                let k = st.dofs.len();
                 let mut v = Vec::new();
-                for p in 0..k {
-                    for q in 0..k {
+                for &(k, p, c) in &st.terms {
+                    for &(l, q, e) in &st.terms {
                         if let (Some(a), Some(b)) = (d.unknown[st.dofs[p]], d.unknown[st.dofs[q]]) {
                             if a <= b {
-                                v.push((p * k + q, pattern.slot(a, b)));
+                                v.push((8 * k + l, pattern.slot(a, b), c * e));
                             }
                         }
                     }
@@ -221,10 +221,9 @@ impl<'a> System<'a> {
         rho: f64,
     ) -> Vec<f64> {
         let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
-        for (i, slots) in self.stencil_slots.iter().enumerate() {
-            let h = &ev.hessians[i];
-            for &(k, sl) in slots {
-                v[sl] += h[k];
+        for (slots, h) in self.stencil_slots.iter().zip(&ev.hessians) {
+            for &(k, sl, c) in slots {
+                v[sl] += c * h[k];
             }
         }
         for (j, c) in ev.constraints.iter().enumerate() {

@@ -1,10 +1,11 @@
 //! Evaluation of the total potential Pi = sum_stencils l W - lambda sum_loads F.x,
-//! its gradient on the full DOFs and, on request, each stencil's dense Hessian on
-//! its own DOFs (scattered later into the sparse system in a fixed order, so the
-//! result does not depend on the number of threads).
+//! its gradient on the full DOFs and, on request, each stencil's dense Hessian in
+//! its eight local variables (scattered later into the sparse system in a fixed
+//! order, so the result does not depend on the number of threads).
 
 use super::layout::Layout;
-use crate::structure::{constraints, State, Structure};
+use crate::energy::jet::FrameJet;
+use crate::structure::{constraints, Side, State, Structure};
 use rayon::prelude::*;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -22,8 +23,9 @@ pub struct Evaluation {
     pub load_potential: f64,
     /// Gradient of energy + load potential on the full DOFs.
     pub grad: Vec<f64>,
-    /// Per stencil: row-major Hessian on `layout.stencils[i].dofs`.
-    pub hessians: Vec<Vec<f64>>,
+    /// Per stencil (with `Order::Hessian`): the Hessian of its energy in its eight
+    /// local variables, row-major; `layout.stencils[i].terms` maps them to DOFs.
+    pub hessians: Vec<[f64; 64]>,
     /// Constraint values, gradients (and Hessians).
     pub constraints: Vec<constraints::ConstraintEval>,
 }
@@ -31,72 +33,92 @@ pub struct Evaluation {
 /// Problems at or above this many stencils are assembled in parallel.
 const PARALLEL_STENCILS: usize = 2048;
 
-struct Local {
-    e: f64,
-    g: Vec<f64>,
-    h: Vec<f64>,
-}
+/// Stencils per block. A block is evaluated in order, and the jet of an edge shared
+/// by consecutive stencils (the B side of one is the A side of the next along a
+/// rod) is computed once; blocks run in parallel above [`PARALLEL_STENCILS`]. The
+/// values do not depend on the blocking (a shared jet is the same computation).
+const BLOCK: usize = 256;
 
-fn local(s: &Structure, layout: &Layout, st: &State, i: usize, order: Order) -> Local {
-    let inp = st.stencil_input(s, i);
-    let v = inp.values();
-    let map = &layout.stencils[i];
-    let n = map.dofs.len();
-    match order {
-        Order::Energy => Local {
-            e: inp.energy_of(&v),
-            g: vec![],
-            h: vec![],
-        },
-        Order::Gradient => {
-            let r = inp.with_gradient();
-            let mut g = vec![0.0; n];
-            for &(k, p, c) in &map.terms {
-                g[p] += c * r.g[k];
-            }
-            Local {
-                e: r.v,
-                g,
-                h: vec![],
-            }
+/// (energy, gradient in the local variables) of the stencils in `range`; with
+/// `Order::Hessian` their local Hessians go to `hs` (one per stencil of the range).
+fn block(
+    s: &Structure,
+    st: &State,
+    range: std::ops::Range<usize>,
+    order: Order,
+    hs: &mut [[f64; 64]],
+) -> Vec<(f64, [f64; 8])> {
+    let mut out = Vec::with_capacity(range.len());
+    let second = order == Order::Hessian;
+    let mut prev: Option<(usize, FrameJet)> = None;
+    for (n, i) in range.enumerate() {
+        let inp = st.stencil_input(s, i);
+        if order == Order::Energy {
+            out.push((inp.energy_of(&inp.values()), [0.0; 8]));
+            continue;
         }
-        Order::Hessian => {
-            let r = inp.with_hessian();
-            let mut g = vec![0.0; n];
-            let mut h = vec![0.0; n * n];
-            for &(k, p, c) in &map.terms {
-                g[p] += c * r.g[k];
-                for &(l, q, d) in &map.terms {
-                    h[p * n + q] += c * d * r.h[k][l];
-                }
+        let sten = &s.stencils[i];
+        let ja = match (&sten.a, prev.take()) {
+            (Side::Edge(e), Some((pe, j))) if *e == pe => j,
+            _ => inp.a.jet(second),
+        };
+        let jb = inp.b.jet(second);
+        if second {
+            let r = inp.hessian_from_jets(&ja, &jb);
+            for k in 0..8 {
+                hs[n][8 * k..8 * k + 8].copy_from_slice(&r.h[k]);
             }
-            Local { e: r.v, g, h }
+            out.push((r.v, r.g));
+        } else {
+            let r = inp.gradient_from_jets(&ja, &jb);
+            out.push((r.v, r.g));
+        }
+        if let Side::Edge(e) = sten.b {
+            prev = Some((e, jb));
         }
     }
+    out
 }
 
 pub fn evaluate(s: &Structure, layout: &Layout, st: &State, order: Order) -> Evaluation {
     let n_st = s.stencils.len();
-    let locals: Vec<Local> = if n_st >= PARALLEL_STENCILS {
-        (0..n_st)
-            .into_par_iter()
-            .map(|i| local(s, layout, st, i, order))
-            .collect()
+    let mut hessians = if order == Order::Hessian {
+        vec![[0.0; 64]; n_st]
     } else {
-        (0..n_st).map(|i| local(s, layout, st, i, order)).collect()
+        vec![]
     };
+    let range = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n_st);
+    let n_blocks = n_st.div_ceil(BLOCK);
+    // (energy, local gradient) per stencil; Hessians written in place
+    let blocks: Vec<Vec<(f64, [f64; 8])>> = match (order, n_st >= PARALLEL_STENCILS) {
+        (Order::Hessian, true) => hessians
+            .par_chunks_mut(BLOCK)
+            .enumerate()
+            .map(|(b, hs)| block(s, st, range(b), order, hs))
+            .collect(),
+        (Order::Hessian, false) => hessians
+            .chunks_mut(BLOCK)
+            .enumerate()
+            .map(|(b, hs)| block(s, st, range(b), order, hs))
+            .collect(),
+        (_, true) => (0..n_blocks)
+            .into_par_iter()
+            .map(|b| block(s, st, range(b), order, &mut []))
+            .collect(),
+        (_, false) => (0..n_blocks)
+            .map(|b| block(s, st, range(b), order, &mut []))
+            .collect(),
+    };
+    let locals = blocks.iter().flatten();
     let mut grad = vec![0.0; s.dofs.n_full()];
     let mut energy = 0.0;
-    let mut hessians = Vec::new();
-    for (i, l) in locals.into_iter().enumerate() {
-        energy += l.e;
-        for (p, &dof) in layout.stencils[i].dofs.iter().enumerate() {
-            if let Some(g) = l.g.get(p) {
-                grad[dof] += g;
+    for (i, (e, g)) in locals.enumerate() {
+        energy += e;
+        if order != Order::Energy {
+            let map = &layout.stencils[i];
+            for &(k, p, c) in &map.terms {
+                grad[map.dofs[p]] += c * g[k];
             }
-        }
-        if order == Order::Hessian {
-            hessians.push(l.h);
         }
     }
     let mut load_potential = 0.0;
