@@ -148,13 +148,9 @@ pub fn joint_reactions(
 
 /// The gradient of each rod's own stencils on the full DOFs, in one pass over the stencils.
 pub fn rod_gradients(s: &Structure, st: &State, layout: &crate::system::Layout) -> Vec<Vec<f64>> {
-    use crate::energy::scalar::Dual1;
     let mut g = vec![vec![0.0; s.dofs.n_full()]; s.rods.len()];
     for (i, stc) in s.stencils.iter().enumerate() {
-        let inp = st.stencil_input(s, i);
-        let v = inp.values();
-        let vars: [Dual1<8>; 8] = std::array::from_fn(|k| Dual1::var(v[k], k));
-        let e = inp.energy_of(&vars);
+        let e = st.stencil_input(s, i).with_gradient();
         let map = &layout.stencils[i];
         for &(k, p, c) in &map.terms {
             g[stc.rod][map.dofs[p]] += c * e.g[k];

@@ -228,10 +228,17 @@ impl StencilInput<'_> {
         [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]]
     }
 
-    pub fn strains_of<T: Scalar>(&self, v: &[T; 8]) -> [T; 3] {
-        let fa = self.a.frame(&v[0..4]);
-        let fb = self.b.frame(&v[4..8]);
-        strains(&fa, &fb, self.l)
+    /// The strains at the current values, from the frames' closed-form values (the
+    /// same numbers the gradient and Hessian are evaluated at, so a state whose
+    /// strains are taken as rest strains has exactly zero bending-twist gradient).
+    pub fn current_strains(&self) -> [f64; 3] {
+        let (ja, jb) = (self.a.jet(false), self.b.jet(false));
+        strains_from_invariants(jet::invariants(&ja, &jb).0, self.l)
+    }
+
+    /// E from the two frames' jets (their values).
+    pub fn energy_from_jets(&self, ja: &jet::FrameJet, jb: &jet::FrameJet) -> f64 {
+        self.energy_of_invariants(jet::invariants(ja, jb).0)
     }
 
     /// E = l W(strains): the stencil's energy as a function of its 8 variables.

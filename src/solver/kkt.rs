@@ -99,7 +99,16 @@ pub struct Singular;
 pub struct Factorization {
     pub pattern: Pattern,
     symbolic: SymbolicCholesky<usize>,
-    symbolic_matrix: SymbolicSparseColMat<usize>,
+    /// The matrix as the factorization reads it: rows and columns already in the
+    /// elimination order, in the triangle the factorization works on (upper for
+    /// simplicial, lower for supernodal), so no permutation is formed per
+    /// factorization; `stored_slot[k]` is where slot k of `pattern` goes.
+    stored_matrix: SymbolicSparseColMat<usize>,
+    stored_side: Side,
+    stored_slot: Vec<usize>,
+    stored_values: Vec<f64>,
+    /// Elimination order: position -> index of `pattern`.
+    perm: Vec<usize>,
     l_values: Vec<f64>,
     fmem: MemBuffer,
     smem: MemBuffer,
@@ -110,6 +119,37 @@ pub struct Factorization {
     pub numeric_count: usize,
 }
 
+/// The pattern with rows and columns renumbered by `inv` (old -> new), stored in
+/// the triangle `side`; with, for each slot of `p`, its position there.
+fn permuted(p: &Pattern, inv: &[usize], side: Side) -> (SymbolicSparseColMat<usize>, Vec<usize>) {
+    let mut cols: Vec<Vec<(usize, usize)>> = vec![Vec::new(); p.dim];
+    for j in 0..p.dim {
+        for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+            let (a, b) = (inv[p.row_idx[k]], inv[j]);
+            let (r, c) = match side {
+                Side::Upper => (a.min(b), a.max(b)),
+                Side::Lower => (a.max(b), a.min(b)),
+            };
+            cols[c].push((r, k));
+        }
+    }
+    let mut col_ptr = vec![0];
+    let mut row_idx = Vec::with_capacity(p.row_idx.len());
+    let mut slot = vec![0; p.row_idx.len()];
+    for c in cols.iter_mut() {
+        c.sort_unstable();
+        for &(r, k) in c.iter() {
+            slot[k] = row_idx.len();
+            row_idx.push(r);
+        }
+        col_ptr.push(row_idx.len());
+    }
+    (
+        SymbolicSparseColMat::new_checked(p.dim, p.dim, col_ptr, None, row_idx),
+        slot,
+    )
+}
+
 impl Factorization {
     pub fn new(pattern: Pattern) -> Self {
         let perm = kkt_ordering(&pattern);
@@ -117,33 +157,38 @@ impl Factorization {
         for (k, &p) in perm.iter().enumerate() {
             inv[p] = k;
         }
-        let symbolic_matrix = SymbolicSparseColMat::new_checked(
-            pattern.dim,
-            pattern.dim,
-            pattern.col_ptr.clone(),
-            None,
-            pattern.row_idx.clone(),
-        );
-        let pref = faer::perm::PermRef::new_checked(&perm, &inv, pattern.dim);
+        let (upper, upper_slot) = permuted(&pattern, &inv, Side::Upper);
         let symbolic = factorize_symbolic_cholesky(
-            symbolic_matrix.as_ref(),
+            upper.as_ref(),
             Side::Upper,
-            SymmetricOrdering::Custom(pref),
+            SymmetricOrdering::Identity,
             CholeskySymbolicParams {
                 supernodal_flop_ratio_threshold: SUPERNODAL_THRESHOLD,
                 ..Default::default()
             },
         )
         .expect("symbolic factorization");
+        let (stored_matrix, stored_side, stored_slot) = match symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(_) => (upper, Side::Upper, upper_slot),
+            SymbolicCholeskyRaw::Supernodal(_) => {
+                let (lower, slot) = permuted(&pattern, &inv, Side::Lower);
+                (lower, Side::Lower, slot)
+            }
+        };
         let par = Par::Seq;
         let fmem =
             MemBuffer::new(symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()));
         let smem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, par));
         let l_values = vec![0.0; symbolic.len_val()];
+        let stored_values = vec![0.0; pattern.row_idx.len()];
         Factorization {
             pattern,
             symbolic,
-            symbolic_matrix,
+            stored_matrix,
+            stored_side,
+            stored_slot,
+            stored_values,
+            perm,
             l_values,
             fmem,
             smem,
@@ -153,15 +198,18 @@ impl Factorization {
         }
     }
 
-    /// Numeric LDL^T of the matrix with upper-triangle values `vals`.
+    /// Numeric LDL^T of the matrix with upper-triangle values `vals` (slots of `pattern`).
     pub fn factor(&mut self, vals: &[f64]) -> Result<(), Singular> {
         self.numeric_count += 1;
         self.factored = false;
-        let a = SparseColMatRef::new(self.symbolic_matrix.as_ref(), vals);
+        for (&k, &v) in self.stored_slot.iter().zip(vals) {
+            self.stored_values[k] = v;
+        }
+        let a = SparseColMatRef::new(self.stored_matrix.as_ref(), &self.stored_values);
         let r = self.symbolic.factorize_numeric_ldlt(
             &mut self.l_values,
             a,
-            Side::Upper,
+            self.stored_side,
             LdltRegularization::default(),
             Par::Seq,
             MemStack::new(&mut self.fmem),
@@ -190,11 +238,15 @@ impl Factorization {
 
     fn solve_raw(&mut self, rhs: &[f64]) -> Vec<f64> {
         assert!(self.factored);
-        let mut x = rhs.to_vec();
+        let mut x: Vec<f64> = self.perm.iter().map(|&p| rhs[p]).collect();
         let ldlt = faer::sparse::linalg::cholesky::LdltRef::new(&self.symbolic, &self.l_values);
         let mat = MatMut::from_column_major_slice_mut(&mut x, self.pattern.dim, 1);
         ldlt.solve_in_place_with_conj(Conj::No, mat, Par::Seq, MemStack::new(&mut self.smem));
-        x
+        let mut out = vec![0.0; x.len()];
+        for (&p, v) in self.perm.iter().zip(x) {
+            out[p] = v;
+        }
+        out
     }
 
     /// Number of negative pivots of the last factorization.

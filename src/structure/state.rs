@@ -73,8 +73,7 @@ impl State {
 
     /// Strains (kappa1, kappa2, Omega) of stencil i.
     pub fn strains(&self, s: &Structure, i: usize) -> [f64; 3] {
-        let inp = self.stencil_input(s, i);
-        inp.strains_of(&inp.values())
+        self.stencil_input(s, i).current_strains()
     }
 
     /// Current value of a full DOF (body variables are increments: always 0).

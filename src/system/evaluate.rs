@@ -53,25 +53,25 @@ fn block(
     let mut prev: Option<(usize, FrameJet)> = None;
     for (n, i) in range.enumerate() {
         let inp = st.stencil_input(s, i);
-        if order == Order::Energy {
-            out.push((inp.energy_of(&inp.values()), [0.0; 8]));
-            continue;
-        }
         let sten = &s.stencils[i];
         let ja = match (&sten.a, prev.take()) {
             (Side::Edge(e), Some((pe, j))) if *e == pe => j,
             _ => inp.a.jet(second),
         };
         let jb = inp.b.jet(second);
-        if second {
-            let r = inp.hessian_from_jets(&ja, &jb);
-            for k in 0..8 {
-                hs[n][8 * k..8 * k + 8].copy_from_slice(&r.h[k]);
+        match order {
+            Order::Energy => out.push((inp.energy_from_jets(&ja, &jb), [0.0; 8])),
+            Order::Gradient => {
+                let r = inp.gradient_from_jets(&ja, &jb);
+                out.push((r.v, r.g));
             }
-            out.push((r.v, r.g));
-        } else {
-            let r = inp.gradient_from_jets(&ja, &jb);
-            out.push((r.v, r.g));
+            Order::Hessian => {
+                let r = inp.hessian_from_jets(&ja, &jb);
+                for k in 0..8 {
+                    hs[n][8 * k..8 * k + 8].copy_from_slice(&r.h[k]);
+                }
+                out.push((r.v, r.g));
+            }
         }
         if let Side::Edge(e) = sten.b {
             prev = Some((e, jb));
