@@ -104,13 +104,17 @@ pub fn solve(
         results::write_atomic(&dir.join("results.json"), &results)?;
     }
     let mut io_error: Option<std::io::Error> = None;
+    // the last accepted step's reactions, for the final state
+    let mut last_reactions = None;
     let outcome = continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
         let so = results::step_out(s, st, pb.drive, rec);
         observer(&so);
         results.steps.push(so);
-        results.final_state = results::final_out(s, st, &rec.end_forces, &rec.joint_reactions);
         results.statistics.seconds = t0.elapsed().as_secs_f64();
+        last_reactions = Some((rec.end_forces.clone(), rec.joint_reactions.clone()));
         if let Some(dir) = out {
+            // the file written after every step carries that step's final state
+            results.final_state = results::final_out(s, st, &rec.end_forces, &rec.joint_reactions);
             let written =
                 results::write_atomic(&dir.join("results.json"), &results).and_then(|_| {
                     if states {
@@ -128,6 +132,9 @@ pub fn solve(
     });
     if let Some(e) = io_error {
         return Err(RunError::Io(e));
+    }
+    if let Some((end_forces, joint_reactions)) = &last_reactions {
+        results.final_state = results::final_out(s, &outcome.state, end_forces, joint_reactions);
     }
     results.statistics.symbolic_factorizations = outcome.symbolic_factorizations;
     results.statistics.numeric_factorizations = sys.fact.numeric_count;

@@ -88,29 +88,36 @@ impl FrameJet {
     /// d2t/de_j de_k = -(e_j t_k + e_k t_j + delta_jk t - 3 t t_j t_k)/l^2.
     /// None when the reference is not at the edge (then the caller differentiates
     /// the general formula).
-    pub fn edge(
+    /// Written into `out` (every entry the order reads); false, and `out` untouched,
+    /// when the reference is not at the edge.
+    pub fn edge_into(
+        out: &mut FrameJet,
         e: &[f64; 3],
         theta: f64,
         t_ref: &Vec3,
         u_ref: &Vec3,
         second: bool,
-    ) -> Option<Self> {
+    ) -> bool {
         let l = dot(e, e).sqrt();
         let t = [e[0] / l, e[1] / l, e[2] / l];
         let dev = [t[0] - t_ref[0], t[1] - t_ref[1], t[2] - t_ref[2]];
         if dot(&dev, &dev) > 1e-24 {
-            return None;
+            return false;
         }
         let u = *u_ref;
         let v = cross(&t, &u);
         let (sn, cs) = theta.sin_cos();
         let m1 = comb(cs, &u, sn, &v);
         let m2 = comb(-sn, &u, cs, &v);
-        let mut out = FrameJet {
-            d: [m1, m2, t],
-            g: [[[0.0; 3]; 4]; 3],
-            h: [[[[0.0; 3]; 4]; 4]; 3],
-        };
+        out.d = [m1, m2, t];
+        // d3 = t does not depend on theta
+        out.g[2][3] = [0.0; 3];
+        if second {
+            out.h[2][3] = [[0.0; 3]; 4];
+            for j in 0..3 {
+                out.h[2][j][3] = [0.0; 3];
+            }
+        }
         // dt/de_j = (e_j - t t_j)/l
         let mut t1 = [[0.0; 3]; 3];
         for (j, row) in t1.iter_mut().enumerate() {
@@ -130,7 +137,7 @@ impl FrameJet {
         }
         out.g[2][..3].copy_from_slice(&t1);
         if !second {
-            return Some(out);
+            return true;
         }
         let txt1 = [cross(&t, &t1[0]), cross(&t, &t1[1]), cross(&t, &t1[2])];
         let l2 = l * l;
@@ -172,7 +179,7 @@ impl FrameJet {
             }
             out.h[i][3][3] = neg(w);
         }
-        Some(out)
+        true
     }
 
     /// The jet of a rod's frame on a rigid body (variables w1, w2, w3 in the body
@@ -180,12 +187,25 @@ impl FrameJet {
     /// where column c of the frame is exp([w]x) R_pin(beta) c:
     ///   d/dw_a = b_a x c,  d2/dw_a dw_b = (b_a x (b_b x c) + b_b x (b_a x c))/2,
     ///   d/dbeta = b_2 x c, d2/dbeta2 = b_2 x (b_2 x c), d2/dw_a dbeta = b_a x (b_2 x c).
-    pub fn body(basis: &[Vec3; 3], frame: &[Vec3; 3], pinned: bool, second: bool) -> Self {
-        let mut out = FrameJet {
-            d: *frame,
-            g: [[[0.0; 3]; 4]; 3],
-            h: [[[[0.0; 3]; 4]; 4]; 3],
-        };
+    /// Written into `out` (every entry the order reads).
+    pub fn body_into(
+        out: &mut FrameJet,
+        basis: &[Vec3; 3],
+        frame: &[Vec3; 3],
+        pinned: bool,
+        second: bool,
+    ) {
+        out.d = *frame;
+        for i in 0..3 {
+            // no pin: nothing depends on beta
+            out.g[i][3] = [0.0; 3];
+            if second {
+                out.h[i][3] = [[0.0; 3]; 4];
+                for a in 0..3 {
+                    out.h[i][a][3] = [0.0; 3];
+                }
+            }
+        }
         for (i, c) in frame.iter().enumerate() {
             let bc: [Vec3; 3] = std::array::from_fn(|a| cross(&basis[a], c));
             for a in 0..3 {
@@ -213,7 +233,15 @@ impl FrameJet {
                 }
             }
         }
-        out
+    }
+
+    /// A jet of zeros (a buffer for the `_into` constructors).
+    pub fn zero() -> Self {
+        FrameJet {
+            d: [[0.0; 3]; 3],
+            g: [[[0.0; 3]; 4]; 3],
+            h: [[[[0.0; 3]; 4]; 4]; 3],
+        }
     }
 
     /// The first-order jet (h = 0) of any frame by forward differentiation of its formula.

@@ -61,16 +61,24 @@ impl FrameData {
     /// `FrameJet::body`), or by forward differentiation of [`FrameData::frame`] for
     /// an edge whose reference has not been transported to it.
     pub fn jet(&self, second: bool) -> jet::FrameJet {
+        let mut out = jet::FrameJet::zero();
+        self.jet_into(&mut out, second);
+        out
+    }
+
+    /// As [`FrameData::jet`], written into `out` (a reused buffer).
+    pub fn jet_into(&self, out: &mut jet::FrameJet, second: bool) {
         let cols = |m: &Matrix3<f64>| -> [[f64; 3]; 3] {
             std::array::from_fn(|k| [m[(0, k)], m[(1, k)], m[(2, k)]])
         };
-        let fast = match self {
+        let done = match self {
             FrameData::Edge {
                 e,
                 theta,
                 t_ref,
                 u_ref,
-            } => jet::FrameJet::edge(
+            } => jet::FrameJet::edge_into(
+                out,
                 &(*e).into(),
                 *theta,
                 &(*t_ref).into(),
@@ -81,23 +89,21 @@ impl FrameData {
                 basis,
                 frame,
                 pinned,
-            } => Some(jet::FrameJet::body(
-                &cols(basis),
-                &cols(frame),
-                *pinned,
-                second,
-            )),
+            } => {
+                jet::FrameJet::body_into(out, &cols(basis), &cols(frame), *pinned, second);
+                true
+            }
         };
-        fast.unwrap_or_else(|| {
+        if !done {
             let v = self.values();
-            if second {
+            *out = if second {
                 let x: [Dual2<4>; 4] = std::array::from_fn(|k| Dual2::var(v[k], k));
                 jet::FrameJet::new(&self.frame(&x))
             } else {
                 let x: [Dual1<4>; 4] = std::array::from_fn(|k| Dual1::var(v[k], k));
                 jet::FrameJet::first_order(&self.frame(&x))
-            }
-        })
+            };
+        }
     }
 
     /// The frame (d1, d2, d3) as a function of the local variables v.

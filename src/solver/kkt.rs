@@ -70,19 +70,22 @@ impl Pattern {
         self.col_ptr[c] + rows.binary_search(&r).expect("entry not in pattern")
     }
 
-    /// y = M v for the symmetric matrix whose upper triangle is `vals`.
-    pub fn sym_matvec(&self, vals: &[f64], v: &[f64]) -> Vec<f64> {
+    /// (M v, |M| |v|) for the symmetric matrix whose upper triangle is `vals`.
+    pub fn sym_matvec_with_abs(&self, vals: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let mut y = vec![0.0; self.dim];
+        let mut a = vec![0.0; self.dim];
         for j in 0..self.dim {
             for p in self.col_ptr[j]..self.col_ptr[j + 1] {
                 let i = self.row_idx[p];
                 y[i] += vals[p] * v[j];
+                a[i] += (vals[p] * v[j]).abs();
                 if i != j {
                     y[j] += vals[p] * v[i];
+                    a[j] += (vals[p] * v[i]).abs();
                 }
             }
         }
-        y
+        (y, a)
     }
 }
 
@@ -224,11 +227,22 @@ impl Factorization {
         }
     }
 
-    /// Solve with the last factorization, plus one step of iterative refinement.
+    /// Solve with the last factorization, plus one step of iterative refinement
+    /// unless the first solution is already backward stable: its residual
+    /// r = b - A x is within 8 eps (|b| + |A| |x|) componentwise-max (then a
+    /// refinement step in the same precision cannot improve it).
     pub fn solve(&mut self, vals: &[f64], rhs: &[f64]) -> Vec<f64> {
         let mut x = self.solve_raw(rhs);
-        let ax = self.pattern.sym_matvec(vals, &x);
+        let (ax, abs_ax) = self.pattern.sym_matvec_with_abs(vals, &x);
         let r: Vec<f64> = rhs.iter().zip(&ax).map(|(b, a)| b - a).collect();
+        let scale = rhs
+            .iter()
+            .zip(&abs_ax)
+            .fold(0.0f64, |m, (b, a)| m.max(b.abs() + a));
+        let rmax = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if rmax <= 8.0 * f64::EPSILON * scale {
+            return x;
+        }
         let dx = self.solve_raw(&r);
         for (xi, d) in x.iter_mut().zip(dx) {
             *xi += d;

@@ -53,14 +53,25 @@ pub struct NewtonReport {
     pub evaluation: Option<Evaluation>,
 }
 
+/// One contribution of a stencil's local Hessian to the KKT values:
+/// vals[slot] += coef * h[kl]. The chain-rule coefficients of the layout are +-1,
+/// so coef (a sum of their products) is a small integer; packed into 8 bytes, since
+/// the assembly streams these once per Newton iteration.
+#[derive(Clone, Copy, Debug)]
+struct HessianTerm {
+    slot: u32,
+    kl: u8,
+    coef: i8,
+}
+
 /// The system of one structure: layout, KKT pattern with slot maps, factorization.
 pub struct System<'a> {
     pub s: &'a Structure,
     pub layout: Layout,
     pub fact: Factorization,
-    /// Per stencil: (index k*8+l into its 8 x 8 local Hessian, slot, coefficient)
-    /// for every stored entry it contributes to (the chain rule of `Layout` terms).
-    stencil_slots: Vec<Vec<(usize, usize, f64)>>,
+    /// Per stencil: the entries of its 8 x 8 local Hessian and the KKT slots they
+    /// add to (the chain rule of the `Layout` terms).
+    stencil_slots: Vec<Vec<HessianTerm>>,
     /// Per constraint: (local index p, slot of (unknown, multiplier)) and
     /// (local index p*n+q, slot) for its Hessian / rho terms.
     cons_a_slots: Vec<Vec<(usize, usize)>>,
@@ -108,14 +119,30 @@ impl<'a> System<'a> {
             .stencils
             .iter()
             .map(|st| {
-                let mut v = Vec::new();
+                // (slot, kl) -> summed coefficient, kl canonical (k <= l: h is symmetric)
+                let mut acc: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
                 for &(k, p, c) in &st.terms {
                     for &(l, q, e) in &st.terms {
                         if let (Some(a), Some(b)) = (d.unknown[st.dofs[p]], d.unknown[st.dofs[q]]) {
                             if a <= b {
-                                v.push((8 * k + l, pattern.slot(a, b), c * e));
+                                let kl = 8 * k.min(l) + k.max(l);
+                                *acc.entry((pattern.slot(a, b), kl)).or_default() += c * e;
                             }
                         }
+                    }
+                }
+                let mut v = Vec::new();
+                for ((slot, kl), coef) in acc {
+                    assert!(
+                        coef == coef.round() && coef.abs() <= 127.0,
+                        "chain-rule coefficient {coef}"
+                    );
+                    if coef != 0.0 {
+                        v.push(HessianTerm {
+                            slot: u32::try_from(slot).expect("KKT pattern below 2^32 entries"),
+                            kl: kl as u8,
+                            coef: coef as i8,
+                        });
                     }
                 }
                 v
@@ -221,9 +248,9 @@ impl<'a> System<'a> {
         rho: f64,
     ) -> Vec<f64> {
         let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
-        for (slots, h) in self.stencil_slots.iter().zip(&ev.hessians) {
-            for &(k, sl, c) in slots {
-                v[sl] += c * h[k];
+        for (terms, h) in self.stencil_slots.iter().zip(&ev.hessians) {
+            for t in terms {
+                v[t.slot as usize] += f64::from(t.coef) * h[t.kl as usize];
             }
         }
         for (j, c) in ev.constraints.iter().enumerate() {

@@ -50,15 +50,16 @@ fn block(
 ) -> Vec<(f64, [f64; 8])> {
     let mut out = Vec::with_capacity(range.len());
     let second = order == Order::Hessian;
-    let mut prev: Option<(usize, FrameJet)> = None;
+    // jet buffers; `ja` holds the jet of edge `held` when the last B side was an edge
+    let (mut ja, mut jb) = (FrameJet::zero(), FrameJet::zero());
+    let mut held: Option<usize> = None;
     for (n, i) in range.enumerate() {
         let inp = st.stencil_input(s, i);
         let sten = &s.stencils[i];
-        let ja = match (&sten.a, prev.take()) {
-            (Side::Edge(e), Some((pe, j))) if *e == pe => j,
-            _ => inp.a.jet(second),
-        };
-        let jb = inp.b.jet(second);
+        if !matches!((&sten.a, held), (Side::Edge(e), Some(h)) if *e == h) {
+            inp.a.jet_into(&mut ja, second);
+        }
+        inp.b.jet_into(&mut jb, second);
         match order {
             Order::Energy => out.push((inp.energy_from_jets(&ja, &jb), [0.0; 8])),
             Order::Gradient => {
@@ -73,9 +74,13 @@ fn block(
                 out.push((r.v, r.g));
             }
         }
-        if let Side::Edge(e) = sten.b {
-            prev = Some((e, jb));
-        }
+        held = match sten.b {
+            Side::Edge(e) => {
+                std::mem::swap(&mut ja, &mut jb);
+                Some(e)
+            }
+            _ => None,
+        };
     }
     out
 }
