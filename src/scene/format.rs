@@ -342,7 +342,8 @@ pub enum OnSaddleDef {
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum PredictorDef {
-    /// Secant through the last two converged steps.
+    /// Extrapolation from the converged steps: the quadratic through the last three
+    /// (the secant through the last two, the path's tangent on the first step).
     #[default]
     Secant,
     /// Start each step from the last converged state.
