@@ -100,7 +100,7 @@ fn newton_split(text: &str, reps: usize) -> Result<(usize, [f64; 3]), String> {
     let mut st = pb.state.clone();
     st.set_lambda(&pb.structure, 0.1);
     let mut sys = System::new(&pb.structure);
-    let mut vals = vec![];
+    let mut vals = crate::system::Buffer::unpooled(vec![]);
     let mut rhs = vec![];
     let assembly = timed(reps, || {
         let ev = sys.evaluate(&st, Order::Hessian);

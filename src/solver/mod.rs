@@ -5,5 +5,6 @@ pub mod inertia;
 pub mod kkt;
 pub mod lbfgs;
 pub mod newton;
+pub mod scatter;
 
 pub use newton::{Mode, NewtonOptions, NewtonReport, System};

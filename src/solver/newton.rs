@@ -23,9 +23,10 @@
 //! was reached.
 
 use super::kkt::{Factorization, Pattern};
+use super::scatter::Scatter;
 use crate::structure::constraints::constraint_dofs;
 use crate::structure::{DofKind, State, Structure};
-use crate::system::{evaluate, Evaluation, Layout, Order};
+use crate::system::{evaluate, Buffer, Evaluation, Layout, Order, Pool};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -53,30 +54,16 @@ pub struct NewtonReport {
     pub evaluation: Option<Evaluation>,
 }
 
-/// One contribution of a stencil's local Hessian to the KKT values:
-/// vals[slot] += coef * h[kl]. The chain-rule coefficients of the layout are +-1,
-/// so coef (a sum of their products) is a small integer; packed into 8 bytes, since
-/// the assembly streams these once per Newton iteration.
-#[derive(Clone, Copy, Debug)]
-struct HessianTerm {
-    slot: u32,
-    kl: u8,
-    coef: i8,
-}
-
 /// The system of one structure: layout, KKT pattern with slot maps, factorization.
 pub struct System<'a> {
     pub s: &'a Structure,
     pub layout: Layout,
     pub fact: Factorization,
-    /// Per stencil: the entries of its 8 x 8 local Hessian and the KKT slots they
-    /// add to (the chain rule of the `Layout` terms).
-    stencil_slots: Vec<Vec<HessianTerm>>,
-    /// Per constraint: (local index p, slot of (unknown, multiplier)) and
-    /// (local index p*n+q, slot) for its Hessian / rho terms.
-    cons_a_slots: Vec<Vec<(usize, usize)>>,
-    cons_h_slots: Vec<Vec<(usize, usize, usize)>>,
-    diag_slots: Vec<usize>,
+    /// Where the stencils' and constraints' terms go in the KKT values.
+    scatter: Scatter,
+    /// Reused storage of the stencils' Hessians and of the KKT values.
+    hessian_pool: Pool<[f64; 64]>,
+    kkt_pool: Pool<f64>,
     /// Residual scale and metric of each unknown.
     pub scale: Vec<f64>,
     pub metric: Vec<f64>,
@@ -115,61 +102,7 @@ impl<'a> System<'a> {
             }
         }
         let pattern = Pattern::new(n + m, n, entries.into_iter());
-        let stencil_slots = layout
-            .stencils
-            .iter()
-            .map(|st| {
-                // (slot, kl) -> summed coefficient, kl canonical (k <= l: h is symmetric)
-                let mut acc: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
-                for &(k, p, c) in &st.terms {
-                    for &(l, q, e) in &st.terms {
-                        if let (Some(a), Some(b)) = (d.unknown[st.dofs[p]], d.unknown[st.dofs[q]]) {
-                            if a <= b {
-                                let kl = 8 * k.min(l) + k.max(l);
-                                *acc.entry((pattern.slot(a, b), kl)).or_default() += c * e;
-                            }
-                        }
-                    }
-                }
-                let mut v = Vec::new();
-                for ((slot, kl), coef) in acc {
-                    assert!(
-                        coef == coef.round() && coef.abs() <= 127.0,
-                        "chain-rule coefficient {coef}"
-                    );
-                    if coef != 0.0 {
-                        v.push(HessianTerm {
-                            slot: u32::try_from(slot).expect("KKT pattern below 2^32 entries"),
-                            kl: kl as u8,
-                            coef: coef as i8,
-                        });
-                    }
-                }
-                v
-            })
-            .collect();
-        let mut cons_a_slots = Vec::new();
-        let mut cons_h_slots = Vec::new();
-        for (j, cd) in cons_dofs.iter().enumerate() {
-            let k = cd.len();
-            let mut a = Vec::new();
-            let mut h = Vec::new();
-            for p in 0..k {
-                if let Some(u) = d.unknown[cd[p]] {
-                    a.push((p, pattern.slot(u, n + j)));
-                    for q in 0..k {
-                        if let Some(w) = d.unknown[cd[q]] {
-                            if u <= w {
-                                h.push((p, q, pattern.slot(u, w)));
-                            }
-                        }
-                    }
-                }
-            }
-            cons_a_slots.push(a);
-            cons_h_slots.push(h);
-        }
-        let diag_slots = (0..n + m).map(|i| pattern.slot(i, i)).collect();
+        let scatter = Scatter::new(s, &layout, &pattern, &cons_dofs);
         let (b, l) = (s.reference_stiffness, s.reference_length);
         let scale = d
             .free
@@ -197,10 +130,9 @@ impl<'a> System<'a> {
             s,
             layout,
             fact: Factorization::new(pattern),
-            stencil_slots,
-            cons_a_slots,
-            cons_h_slots,
-            diag_slots,
+            scatter,
+            hessian_pool: Pool::new(),
+            kkt_pool: Pool::new(),
             scale,
             metric,
             rho,
@@ -212,7 +144,7 @@ impl<'a> System<'a> {
     }
 
     pub fn evaluate(&self, st: &State, order: Order) -> Evaluation {
-        evaluate(self.s, &self.layout, st, order)
+        evaluate(self.s, &self.layout, st, order, &self.hessian_pool)
     }
 
     /// Scaled residual [grad L on unknowns * scale; c / L].
@@ -236,7 +168,7 @@ impl<'a> System<'a> {
 
     /// Values of the KKT matrix (upper triangle) at an evaluation with Hessians,
     /// with the reduced Hessian shifted by -sigma D.
-    pub fn kkt_values(&self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Vec<f64> {
+    pub fn kkt_values(&self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Buffer<f64> {
         self.kkt_values_with(ev, mult, sigma, self.rho)
     }
 
@@ -246,30 +178,9 @@ impl<'a> System<'a> {
         mult: &[f64],
         sigma: f64,
         rho: f64,
-    ) -> Vec<f64> {
-        let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
-        for (terms, h) in self.stencil_slots.iter().zip(&ev.hessians) {
-            for t in terms {
-                v[t.slot as usize] += f64::from(t.coef) * h[t.kl as usize];
-            }
-        }
-        for (j, c) in ev.constraints.iter().enumerate() {
-            for &(p, sl) in &self.cons_a_slots[j] {
-                v[sl] += c.grad[p];
-            }
-            let k = c.dofs.len();
-            for &(p, q, sl) in &self.cons_h_slots[j] {
-                let mut x = rho * c.grad[p] * c.grad[q];
-                if let Some(h) = &c.hess {
-                    x += mult[j] * h[p * k + q];
-                }
-                v[sl] += x;
-            }
-        }
-        for (i, &m) in self.metric.iter().enumerate() {
-            v[self.diag_slots[i]] -= sigma * m;
-        }
-        v
+    ) -> Buffer<f64> {
+        self.scatter
+            .values(ev, mult, sigma, rho, &self.metric, &self.kkt_pool)
     }
 
     /// Least-squares multipliers at a state: mu minimizing |grad Pi + A^T mu| in
@@ -293,20 +204,16 @@ impl<'a> System<'a> {
     fn metric_kkt_values(&mut self, ev: &Evaluation) -> Option<Vec<f64>> {
         let n = self.n_unknowns();
         let mut v = vec![0.0; self.fact.pattern.row_idx.len()];
-        for (j, c) in ev.constraints.iter().enumerate() {
-            for &(p, sl) in &self.cons_a_slots[j] {
-                v[sl] += c.grad[p];
-            }
-        }
+        self.scatter.add_jacobian(ev, &mut v);
         for (i, &m) in self.metric.iter().enumerate() {
-            v[self.diag_slots[i]] += m;
+            v[self.scatter.diag[i]] += m;
         }
         // Tikhonov term -eps I on the multipliers: a minimum-norm estimate where the
         // constraints are (nearly) redundant, e.g. a straight rod between fixed ends
         let dmin = self.metric.iter().fold(f64::INFINITY, |a, &b| a.min(b));
         let eps = 1e-8 / dmin.max(1e-300);
         for j in 0..ev.constraints.len() {
-            v[self.diag_slots[n + j]] -= eps;
+            v[self.scatter.diag[n + j]] -= eps;
         }
         self.fact.factor(&v).ok()?;
         Some(v)
@@ -448,7 +355,7 @@ impl<'a> System<'a> {
         mult: &[f64],
         mode: Mode,
         proximal: f64,
-    ) -> Option<Vec<f64>> {
+    ) -> Option<Buffer<f64>> {
         let m = self.s.constraints.len();
         let mut sigma = -proximal;
         let base = 1e-8f64.max(proximal);

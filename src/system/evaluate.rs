@@ -4,6 +4,7 @@
 //! order, so the result does not depend on the number of threads).
 
 use super::layout::Layout;
+use super::pool::{Buffer, Pool};
 use crate::energy::jet::FrameJet;
 use crate::structure::{constraints, Side, State, Structure};
 use rayon::prelude::*;
@@ -25,7 +26,7 @@ pub struct Evaluation {
     pub grad: Vec<f64>,
     /// Per stencil (with `Order::Hessian`): the Hessian of its energy in its eight
     /// local variables, row-major; `layout.stencils[i].terms` maps them to DOFs.
-    pub hessians: Vec<[f64; 64]>,
+    pub hessians: Buffer<[f64; 64]>,
     /// Constraint values, gradients (and Hessians).
     pub constraints: Vec<constraints::ConstraintEval>,
 }
@@ -85,12 +86,19 @@ fn block(
     out
 }
 
-pub fn evaluate(s: &Structure, layout: &Layout, st: &State, order: Order) -> Evaluation {
+/// Evaluate at `st`; the Hessians' storage comes from `pool` (every entry is written).
+pub fn evaluate(
+    s: &Structure,
+    layout: &Layout,
+    st: &State,
+    order: Order,
+    pool: &Pool<[f64; 64]>,
+) -> Evaluation {
     let n_st = s.stencils.len();
     let mut hessians = if order == Order::Hessian {
-        vec![[0.0; 64]; n_st]
+        pool.take(n_st, [0.0; 64], false)
     } else {
-        vec![]
+        Buffer::unpooled(vec![])
     };
     let range = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n_st);
     let n_blocks = n_st.div_ceil(BLOCK);

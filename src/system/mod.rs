@@ -1,9 +1,12 @@
 //! Assembly of the discrete system: energy, gradient and Hessian of every
-//! stencil (exact, by forward differentiation of the stencil formula), the dead
+//! stencil (exact: closed-form frame jets composed with the energy's derivatives
+//! in the invariants of the relative rotation), the dead
 //! loads' potential -lambda F.x, and the constraints with their Jacobian.
 
 pub mod evaluate;
 pub mod layout;
+pub mod pool;
 
 pub use evaluate::{evaluate, Evaluation, Order};
 pub use layout::Layout;
+pub use pool::{Buffer, Pool};

@@ -1,0 +1,319 @@
+//! Assembly of the KKT values (upper triangle, slots of `kkt::Pattern`) from an
+//! evaluation:
+//!
+//!   K = sum_stencils T_s^T H_s T_s + sum_j (mu_j Hess c_j + rho grad c_j grad c_j^T) - sigma D,
+//!   A_j = grad c_j,
+//!
+//! with H_s the stencil's 8 x 8 Hessian in its local variables and T_s the
+//! chain rule of `Layout` (entries +-1). Each stencil and constraint knows the
+//! slots it adds to, sorted by slot. For large problems the slots are split into
+//! fixed ranges and each range is filled by one task, visiting the stencils and
+//! constraints that touch it in their order: every slot receives its terms in the
+//! same order as in the serial loop, so the values are bit-identical whatever
+//! the number of threads.
+
+use super::kkt::Pattern;
+use crate::structure::Structure;
+use crate::system::{Buffer, Evaluation, Layout, Pool};
+use rayon::prelude::*;
+
+/// One contribution of a stencil's local Hessian: vals[slot] += coef * h[kl].
+/// coef is a sum of products of the +-1 chain-rule coefficients, a small integer;
+/// packed into 8 bytes, since the assembly streams these once per Newton iteration.
+#[derive(Clone, Copy, Debug)]
+struct HessianTerm {
+    slot: u32,
+    kl: u8,
+    coef: i8,
+}
+
+/// The terms of one slot range: (item, first term, end) runs into the sorted term
+/// lists of the stencils, the constraints' Jacobian entries and their Hessian entries.
+struct Part {
+    start: usize,
+    stencils: Vec<(u32, u32, u32)>,
+    jacobian: Vec<(u32, u32, u32)>,
+    hessian: Vec<(u32, u32, u32)>,
+}
+
+/// Problems with at least this many stencils are scattered in parallel.
+const PARALLEL_STENCILS: usize = 2048;
+/// Slot ranges of a parallel scatter (fixed: the result does not depend on it).
+const PARTS: usize = 16;
+
+pub struct Scatter {
+    nnz: usize,
+    stencil_terms: Vec<Vec<HessianTerm>>,
+    /// Per constraint: (local index p, slot of (unknown, multiplier)), by slot.
+    jacobian: Vec<Vec<(usize, usize)>>,
+    /// Per constraint: (local p, local q, slot of (unknown p, unknown q)), by slot.
+    hessian: Vec<Vec<(usize, usize, usize)>>,
+    /// Slot of each diagonal entry.
+    pub diag: Vec<usize>,
+    parts: Vec<Part>,
+}
+
+/// The run [a, b) of a slot-sorted list that falls in [start, end).
+fn run(slots: impl Fn(usize) -> usize, len: usize, start: usize, end: usize) -> (usize, usize) {
+    let lower = |x: usize| {
+        let (mut lo, mut hi) = (0, len);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if slots(mid) < x {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    };
+    (lower(start), lower(end))
+}
+
+fn runs(
+    lens: impl Iterator<Item = usize>,
+    slot: impl Fn(usize, usize) -> usize,
+    start: usize,
+    end: usize,
+) -> Vec<(u32, u32, u32)> {
+    let mut out = Vec::new();
+    for (i, len) in lens.enumerate() {
+        let (a, b) = run(|k| slot(i, k), len, start, end);
+        if a < b {
+            out.push((i as u32, a as u32, b as u32));
+        }
+    }
+    out
+}
+
+impl Scatter {
+    /// `cons_dofs[j]`: the full DOFs of constraint j in the order of its gradient.
+    pub fn new(
+        s: &Structure,
+        layout: &Layout,
+        pattern: &Pattern,
+        cons_dofs: &[Vec<usize>],
+    ) -> Self {
+        let n_parts = if layout.stencils.len() >= PARALLEL_STENCILS {
+            PARTS
+        } else {
+            1
+        };
+        Self::partitioned(s, layout, pattern, cons_dofs, n_parts)
+    }
+
+    /// With the slots split into `n_parts` ranges.
+    fn partitioned(
+        s: &Structure,
+        layout: &Layout,
+        pattern: &Pattern,
+        cons_dofs: &[Vec<usize>],
+        n_parts: usize,
+    ) -> Self {
+        let d = &s.dofs;
+        let n = pattern.n_primal;
+        let stencil_terms: Vec<Vec<HessianTerm>> = layout
+            .stencils
+            .iter()
+            .map(|st| {
+                // (slot, kl) -> summed coefficient, kl canonical (k <= l: h is symmetric)
+                let mut acc: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+                for &(k, p, c) in &st.terms {
+                    for &(l, q, e) in &st.terms {
+                        if let (Some(a), Some(b)) = (d.unknown[st.dofs[p]], d.unknown[st.dofs[q]]) {
+                            if a <= b {
+                                let kl = 8 * k.min(l) + k.max(l);
+                                *acc.entry((pattern.slot(a, b), kl)).or_default() += c * e;
+                            }
+                        }
+                    }
+                }
+                acc.into_iter()
+                    .filter(|&(_, coef)| coef != 0.0)
+                    .map(|((slot, kl), coef)| {
+                        assert!(
+                            coef == coef.round() && coef.abs() <= 127.0,
+                            "chain-rule coefficient {coef}"
+                        );
+                        HessianTerm {
+                            slot: u32::try_from(slot).expect("KKT pattern below 2^32 entries"),
+                            kl: kl as u8,
+                            coef: coef as i8,
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut jacobian = Vec::new();
+        let mut hessian = Vec::new();
+        for (j, cd) in cons_dofs.iter().enumerate() {
+            let k = cd.len();
+            let mut a = Vec::new();
+            let mut h = Vec::new();
+            for p in 0..k {
+                if let Some(u) = d.unknown[cd[p]] {
+                    a.push((p, pattern.slot(u, n + j)));
+                    for q in 0..k {
+                        if let Some(w) = d.unknown[cd[q]] {
+                            if u <= w {
+                                h.push((p, q, pattern.slot(u, w)));
+                            }
+                        }
+                    }
+                }
+            }
+            a.sort_by_key(|x| x.1);
+            h.sort_by_key(|x| x.2);
+            jacobian.push(a);
+            hessian.push(h);
+        }
+        let diag = (0..pattern.dim).map(|i| pattern.slot(i, i)).collect();
+        let nnz = pattern.row_idx.len();
+        let parts = (0..n_parts)
+            .map(|k| {
+                let (start, end) = (k * nnz / n_parts, (k + 1) * nnz / n_parts);
+                Part {
+                    start,
+                    stencils: runs(
+                        stencil_terms.iter().map(Vec::len),
+                        |i, t| stencil_terms[i][t].slot as usize,
+                        start,
+                        end,
+                    ),
+                    jacobian: runs(
+                        jacobian.iter().map(Vec::len),
+                        |j, t| jacobian[j][t].1,
+                        start,
+                        end,
+                    ),
+                    hessian: runs(
+                        hessian.iter().map(Vec::len),
+                        |j, t| hessian[j][t].2,
+                        start,
+                        end,
+                    ),
+                }
+            })
+            .collect();
+        Scatter {
+            nnz,
+            stencil_terms,
+            jacobian,
+            hessian,
+            diag,
+            parts,
+        }
+    }
+
+    /// The KKT values at an evaluation with Hessians, multipliers `mult`, penalty
+    /// `rho`, and the reduced Hessian shifted by -sigma D (`metric` = D's diagonal).
+    pub fn values(
+        &self,
+        ev: &Evaluation,
+        mult: &[f64],
+        sigma: f64,
+        rho: f64,
+        metric: &[f64],
+        pool: &Pool<f64>,
+    ) -> Buffer<f64> {
+        let mut v = pool.take(self.nnz, 0.0, false);
+        let fill = |part: &Part, out: &mut [f64]| {
+            out.fill(0.0);
+            let at = |slot: usize| slot - part.start;
+            for &(i, a, b) in &part.stencils {
+                let h = &ev.hessians[i as usize];
+                for t in &self.stencil_terms[i as usize][a as usize..b as usize] {
+                    out[at(t.slot as usize)] += f64::from(t.coef) * h[t.kl as usize];
+                }
+            }
+            for &(j, a, b) in &part.jacobian {
+                let c = &ev.constraints[j as usize];
+                for &(p, sl) in &self.jacobian[j as usize][a as usize..b as usize] {
+                    out[at(sl)] += c.grad[p];
+                }
+            }
+            for &(j, a, b) in &part.hessian {
+                let c = &ev.constraints[j as usize];
+                let k = c.dofs.len();
+                for &(p, q, sl) in &self.hessian[j as usize][a as usize..b as usize] {
+                    let mut x = rho * c.grad[p] * c.grad[q];
+                    if let Some(h) = &c.hess {
+                        x += mult[j as usize] * h[p * k + q];
+                    }
+                    out[at(sl)] += x;
+                }
+            }
+        };
+        // the slot ranges as disjoint slices
+        let mut chunks = Vec::with_capacity(self.parts.len());
+        let mut rest = &mut v[..];
+        for (k, part) in self.parts.iter().enumerate() {
+            let end = self.parts.get(k + 1).map_or(self.nnz, |p| p.start);
+            let (head, tail) = rest.split_at_mut(end - part.start);
+            chunks.push(head);
+            rest = tail;
+        }
+        if self.parts.len() > 1 {
+            self.parts
+                .par_iter()
+                .zip(chunks.into_par_iter())
+                .for_each(|(part, out)| fill(part, out));
+        } else {
+            for (part, out) in self.parts.iter().zip(chunks) {
+                fill(part, out);
+            }
+        }
+        for (i, &m) in metric.iter().enumerate() {
+            v[self.diag[i]] -= sigma * m;
+        }
+        v
+    }
+
+    /// Add the constraint Jacobian A (the (unknown, multiplier) entries) to `v`.
+    pub fn add_jacobian(&self, ev: &Evaluation, v: &mut [f64]) {
+        for (c, entries) in ev.constraints.iter().zip(&self.jacobian) {
+            for &(p, sl) in entries {
+                v[sl] += c.grad[p];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::constraints::constraint_dofs;
+    use crate::system::Order;
+
+    /// The split into slot ranges changes nothing, bit for bit.
+    #[test]
+    fn partitioned_scatter_equals_the_serial_one() {
+        let text = crate::report::bench::case_scene(1, 4, 10);
+        let pb = crate::driver::problem(&crate::scene::parse(text.as_bytes()).unwrap()).unwrap();
+        let s = &pb.structure;
+        let sys = crate::solver::System::new(s);
+        let mut st = pb.state.clone();
+        st.set_lambda(s, 0.3);
+        st.multipliers
+            .iter_mut()
+            .enumerate()
+            .for_each(|(j, m)| *m = 0.1 * j as f64);
+        let ev = sys.evaluate(&st, Order::Hessian);
+        let cons: Vec<Vec<usize>> = s
+            .constraints
+            .iter()
+            .map(|c| constraint_dofs(c, s))
+            .collect();
+        let pattern = &sys.fact.pattern;
+        let serial = Scatter::partitioned(s, &sys.layout, pattern, &cons, 1);
+        let split = Scatter::partitioned(s, &sys.layout, pattern, &cons, 7);
+        let pool = Pool::new();
+        let a = serial.values(&ev, &st.multipliers, 0.2, 3.0, &sys.metric, &pool);
+        let b = split.values(&ev, &st.multipliers, 0.2, 3.0, &sys.metric, &pool);
+        assert!(a
+            .iter()
+            .zip(b.iter())
+            .all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a.iter().any(|x| *x != 0.0));
+    }
+}
