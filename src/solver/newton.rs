@@ -26,7 +26,7 @@ use super::kkt::{Factorization, Pattern};
 use super::scatter::Scatter;
 use crate::structure::constraints::constraint_dofs;
 use crate::structure::{DofKind, State, Structure};
-use crate::system::{evaluate, Buffer, Evaluation, Layout, Order, Pool};
+use crate::system::{evaluate, Buffer, Evaluation, Layout, Order, Pool, Pools};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -61,8 +61,8 @@ pub struct System<'a> {
     pub fact: Factorization,
     /// Where the stencils' and constraints' terms go in the KKT values.
     scatter: Scatter,
-    /// Reused storage of the stencils' Hessians and of the KKT values.
-    hessian_pool: Pool<[f64; 64]>,
+    /// Reused storage of evaluations and of the KKT values.
+    pools: Pools,
     kkt_pool: Pool<f64>,
     /// Residual scale and metric of each unknown.
     pub scale: Vec<f64>,
@@ -131,7 +131,7 @@ impl<'a> System<'a> {
             layout,
             fact: Factorization::new(pattern),
             scatter,
-            hessian_pool: Pool::new(),
+            pools: Pools::default(),
             kkt_pool: Pool::new(),
             scale,
             metric,
@@ -144,7 +144,7 @@ impl<'a> System<'a> {
     }
 
     pub fn evaluate(&self, st: &State, order: Order) -> Evaluation {
-        evaluate(self.s, &self.layout, st, order, &self.hessian_pool)
+        evaluate(self.s, &self.layout, st, order, &self.pools)
     }
 
     /// Scaled residual [grad L on unknowns * scale; c / L].

@@ -23,7 +23,7 @@ pub struct Evaluation {
     /// Potential of the dead loads, -lambda F.x.
     pub load_potential: f64,
     /// Gradient of energy + load potential on the full DOFs.
-    pub grad: Vec<f64>,
+    pub grad: Buffer<f64>,
     /// Per stencil (with `Order::Hessian`): the Hessian of its energy in its eight
     /// local variables, row-major; `layout.stencils[i].terms` maps them to DOFs.
     pub hessians: Buffer<[f64; 64]>,
@@ -86,17 +86,24 @@ fn block(
     out
 }
 
-/// Evaluate at `st`; the Hessians' storage comes from `pool` (every entry is written).
+/// Reused storage of evaluations: the stencils' Hessians and the gradients.
+#[derive(Debug, Default)]
+pub struct Pools {
+    pub hessians: Pool<[f64; 64]>,
+    pub vectors: Pool<f64>,
+}
+
+/// Evaluate at `st`, with storage from `pools`.
 pub fn evaluate(
     s: &Structure,
     layout: &Layout,
     st: &State,
     order: Order,
-    pool: &Pool<[f64; 64]>,
+    pools: &Pools,
 ) -> Evaluation {
     let n_st = s.stencils.len();
     let mut hessians = if order == Order::Hessian {
-        pool.take(n_st, [0.0; 64], false)
+        pools.hessians.take(n_st, [0.0; 64], false)
     } else {
         Buffer::unpooled(vec![])
     };
@@ -123,7 +130,7 @@ pub fn evaluate(
             .collect(),
     };
     let locals = blocks.iter().flatten();
-    let mut grad = vec![0.0; s.dofs.n_full()];
+    let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
     let mut energy = 0.0;
     for (i, (e, g)) in locals.enumerate() {
         energy += e;
@@ -167,7 +174,7 @@ pub fn evaluate(
 impl Evaluation {
     /// Gradient of the Lagrangian, grad Pi + sum_j mu_j grad c_j, on the full DOFs.
     pub fn lagrangian_gradient(&self, multipliers: &[f64]) -> Vec<f64> {
-        let mut g = self.grad.clone();
+        let mut g = self.grad.to_vec();
         for (c, &mu) in self.constraints.iter().zip(multipliers) {
             for (&d, &v) in c.dofs.iter().zip(&c.grad) {
                 g[d] += mu * v;

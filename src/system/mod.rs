@@ -7,6 +7,6 @@ pub mod evaluate;
 pub mod layout;
 pub mod pool;
 
-pub use evaluate::{evaluate, Evaluation, Order};
+pub use evaluate::{evaluate, Evaluation, Order, Pools};
 pub use layout::Layout;
 pub use pool::{Buffer, Pool};

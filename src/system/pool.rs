@@ -10,16 +10,22 @@ use std::sync::{Arc, Mutex};
 const KEPT: usize = 8;
 
 /// A pool of vectors of T.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct Pool<T> {
     free: Arc<Mutex<Vec<Vec<T>>>>,
 }
 
-impl<T: Copy> Pool<T> {
-    pub fn new() -> Self {
+impl<T> Default for Pool<T> {
+    fn default() -> Self {
         Pool {
             free: Arc::new(Mutex::new(Vec::new())),
         }
+    }
+}
+
+impl<T: Copy> Pool<T> {
+    pub fn new() -> Self {
+        Self::default()
     }
 
     /// A buffer of `len` elements, each `fill` if `zeroed`, else unspecified
