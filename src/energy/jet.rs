@@ -246,11 +246,7 @@ impl FrameJet {
 
     /// The first-order jet (h = 0) of any frame by forward differentiation of its formula.
     pub fn first_order(f: &[V3<Dual1<4>>; 3]) -> Self {
-        let mut out = FrameJet {
-            d: [[0.0; 3]; 3],
-            g: [[[0.0; 3]; 4]; 3],
-            h: [[[[0.0; 3]; 4]; 4]; 3],
-        };
+        let mut out = Self::zero();
         for i in 0..3 {
             for c in 0..3 {
                 let x = &f[i].0[c];
@@ -265,19 +261,12 @@ impl FrameJet {
 
     /// The jet of any frame by forward differentiation of its formula.
     pub fn new(f: &[V3<Dual2<4>>; 3]) -> Self {
-        let mut out = FrameJet {
-            d: [[0.0; 3]; 3],
-            g: [[[0.0; 3]; 4]; 3],
-            h: [[[[0.0; 3]; 4]; 4]; 3],
-        };
+        let mut out = Self::first_order(&f.map(|d| V3(d.0.map(|x| x.first()))));
         for i in 0..3 {
             for c in 0..3 {
-                let x = &f[i].0[c];
-                out.d[i][c] = x.v;
                 for k in 0..4 {
-                    out.g[i][k][c] = x.g[k];
                     for l in 0..4 {
-                        out.h[i][k][l][c] = x.h[k][l];
+                        out.h[i][k][l][c] = f[i].0[c].h[k][l];
                     }
                 }
             }

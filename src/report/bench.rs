@@ -271,7 +271,7 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
         let mut assembly_1 = 0.0;
         for threads in [1, 2] {
             let (unknowns, [a, f, s]) =
-                on_threads(threads, || newton_split(&helix_rod_scene(n), reps.max(3)))??;
+                on_threads(threads, || newton_split(&helix_rod_scene(n), reps.max(7)))??;
             if threads == 1 {
                 assembly_1 = a;
             }
