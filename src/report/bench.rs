@@ -194,6 +194,38 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
     let reps = if quick { 1 } else { 3 };
     let mut md = String::from("# rodnet benchmarks\n\nMeasured by `rodnet bench` on this machine (2 cores); times are medians, to be compared as ratios.\n\n");
 
+    let mut split_md = String::new();
+    // 3. one Newton iteration, split, per unknown, 1 and 2 threads; measured first,
+    // in the process's initial state as in a `rodnet run` (measured after the heavy
+    // runs below, the two-thread assembly at 4e5 unknowns was up to 1.6x slower)
+    let rods: &[usize] = if quick {
+        &[1_000, 10_000]
+    } else {
+        &[1_000, 10_000, 100_000]
+    };
+    split_md.push_str("## One Newton iteration (helical rod), split\n\n| edges | unknowns | threads | assembly s | factorization s | solve s | total per unknown (us) | (assembly + solve) / factorization |\n|---|---|---|---|---|---|---|---|\n");
+    for &n in rods {
+        let mut assembly_1 = 0.0;
+        for threads in [1, 2] {
+            let (unknowns, [a, f, s]) =
+                on_threads(threads, || newton_split(&helix_rod_scene(n), reps.max(7)))??;
+            if threads == 1 {
+                assembly_1 = a;
+            }
+            let _ = writeln!(
+                split_md,
+                "| {n} | {unknowns} | {threads} | {a:.4} | {f:.4} | {s:.5} | {:.2} | {:.2} |{}",
+                (a + f + s) / unknowns as f64 * 1e6,
+                (a + s) / f,
+                if threads == 2 {
+                    format!(" assembly speed-up {:.2}x", assembly_1 / a)
+                } else {
+                    String::new()
+                }
+            );
+        }
+    }
+
     // 1. Case 3: speed against error
     let ms: &[usize] = if quick {
         &[2, 4, 8]
@@ -260,34 +292,7 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
             .unwrap_or("BENCHMARKS")
     );
 
-    // 3. one Newton iteration, split, per unknown, 1 and 2 threads
-    let rods: &[usize] = if quick {
-        &[1_000, 10_000]
-    } else {
-        &[1_000, 10_000, 100_000]
-    };
-    md.push_str("## One Newton iteration (helical rod), split\n\n| edges | unknowns | threads | assembly s | factorization s | solve s | total per unknown (us) | (assembly + solve) / factorization |\n|---|---|---|---|---|---|---|---|\n");
-    for &n in rods {
-        let mut assembly_1 = 0.0;
-        for threads in [1, 2] {
-            let (unknowns, [a, f, s]) =
-                on_threads(threads, || newton_split(&helix_rod_scene(n), reps.max(7)))??;
-            if threads == 1 {
-                assembly_1 = a;
-            }
-            let _ = writeln!(
-                md,
-                "| {n} | {unknowns} | {threads} | {a:.4} | {f:.4} | {s:.5} | {:.2} | {:.2} |{}",
-                (a + f + s) / unknowns as f64 * 1e6,
-                (a + s) / f,
-                if threads == 2 {
-                    format!(" assembly speed-up {:.2}x", assembly_1 / a)
-                } else {
-                    String::new()
-                }
-            );
-        }
-    }
+    md.push_str(&split_md);
 
     // 4. Newton against L-BFGS
     let (rn, tn) = run(&elastica_scene(64, 0.1, 10, "newton"))?;
