@@ -7,6 +7,10 @@
 //! are the exact analytic derivatives of the written formula (chain rule applied
 //! operation by operation, no step size), so they agree with the value to
 //! round-off; unit tests still compare them with finite differences.
+//! The stencils' production derivatives use these duals in small numbers of
+//! variables only (the energy in the four invariants of `energy::jet`, and the
+//! fallback frame jet); forward mode on all eight stencil variables is the
+//! reference the tests compare the structured derivatives with.
 //!
 //! For a unary function f: v = f(a), g = f'(a) ga, H = f'(a) Ha + f''(a) ga ga^T.
 //! For a product: H(ab) = a Hb + b Ha + ga gb^T + gb ga^T.
