@@ -136,7 +136,8 @@ pub(super) fn fig12(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
     Ok(FigureOut {
         number: "12".into(),
         caption: format!(
-            "Sadowsky's energy landscape (zeta = 0) with (|kappa1^|, |Omega^|) at the joints of R0 along the extension from h0 = 0.01 L, `on_saddle: leave` ({left} saddles left). {}.",
+            "Sadowsky's energy landscape (zeta = 0) with (|kappa1^|, |Omega^|) at the joints of R0 along the extension from h0 = 0.01 L, `on_saddle: leave` ({left} {} left). {}.",
+            if left == 1 { "saddle" } else { "saddles" },
             mesh_text(r)
         ),
         file: save(fig, out, "fig12")?,
