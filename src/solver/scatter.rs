@@ -53,32 +53,18 @@ pub struct Scatter {
     parts: Vec<Part>,
 }
 
-/// The run [a, b) of a slot-sorted list that falls in [start, end).
-fn run(slots: impl Fn(usize) -> usize, len: usize, start: usize, end: usize) -> (usize, usize) {
-    let lower = |x: usize| {
-        let (mut lo, mut hi) = (0, len);
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            if slots(mid) < x {
-                lo = mid + 1;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
-    };
-    (lower(start), lower(end))
-}
-
-fn runs(
-    lens: impl Iterator<Item = usize>,
-    slot: impl Fn(usize, usize) -> usize,
+/// For each slot-sorted list, the run [a, b) of its entries with slots in
+/// [start, end), as (list, a, b) for the non-empty ones.
+fn runs<T>(
+    lists: &[Vec<T>],
+    slot: impl Fn(&T) -> usize,
     start: usize,
     end: usize,
 ) -> Vec<(u32, u32, u32)> {
     let mut out = Vec::new();
-    for (i, len) in lens.enumerate() {
-        let (a, b) = run(|k| slot(i, k), len, start, end);
+    for (i, list) in lists.iter().enumerate() {
+        let a = list.partition_point(|t| slot(t) < start);
+        let b = list.partition_point(|t| slot(t) < end);
         if a < b {
             out.push((i as u32, a as u32, b as u32));
         }
@@ -174,24 +160,9 @@ impl Scatter {
                 let (start, end) = (k * nnz / n_parts, (k + 1) * nnz / n_parts);
                 Part {
                     start,
-                    stencils: runs(
-                        stencil_terms.iter().map(Vec::len),
-                        |i, t| stencil_terms[i][t].slot as usize,
-                        start,
-                        end,
-                    ),
-                    jacobian: runs(
-                        jacobian.iter().map(Vec::len),
-                        |j, t| jacobian[j][t].1,
-                        start,
-                        end,
-                    ),
-                    hessian: runs(
-                        hessian.iter().map(Vec::len),
-                        |j, t| hessian[j][t].2,
-                        start,
-                        end,
-                    ),
+                    stencils: runs(&stencil_terms, |t| t.slot as usize, start, end),
+                    jacobian: runs(&jacobian, |t| t.1, start, end),
+                    hessian: runs(&hessian, |t| t.2, start, end),
                 }
             })
             .collect();

@@ -108,26 +108,25 @@ pub fn evaluate(
         Buffer::unpooled(vec![])
     };
     let range = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n_st);
-    let n_blocks = n_st.div_ceil(BLOCK);
+    // each block's slice of the Hessians (empty when none are wanted)
+    let chunks: Vec<&mut [[f64; 64]]> = if order == Order::Hessian {
+        hessians.chunks_mut(BLOCK).collect()
+    } else {
+        (0..n_st.div_ceil(BLOCK)).map(|_| &mut [][..]).collect()
+    };
     // (energy, local gradient) per stencil; Hessians written in place
-    let blocks: Vec<Vec<(f64, [f64; 8])>> = match (order, n_st >= PARALLEL_STENCILS) {
-        (Order::Hessian, true) => hessians
-            .par_chunks_mut(BLOCK)
-            .enumerate()
-            .map(|(b, hs)| block(s, st, range(b), order, hs))
-            .collect(),
-        (Order::Hessian, false) => hessians
-            .chunks_mut(BLOCK)
-            .enumerate()
-            .map(|(b, hs)| block(s, st, range(b), order, hs))
-            .collect(),
-        (_, true) => (0..n_blocks)
+    let blocks: Vec<Vec<(f64, [f64; 8])>> = if n_st >= PARALLEL_STENCILS {
+        chunks
             .into_par_iter()
-            .map(|b| block(s, st, range(b), order, &mut []))
-            .collect(),
-        (_, false) => (0..n_blocks)
-            .map(|b| block(s, st, range(b), order, &mut []))
-            .collect(),
+            .enumerate()
+            .map(|(b, hs)| block(s, st, range(b), order, hs))
+            .collect()
+    } else {
+        chunks
+            .into_iter()
+            .enumerate()
+            .map(|(b, hs)| block(s, st, range(b), order, hs))
+            .collect()
     };
     let locals = blocks.iter().flatten();
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);

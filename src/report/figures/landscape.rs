@@ -56,12 +56,9 @@ pub(super) fn fig12(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
             )
         })
         .collect();
-    series.push(Series::new(
-        "|kappa1| = |Omega|",
-        vec![(0.0, 0.0), (top, top)],
-        RED_C,
-        Style::Dashed,
-    ));
+    // the regime boundary of the density, in the main chart and the inset
+    let kink = |label: &str| Series::new(label, vec![(0.0, 0.0), (top, top)], RED_C, Style::Dashed);
+    series.push(kink("|kappa1| = |Omega|"));
     series.push(Series::new(
         "cylindrical (Eq. 63)",
         (0..=50)
@@ -94,12 +91,7 @@ pub(super) fn fig12(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
         .iter()
         .map(|t| Series::new("", t.clone(), BLUE_C, Style::Line))
         .collect();
-    inset_series.push(Series::new(
-        "",
-        vec![(0.0, 0.0), (top, top)],
-        RED_C,
-        Style::Dashed,
-    ));
+    inset_series.push(kink(""));
     let chart = Chart {
         title: "Sadowsky energy sqrt(W/B) (zeta = 0) and the joints' trajectories".into(),
         x_label: "|kappa1^|".into(),
