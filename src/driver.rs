@@ -54,6 +54,7 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
         newton: NewtonOptions {
             tolerance: sv.tolerance,
             max_iterations: sv.max_iterations,
+            reuse_factorization: true,
         },
         on_saddle: match sv.on_saddle {
             OnSaddleDef::Stay => OnSaddle::Stay,
@@ -98,11 +99,16 @@ pub fn solve(
             ..Default::default()
         },
     };
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir)?;
-        // a valid file from the start: no step yet, in progress
-        results::write_atomic(&dir.join("results.json"), &results)?;
-    }
+    let mut file = match out {
+        Some(dir) => {
+            std::fs::create_dir_all(dir)?;
+            let mut f = results::ResultsFile::new(dir.join("results.json"));
+            // a valid file from the start: no step yet, in progress
+            f.write(&mut results)?;
+            Some(f)
+        }
+        None => None,
+    };
     let mut io_error: Option<std::io::Error> = None;
     // the last accepted step's reactions, for the final state
     let mut last_reactions = None;
@@ -112,17 +118,16 @@ pub fn solve(
         results.steps.push(so);
         results.statistics.seconds = t0.elapsed().as_secs_f64();
         last_reactions = Some((rec.end_forces.clone(), rec.joint_reactions.clone()));
-        if let Some(dir) = out {
+        if let (Some(dir), Some(f)) = (out, file.as_mut()) {
             // the file written after every step carries that step's final state
             results.final_state = results::final_out(s, st, &rec.end_forces, &rec.joint_reactions);
-            let written =
-                results::write_atomic(&dir.join("results.json"), &results).and_then(|_| {
-                    if states {
-                        crate::vtk::write_step(dir, results.steps.len(), s, st)
-                    } else {
-                        Ok(())
-                    }
-                });
+            let written = f.write(&mut results).and_then(|_| {
+                if states {
+                    crate::vtk::write_step(dir, results.steps.len(), s, st)
+                } else {
+                    Ok(())
+                }
+            });
             if let Err(e) = written {
                 io_error = Some(e);
                 return false;
@@ -149,8 +154,8 @@ pub fn solve(
             results.failure = Some(f);
         }
     }
-    if let Some(dir) = out {
-        results::write_atomic(&dir.join("results.json"), &results)?;
+    if let Some(f) = file.as_mut() {
+        f.write(&mut results)?;
     }
     Ok(results)
 }

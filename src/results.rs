@@ -262,6 +262,12 @@ pub fn final_out(
 /// Write `value` as JSON to `path` atomically: a temporary file in the same
 /// directory, flushed, then renamed over the target.
 pub fn write_atomic<T: Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
+    write_text_atomic(path, &[&text])
+}
+
+/// Write the concatenated `parts` and a final newline to `path` atomically.
+fn write_text_atomic(path: &Path, parts: &[&str]) -> std::io::Result<()> {
     use std::io::Write;
     let dir = path.parent().unwrap_or(Path::new("."));
     let tmp = dir.join(format!(
@@ -272,9 +278,71 @@ pub fn write_atomic<T: Serialize>(path: &Path, value: &T) -> std::io::Result<()>
     ));
     {
         let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        serde_json::to_writer_pretty(&mut f, value).map_err(std::io::Error::other)?;
+        for p in parts {
+            f.write_all(p.as_bytes())?;
+        }
         f.write_all(b"\n")?;
         f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
     }
     std::fs::rename(&tmp, path)
+}
+
+/// results.json of a run in progress, rewritten after every step at a cost that
+/// does not grow with the steps already written: each step is serialized once,
+/// when it first appears, and the file is assembled from those pieces and the
+/// rest of [`Results`] (the same text as [`write_atomic`] of the whole).
+/// Steps already written must not change afterwards.
+pub struct ResultsFile {
+    path: std::path::PathBuf,
+    /// The steps serialized so far, each as it stands in the "steps" array
+    /// (pretty-printed, indented to depth 2), with the separating commas.
+    steps: String,
+    written: usize,
+}
+
+/// The top-level "steps" entry of pretty-printed [`Results`] with no steps: top-level
+/// keys are indented by two spaces, nested ones by four or more, and JSON strings
+/// hold no raw newline, so this text occurs once.
+const EMPTY_STEPS: &str = "\n  \"steps\": [],";
+
+impl ResultsFile {
+    pub fn new(path: std::path::PathBuf) -> Self {
+        ResultsFile {
+            path,
+            steps: String::new(),
+            written: 0,
+        }
+    }
+
+    pub fn write(&mut self, results: &mut Results) -> std::io::Result<()> {
+        for step in &results.steps[self.written.min(results.steps.len())..] {
+            let text = serde_json::to_string_pretty(step).map_err(std::io::Error::other)?;
+            self.steps.push_str(if self.written == 0 {
+                "\n    "
+            } else {
+                ",\n    "
+            });
+            self.steps.push_str(&text.replace('\n', "\n    "));
+            self.written += 1;
+        }
+        if self.written != results.steps.len() {
+            return Err(std::io::Error::other("a written step was removed"));
+        }
+        let steps = std::mem::take(&mut results.steps);
+        let head = serde_json::to_string_pretty(&*results);
+        results.steps = steps;
+        let head = head.map_err(std::io::Error::other)?;
+        let at = head
+            .find(EMPTY_STEPS)
+            .ok_or_else(|| std::io::Error::other("no steps entry in results"))?;
+        let split = at + EMPTY_STEPS.len() - 2;
+        if self.written == 0 {
+            write_text_atomic(&self.path, &[&head])
+        } else {
+            write_text_atomic(
+                &self.path,
+                &[&head[..split], &self.steps, "\n  ", &head[split..]],
+            )
+        }
+    }
 }

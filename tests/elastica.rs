@@ -68,21 +68,47 @@ fn newton_converges_quadratically_in_few_iterations() {
         );
     }
     assert_eq!(r.statistics.symbolic_factorizations, 1);
-    // one step without the predictor: the residual history shows quadratic convergence
+    // one step without the predictor and with a fresh factorization at every
+    // iterate (no chord steps): the residual history shows quadratic convergence
     let scene =
         rodnet::scene::parse(elastica(64, 0.1, 10, r#"{"predictor": "none"}"#).as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
-    let mut sys = rodnet::solver::System::new(&pb.structure);
-    let mut opts = rodnet::driver::options(&scene);
-    opts.steps = 10;
-    let out = rodnet::continuation::run(&mut sys, pb.state, &opts, |_, rec, _| rec.lambda < 0.55);
-    let h = &out.steps.last().unwrap().residual_history;
+    let run = |reuse: bool| {
+        let mut sys = rodnet::solver::System::new(&pb.structure);
+        let mut opts = rodnet::driver::options(&scene);
+        opts.steps = 10;
+        opts.newton.reuse_factorization = reuse;
+        let out = rodnet::continuation::run(&mut sys, pb.state.clone(), &opts, |_, rec, _| {
+            rec.lambda < 0.55
+        });
+        (out, sys.fact.numeric_count)
+    };
+    let (newton, newton_factorizations) = run(false);
+    let h = &newton.steps.last().unwrap().residual_history;
     eprintln!("residual history {h:?}");
     let big: Vec<f64> = h.iter().copied().filter(|&r| r > 1e-13).collect();
     assert!(big.len() >= 3, "too few iterates to judge: {h:?}");
     let (a, b) = (big[big.len() - 2], big[big.len() - 1]);
     assert!(b <= 10.0 * a * a, "not quadratic: {a:e} -> {b:e}");
-    assert_eq!(out.symbolic_factorizations, 1);
+    assert_eq!(newton.symbolic_factorizations, 1);
+    // the default takes chord steps once Newton contracts fast: the same
+    // equilibria (forces to the tolerance 1e-10 on the scaled residual, which
+    // bounds the force error far below 1e-8) with fewer factorizations
+    let (chord, chord_factorizations) = run(true);
+    eprintln!(
+        "factorizations: Newton {newton_factorizations}, with chord steps {chord_factorizations}"
+    );
+    assert!(chord_factorizations < newton_factorizations);
+    assert_eq!(chord.steps.len(), newton.steps.len());
+    for (c, n) in chord.steps.iter().zip(&newton.steps) {
+        let (fc, fn_) = (c.force.unwrap(), n.force.unwrap());
+        assert!((fc - fn_).abs() <= 1e-8 * fn_.abs(), "{fc} against {fn_}");
+        assert!(
+            c.residual <= 1e-10,
+            "chord steps stopped at {:e}",
+            c.residual
+        );
+    }
 }
 
 /// L-BFGS on the augmented Lagrangian reaches the same equilibria as Newton, to

@@ -100,3 +100,32 @@ fn parsed_point_count(text: &str) -> usize {
     );
     declared
 }
+
+/// results.json, assembled from steps serialized once each (`ResultsFile`), is
+/// the same text as the pretty-printed JSON of the results, after every step
+/// from none on, and as written by a run.
+#[test]
+fn results_file_is_the_json_of_the_results() {
+    let scene = SCENE
+        .replace("\"edges\": 2500", "\"edges\": 30")
+        .replace("\"turns\": 20", "\"turns\": 2")
+        .replace("\"steps\": 2", "\"steps\": 4");
+    let scene = rodnet::scene::parse(scene.as_bytes()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let results = rodnet::driver::solve(&scene, Some(dir.path()), false, |_| {}).unwrap();
+    assert_eq!(results.steps.len(), 4);
+    let pretty = |r: &rodnet::results::Results| serde_json::to_string_pretty(r).unwrap() + "\n";
+    let path = dir.path().join("results.json");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), pretty(&results));
+    let mut file = rodnet::results::ResultsFile::new(path.clone());
+    for k in 0..=results.steps.len() {
+        let mut partial = results.clone();
+        partial.steps.truncate(k);
+        file.write(&mut partial).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            pretty(&partial),
+            "after {k} steps"
+        );
+    }
+}

@@ -38,7 +38,18 @@ pub enum Mode {
 pub struct NewtonOptions {
     pub tolerance: f64,
     pub max_iterations: usize,
+    /// Chord steps: while Newton contracts the residual fast (by
+    /// [`CHORD_CONTRACTION`] or more in the last iteration), the next step reuses the
+    /// last factorization instead of factoring the Hessian at the new iterate.
+    pub reuse_factorization: bool,
 }
+
+/// The contraction of the last iteration, r_k <= CHORD_CONTRACTION r_(k-1), below
+/// which a chord step is tried. A chord step with the Jacobian K(y_j) of an earlier
+/// iterate contracts by about |K(y_k) - K(y_j)| |K^-1| = O(|y_k - y_j|), the same
+/// order as Newton's last contraction r_k / r_(k-1) = O(|y_k - y_(k-1)|): fast
+/// contraction predicts a good chord step (Shamanskii's modified Newton).
+pub const CHORD_CONTRACTION: f64 = 1e-2;
 
 #[derive(Clone, Debug, Default)]
 pub struct NewtonReport {
@@ -49,6 +60,8 @@ pub struct NewtonReport {
     pub floor: f64,
     pub converged: bool,
     pub message: String,
+    /// How many of the iterations were chord steps (see [`NewtonOptions::reuse_factorization`]).
+    pub chord_steps: usize,
     /// The evaluation (with Hessians) at the returned state, when Newton converged
     /// there: post-processing reuses it instead of evaluating again.
     pub evaluation: Option<Evaluation>,
@@ -417,6 +430,37 @@ impl<'a> System<'a> {
         false
     }
 
+    /// The trial state st + alpha dz and its merit (the 2-norm of the scaled
+    /// residual, or the augmented Lagrangian in descent mode). The full step of
+    /// equilibrium mode is evaluated with Hessians and that evaluation returned:
+    /// it is usually accepted, and the next iteration (or the step record) reuses it.
+    fn trial_merit(
+        &self,
+        st: &State,
+        dz: &[f64],
+        alpha: f64,
+        mode: Mode,
+    ) -> (State, f64, Option<Evaluation>) {
+        let t = self.trial(st, dz, alpha);
+        match mode {
+            Mode::Equilibrium => {
+                let order = if alpha == 1.0 {
+                    Order::Hessian
+                } else {
+                    Order::Gradient
+                };
+                let e = self.evaluate(&t, order);
+                let merit = norm2(&self.residual(&e, &t.multipliers));
+                let evt = (order == Order::Hessian).then_some(e);
+                (t, merit, evt)
+            }
+            Mode::Descent => {
+                let merit = self.augmented(&t);
+                (t, merit, None)
+            }
+        }
+    }
+
     /// Newton iterations from `st` (lambda and prescribed values already set).
     pub fn solve(
         &mut self,
@@ -432,6 +476,8 @@ impl<'a> System<'a> {
         }
         // the evaluation at the accepted full step of the line search, at Hessian order
         let mut pending: Option<Evaluation> = None;
+        // the KKT values of the last factorization, while a chord step may reuse it
+        let mut chord: Option<Buffer<f64>> = None;
         loop {
             let ev = pending
                 .take()
@@ -453,41 +499,41 @@ impl<'a> System<'a> {
             }
             rep.iterations += 1;
             let prox = self.proximal_shift(rn);
+            let merit0 = match mode {
+                Mode::Equilibrium => norm2(&r),
+                Mode::Descent => self.augmented(&st),
+            };
+            let rhs = self.rhs(&ev, &st.multipliers);
+            // a chord step with the last factorization, taken if it decreases the merit
+            let k = rep.residuals.len();
+            let fast = k >= 2 && rn <= CHORD_CONTRACTION * rep.residuals[k - 2];
+            if let Some(vals) = chord.take().filter(|_| fast && prox == 0.0) {
+                let dz = self.fact.solve(&vals, &rhs);
+                if dz.iter().all(|v| v.is_finite()) {
+                    let (t, merit, evt) = self.trial_merit(&st, &dz, 1.0, mode);
+                    if merit.is_finite() && merit <= (1.0 - 1e-4) * merit0 {
+                        st = t;
+                        pending = evt;
+                        chord = Some(vals);
+                        rep.chord_steps += 1;
+                        continue;
+                    }
+                }
+            }
             let Some(vals) = self.factor_with_shift(&ev, &st.multipliers, mode, prox) else {
                 rep.message = "the Newton system is singular".into();
                 return (st, rep);
             };
-            let rhs = self.rhs(&ev, &st.multipliers);
             let dz = self.fact.solve(&vals, &rhs);
             if dz.iter().any(|v| !v.is_finite()) {
                 rep.message = "the Newton step is not finite".into();
                 return (st, rep);
             }
-            let merit0 = match mode {
-                Mode::Equilibrium => norm2(&r),
-                Mode::Descent => self.augmented(&st),
-            };
             let mut alpha = 1.0;
             let mut accepted = None;
             let mut best: Option<(f64, State)> = None;
             for _ in 0..30 {
-                let t = self.trial(&st, &dz, alpha);
-                // the full step is usually accepted: evaluate it with Hessians, for the next iteration
-                let mut evt = None;
-                let merit = match mode {
-                    Mode::Equilibrium => {
-                        let order = if alpha == 1.0 {
-                            Order::Hessian
-                        } else {
-                            Order::Gradient
-                        };
-                        let e = self.evaluate(&t, order);
-                        let merit = norm2(&self.residual(&e, &t.multipliers));
-                        evt = (order == Order::Hessian).then_some(e);
-                        merit
-                    }
-                    Mode::Descent => self.augmented(&t),
-                };
+                let (t, merit, evt) = self.trial_merit(&st, &dz, alpha, mode);
                 let ok = match mode {
                     Mode::Equilibrium => merit <= (1.0 - 1e-4 * alpha) * merit0,
                     Mode::Descent => merit <= merit0,
@@ -501,6 +547,9 @@ impl<'a> System<'a> {
                     best = Some((merit, t));
                 }
                 alpha *= 0.5;
+            }
+            if opts.reuse_factorization && mode == Mode::Equilibrium && alpha == 1.0 {
+                chord = Some(vals);
             }
             // fail fast when the line search keeps cutting the step: the caller halves
             if mode == Mode::Equilibrium {
