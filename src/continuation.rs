@@ -466,6 +466,6 @@ pub fn run(
         steps,
         state: st,
         failure,
-        symbolic_factorizations: sys.fact.symbolic_count,
+        symbolic_factorizations: sys.symbolic_factorizations(),
     }
 }

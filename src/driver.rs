@@ -3,7 +3,7 @@
 
 use crate::continuation::{self, ContinuationOptions, OnSaddle, Predictor};
 use crate::results::{self, Drive, Results, Statistics, StepOut};
-use crate::scene::format::{OnSaddleDef, PredictorDef};
+use crate::scene::format::{OnSaddleDef, PredictorDef, SymmetryDef};
 use crate::scene::{Scene, SceneError};
 use crate::solver::{NewtonOptions, System};
 use crate::structure::{State, Structure};
@@ -84,6 +84,9 @@ pub fn solve(
     let s = &pb.structure;
     let opts = options(scene);
     let mut sys = System::new(s);
+    if scene.solver.symmetry == SymmetryDef::Ignore {
+        sys.cell = None;
+    }
     let mut results = Results {
         status: "incomplete",
         failure: Some("in progress".into()),
@@ -142,7 +145,7 @@ pub fn solve(
         results.final_state = results::final_out(s, &outcome.state, end_forces, joint_reactions);
     }
     results.statistics.symbolic_factorizations = outcome.symbolic_factorizations;
-    results.statistics.numeric_factorizations = sys.fact.numeric_count;
+    results.statistics.numeric_factorizations = sys.numeric_factorizations();
     results.statistics.seconds = t0.elapsed().as_secs_f64();
     match outcome.failure {
         None => {

@@ -350,6 +350,19 @@ pub enum PredictorDef {
     None,
 }
 
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SymmetryDef {
+    /// When the structure and its state are symmetric under a quarter or half turn
+    /// about e3, Newton solves for the equilibrium on one cell of the symmetry
+    /// (same equilibria, a fraction of the cost); stability is always judged on
+    /// the whole structure.
+    #[default]
+    Use,
+    /// Always solve on the whole structure.
+    Ignore,
+}
+
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SolverDef {
@@ -367,6 +380,8 @@ pub struct SolverDef {
     /// Also compute the smallest eigenvalue of the reduced Hessian at every step.
     #[serde(default)]
     pub min_eigenvalue: bool,
+    #[serde(default)]
+    pub symmetry: SymmetryDef,
 }
 
 fn default_tolerance() -> f64 {
@@ -385,6 +400,7 @@ impl Default for SolverDef {
             on_saddle: OnSaddleDef::Stay,
             predictor: PredictorDef::Secant,
             min_eigenvalue: false,
+            symmetry: SymmetryDef::Use,
         }
     }
 }

@@ -81,6 +81,9 @@ pub struct System<'a> {
     pub scale: Vec<f64>,
     pub metric: Vec<f64>,
     pub rho: f64,
+    /// The system of the structure's symmetry cell: Newton's equilibrium
+    /// iterations run there while the state is symmetric (`structure::symmetry`).
+    pub cell: Option<Box<System<'a>>>,
 }
 
 impl<'a> System<'a> {
@@ -90,8 +93,18 @@ impl<'a> System<'a> {
         let n = d.n_unknowns();
         let m = s.constraints.len();
         let mut entries: Vec<(usize, usize)> = Vec::new();
+        let unknowns_of = |dofs: &[usize]| -> Vec<usize> {
+            let mut us: Vec<usize> = dofs
+                .iter()
+                .flat_map(|&x| d.unknown_terms(x))
+                .map(|t| t.0)
+                .collect();
+            us.sort_unstable();
+            us.dedup();
+            us
+        };
         for st in &layout.stencils {
-            let us: Vec<usize> = st.dofs.iter().filter_map(|&x| d.unknown[x]).collect();
+            let us = unknowns_of(&st.dofs);
             for &a in &us {
                 for &b in &us {
                     if a <= b {
@@ -106,7 +119,7 @@ impl<'a> System<'a> {
             .map(|c| constraint_dofs(c, s))
             .collect();
         for (j, cd) in cons_dofs.iter().enumerate() {
-            let us: Vec<usize> = cd.iter().filter_map(|&x| d.unknown[x]).collect();
+            let us = unknowns_of(cd);
             for &a in &us {
                 entries.push((a, n + j));
                 for &b in &us {
@@ -149,11 +162,25 @@ impl<'a> System<'a> {
             scale,
             metric,
             rho,
+            cell: s
+                .symmetry
+                .as_deref()
+                .map(|sc| Box::new(System::new(&sc.cell))),
         }
     }
 
     pub fn n_unknowns(&self) -> usize {
         self.s.dofs.n_unknowns()
+    }
+
+    /// Numeric factorizations so far, the symmetry cell's included.
+    pub fn numeric_factorizations(&self) -> usize {
+        self.fact.numeric_count + self.cell.as_ref().map_or(0, |c| c.fact.numeric_count)
+    }
+
+    /// Symbolic analyses so far (one per pattern: the structure's and its cell's).
+    pub fn symbolic_factorizations(&self) -> usize {
+        self.fact.symbolic_count + self.cell.as_ref().map_or(0, |c| c.fact.symbolic_count)
     }
 
     pub fn evaluate(&self, st: &State, order: Order) -> Evaluation {
@@ -166,10 +193,10 @@ impl<'a> System<'a> {
         let mut r: Vec<f64> = self
             .s
             .dofs
-            .free
+            .gather(&g)
             .iter()
             .zip(&self.scale)
-            .map(|(&f, &sc)| g[f] * sc)
+            .map(|(v, &sc)| v * sc)
             .collect();
         r.extend(
             ev.constraints
@@ -206,7 +233,7 @@ impl<'a> System<'a> {
         let v = self.metric_kkt_values(ev)?;
         let zero = vec![0.0; st.multipliers.len()];
         let g = ev.lagrangian_gradient(&zero);
-        let mut rhs: Vec<f64> = self.s.dofs.free.iter().map(|&f| -g[f]).collect();
+        let mut rhs: Vec<f64> = self.s.dofs.gather(&g).iter().map(|v| -v).collect();
         rhs.extend(std::iter::repeat_n(0.0, st.multipliers.len()));
         let z = self.fact.solve(&v, &rhs);
         let mu = z[n..].to_vec();
@@ -275,7 +302,7 @@ impl<'a> System<'a> {
                 g[dof] += self.rho * a * c.value;
             }
         }
-        let mut r: Vec<f64> = d.free.iter().map(|&f| -g[f]).collect();
+        let mut r: Vec<f64> = d.gather(&g).iter().map(|v| -v).collect();
         r.extend(ev.constraints.iter().map(|c| -c.value));
         debug_assert_eq!(r.len(), n + ev.constraints.len());
         r
@@ -283,11 +310,7 @@ impl<'a> System<'a> {
 
     /// Full-DOF increment from an unknown-space vector.
     pub fn to_full(&self, dy: &[f64]) -> Vec<f64> {
-        let mut dq = vec![0.0; self.s.dofs.n_full()];
-        for (u, &f) in self.s.dofs.free.iter().enumerate() {
-            dq[f] = dy[u];
-        }
-        dq
+        self.s.dofs.spread(dy)
     }
 
     fn trial(&self, st: &State, dz: &[f64], alpha: f64) -> State {
@@ -462,7 +485,25 @@ impl<'a> System<'a> {
     }
 
     /// Newton iterations from `st` (lambda and prescribed values already set).
-    pub fn solve(
+    /// Equilibrium iterations from a symmetric state run on the symmetry cell (the
+    /// same iterates, restricted to the symmetric subspace, at a fraction of the
+    /// cost); the report then carries no evaluation, since the cell's covers only
+    /// its representatives.
+    pub fn solve(&mut self, st: State, opts: &NewtonOptions, mode: Mode) -> (State, NewtonReport) {
+        if mode == Mode::Equilibrium {
+            if let (Some(cell), Some(sc)) = (self.cell.as_mut(), self.s.symmetry.as_deref()) {
+                if sc.symmetry.holds_at(self.s, &st) {
+                    let (out, mut rep) = cell.solve_here(sc.to_cell(st), opts, mode);
+                    rep.evaluation = None;
+                    return (sc.from_cell(out), rep);
+                }
+            }
+        }
+        self.solve_here(st, opts, mode)
+    }
+
+    /// Newton iterations on this system's own unknowns.
+    fn solve_here(
         &mut self,
         mut st: State,
         opts: &NewtonOptions,
@@ -672,64 +713,118 @@ mod tests {
     #[test]
     fn assembled_derivatives_match_finite_differences() {
         let (s, st) = sample();
-        let sys = System::new(&s);
-        let ev = sys.evaluate(&st, Order::Hessian);
+        check_assembled_derivatives(&s, &st);
+    }
+
+    /// The same on the symmetry cell of the paper's assembly (4 pairs, quarter
+    /// turns), at a symmetric state moved far from the initial one: the cell's
+    /// gradient (representatives plus the images' chain rule) and its KKT block
+    /// are the derivatives of the cell's potential along its unknowns.
+    #[test]
+    fn cell_derivatives_match_finite_differences() {
+        let scene = crate::scene::parse(
+            br#"{"assembly": {"pairs": 4, "turns": 1.0, "length": 1.0, "height": 0.64},
+                 "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.3, "B3": 0.769, "rest": "initial"},
+                 "boundary": {"case": 2}, "mesh": {"edges_between_joints": 1},
+                 "continuation": {"to_strain": -0.3, "steps": 1}}"#,
+        )
+        .unwrap();
+        let pb = crate::driver::problem(&scene).unwrap();
+        let sc = pb
+            .structure
+            .symmetry
+            .as_deref()
+            .expect("a quarter-turn symmetry");
+        assert_eq!(sc.symmetry.order, 4);
+        let cell = &sc.cell;
+        assert_eq!(4 * cell.dofs.n_unknowns(), pb.structure.dofs.n_unknowns());
+        let mut rng = SplitMix64(11);
+        let mut st = sc.to_cell(pb.state.clone());
+        st.set_lambda(cell, 0.5);
+        let dy: Vec<f64> = (0..cell.dofs.n_unknowns())
+            .map(|_| rng.uniform(-0.02, 0.02))
+            .collect();
+        let st = st.apply(cell, &cell.dofs.spread(&dy));
+        assert!(sc.symmetry.holds_at(&pb.structure, &st));
+        check_assembled_derivatives(cell, &st);
+    }
+
+    /// The Lagrangian L(y) = Pi + sum_j mu_j c_j with multipliers drawn at random:
+    /// its gradient on the unknowns (`gather` of the full one), the primal KKT block
+    /// (Hess L) and the Jacobian block (dc_j/dy_u) against finite differences.
+    fn check_assembled_derivatives(s: &Structure, st: &State) {
+        let sys = System::new(s);
+        let ev = sys.evaluate(st, Order::Hessian);
         let n = sys.n_unknowns();
-        let pot = |dy: &[f64]| {
-            let e = sys.evaluate(&st.apply(&s, &sys.to_full(dy)), Order::Energy);
-            e.energy + e.load_potential
+        let mut rng = SplitMix64(5);
+        let mu: Vec<f64> = (0..s.constraints.len())
+            .map(|_| rng.uniform(-1.0, 1.0))
+            .collect();
+        let moved = |dy: &[f64]| sys.evaluate(&st.apply(s, &sys.to_full(dy)), Order::Energy);
+        let lagrangian = |dy: &[f64]| {
+            let e = moved(dy);
+            e.energy
+                + e.load_potential
+                + e.constraints
+                    .iter()
+                    .zip(&mu)
+                    .map(|(c, m)| m * c.value)
+                    .sum::<f64>()
+        };
+        let along = |i: usize, d: f64| {
+            let mut dy = vec![0.0; n];
+            dy[i] = d;
+            dy
         };
         let h = 1e-3;
-        let gmax = s
-            .dofs
-            .free
-            .iter()
-            .map(|&f| ev.grad[f].abs())
-            .fold(0.0, f64::max);
+        let grad = s.dofs.gather(&ev.lagrangian_gradient(&mu));
+        let gmax = grad.iter().map(|g| g.abs()).fold(0.0, f64::max);
         for i in 0..n {
-            let fd = derivative(
-                |d| {
-                    let mut dy = vec![0.0; n];
-                    dy[i] = d;
-                    pot(&dy)
-                },
-                h,
-            );
-            let g = ev.grad[s.dofs.free[i]];
+            let fd = derivative(|d| lagrangian(&along(i, d)), h);
+            let g = grad[i];
             assert!(
                 (fd - g).abs() <= 1e-6 * gmax.max(g.abs()),
                 "gradient {i}: {g} vs {fd}"
             );
         }
-        let vals = sys.kkt_values_with(&ev, &vec![0.0; s.constraints.len()], 0.0, 0.0);
+        let vals = sys.kkt_values_with(&ev, &mu, 0.0, 0.0);
         let hmax = vals.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let pat = &sys.fact.pattern;
+        let entry = |r: usize, c: usize| {
+            let (r, c) = (r.min(c), r.max(c));
+            let rows = &pat.row_idx[pat.col_ptr[c]..pat.col_ptr[c + 1]];
+            rows.binary_search(&r)
+                .map(|k| vals[pat.col_ptr[c] + k])
+                .unwrap_or(0.0)
+        };
         for i in 0..n {
             for j in 0..=i {
-                // d^2 E / dy_i dy_j by differences of the first derivative along y_i
+                // d^2 L / dy_i dy_j by differences of the first derivative along y_i
                 let fd = derivative(
                     |dj| {
                         derivative(
                             |di| {
-                                let mut dy = vec![0.0; n];
-                                dy[i] += di;
+                                let mut dy = along(i, di);
                                 dy[j] += dj;
-                                pot(&dy)
+                                lagrangian(&dy)
                             },
                             h,
                         )
                     },
                     h,
                 );
-                let pat = &sys.fact.pattern;
-                let (r, c) = (j.min(i), i.max(j));
-                let rows = &pat.row_idx[pat.col_ptr[c]..pat.col_ptr[c + 1]];
-                let hv = rows
-                    .binary_search(&r)
-                    .map(|k| vals[pat.col_ptr[c] + k])
-                    .unwrap_or(0.0);
+                let hv = entry(i, j);
                 assert!(
                     (fd - hv).abs() <= 1e-6 * hmax.max(hv.abs()),
                     "Hessian ({i},{j}): {hv} vs {fd}"
+                );
+            }
+            for j in 0..s.constraints.len() {
+                let fd = derivative(|d| moved(&along(i, d)).constraints[j].value, h);
+                let a = entry(i, n + j);
+                assert!(
+                    (fd - a).abs() <= 1e-6 * a.abs().max(1.0),
+                    "dc_{j}/dy_{i}: {a} vs {fd}"
                 );
             }
         }

@@ -44,10 +44,11 @@ const PARTS: usize = 16;
 pub struct Scatter {
     nnz: usize,
     stencil_terms: Vec<Vec<HessianTerm>>,
-    /// Per constraint: (local index p, slot of (unknown, multiplier)), by slot.
-    jacobian: Vec<Vec<(usize, usize)>>,
-    /// Per constraint: (local p, local q, slot of (unknown p, unknown q)), by slot.
-    hessian: Vec<Vec<(usize, usize, usize)>>,
+    /// Per constraint: (local index p, slot of (unknown, multiplier), chain-rule
+    /// coefficient: 1, or an image's in a symmetry cell), by slot.
+    jacobian: Vec<Vec<(usize, usize, f64)>>,
+    /// Per constraint: (local p, local q, slot of (unknown p, unknown q), coefficient), by slot.
+    hessian: Vec<Vec<(usize, usize, usize, f64)>>,
     /// Slot of each diagonal entry.
     pub diag: Vec<usize>,
     parts: Vec<Part>,
@@ -104,12 +105,18 @@ impl Scatter {
             .map(|st| {
                 // (slot, kl) -> summed coefficient, kl canonical (k <= l: h is symmetric)
                 let mut acc: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+                // each DOF as unknowns (with their coefficients in a symmetry cell)
+                let unknowns: Vec<Vec<(usize, f64)>> =
+                    st.dofs.iter().map(|&f| d.unknown_terms(f)).collect();
                 for &(k, p, c) in &st.terms {
                     for &(l, q, e) in &st.terms {
-                        if let (Some(a), Some(b)) = (d.unknown[st.dofs[p]], d.unknown[st.dofs[q]]) {
-                            if a <= b {
-                                let kl = 8 * k.min(l) + k.max(l);
-                                *acc.entry((pattern.slot(a, b), kl)).or_default() += c * e;
+                        for &(a, ca) in &unknowns[p] {
+                            for &(b, cb) in &unknowns[q] {
+                                if a <= b {
+                                    let kl = 8 * k.min(l) + k.max(l);
+                                    *acc.entry((pattern.slot(a, b), kl)).or_default() +=
+                                        c * e * ca * cb;
+                                }
                             }
                         }
                     }
@@ -136,13 +143,14 @@ impl Scatter {
             let k = cd.len();
             let mut a = Vec::new();
             let mut h = Vec::new();
+            let unknowns: Vec<Vec<(usize, f64)>> = cd.iter().map(|&f| d.unknown_terms(f)).collect();
             for p in 0..k {
-                if let Some(u) = d.unknown[cd[p]] {
-                    a.push((p, pattern.slot(u, n + j)));
+                for &(u, cu) in &unknowns[p] {
+                    a.push((p, pattern.slot(u, n + j), cu));
                     for q in 0..k {
-                        if let Some(w) = d.unknown[cd[q]] {
+                        for &(w, cw) in &unknowns[q] {
                             if u <= w {
-                                h.push((p, q, pattern.slot(u, w)));
+                                h.push((p, q, pattern.slot(u, w), cu * cw));
                             }
                         }
                     }
@@ -199,19 +207,19 @@ impl Scatter {
             }
             for &(j, a, b) in &part.jacobian {
                 let c = &ev.constraints[j as usize];
-                for &(p, sl) in &self.jacobian[j as usize][a as usize..b as usize] {
-                    out[at(sl)] += c.grad[p];
+                for &(p, sl, cu) in &self.jacobian[j as usize][a as usize..b as usize] {
+                    out[at(sl)] += cu * c.grad[p];
                 }
             }
             for &(j, a, b) in &part.hessian {
                 let c = &ev.constraints[j as usize];
                 let k = c.dofs.len();
-                for &(p, q, sl) in &self.hessian[j as usize][a as usize..b as usize] {
+                for &(p, q, sl, cpq) in &self.hessian[j as usize][a as usize..b as usize] {
                     let mut x = rho * c.grad[p] * c.grad[q];
                     if let Some(h) = &c.hess {
                         x += mult[j as usize] * h[p * k + q];
                     }
-                    out[at(sl)] += x;
+                    out[at(sl)] += cpq * x;
                 }
             }
         };
@@ -243,8 +251,8 @@ impl Scatter {
     /// Add the constraint Jacobian A (the (unknown, multiplier) entries) to `v`.
     pub fn add_jacobian(&self, ev: &Evaluation, v: &mut [f64]) {
         for (c, entries) in ev.constraints.iter().zip(&self.jacobian) {
-            for &(p, sl) in entries {
-                v[sl] += c.grad[p];
+            for &(p, sl, cu) in entries {
+                v[sl] += cu * c.grad[p];
             }
         }
     }

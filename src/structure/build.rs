@@ -466,6 +466,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         unknown: vec![],
         free: vec![],
         weight: vec![],
+        images: vec![],
     };
     let mut point_weight = vec![0.0; n_points];
     for e in &edges {
@@ -573,6 +574,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         dofs,
         reference_length,
         reference_stiffness,
+        symmetry: None,
     };
     let n_st = structure.stencils.len();
     let n_c = structure.constraints.len();
@@ -592,6 +594,9 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         }
     }
     check_rigid_modes(&structure, &state)?;
+    structure.symmetry = super::symmetry::Symmetry::detect(&structure, &state)
+        .and_then(|sym| super::symmetry::SymmetryCell::new(&structure, sym))
+        .map(Box::new);
     Ok((structure, state))
 }
 

@@ -12,6 +12,7 @@ pub mod build;
 pub mod constraints;
 pub mod dofs;
 pub mod state;
+pub mod symmetry;
 
 use crate::energy::model::Material;
 use nalgebra::{Matrix3, Vector3};
@@ -134,4 +135,7 @@ pub struct Structure {
     /// L: the longest rod; forces are scaled by B/L^2, moments by B/L.
     pub reference_length: f64,
     pub reference_stiffness: f64,
+    /// A cyclic symmetry of the structure and its initial state, with the cell
+    /// Newton solves on while the state stays symmetric (`symmetry`).
+    pub symmetry: Option<Box<symmetry::SymmetryCell>>,
 }
