@@ -41,6 +41,15 @@ fn scene(c: &Case, m: usize) -> String {
 
 use rodnet::analytic::helix::stress_free_force as eq49;
 
+/// The scene solved on the whole structure, never on a symmetry cell.
+fn whole(scene: &str) -> String {
+    scene.replacen(
+        "\"continuation\"",
+        "\"solver\": {\"symmetry\": \"ignore\"}, \"continuation\"",
+        1,
+    )
+}
+
 /// err(m) = max |force_hat - exact| / max |exact| over the steps (L = 1), with
 /// the constraint check at every step.
 fn error(r: &rodnet::results::Results, exact: impl Fn(f64) -> f64, norm: Option<f64>) -> f64 {
@@ -236,7 +245,8 @@ fn case3_centring_constraints_carry_no_reaction() {
 
 /// Cases 1, 2, 4 have no closed form: the three-mesh order of force_hat at
 /// eps = -0.5, p = log2((F_8 - F_16)/(F_16 - F_32)), and the symmetry of the
-/// eight rods (same end force) on the symmetric branch.
+/// eight rods (same end force) on the symmetric branch, measured on the whole
+/// structure (`symmetry: ignore`: the cell would impose it).
 #[test]
 fn cases_1_2_4_converge_and_stay_symmetric() {
     for case in [1, 2, 4] {
@@ -244,7 +254,7 @@ fn cases_1_2_4_converge_and_stay_symmetric() {
         let f: Vec<f64> = [4, 8, 16, 32]
             .iter()
             .map(|&m| {
-                let r = solve(&scene(&c, m));
+                let r = solve(&whole(&scene(&c, m)));
                 assert_eq!(r.status, "complete", "{:?}", r.failure);
                 for s in &r.steps {
                     assert!(s.constraint_violation <= 1e-9);
@@ -503,8 +513,9 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     );
     assert!((imperfect - off).abs() <= 0.2 * off, "{imperfect} vs {off}");
 
+    // measured on the whole structure (the symmetry cell would impose the axis)
     let assembly = Case { only: "", ..helix };
-    let r = solve(&scene(&assembly, 8));
+    let r = solve(&whole(&scene(&assembly, 8)));
     let off = centroid_offset(&final_points(&r));
     eprintln!("assembly, n = 3: centroid offset {off:e} L");
     assert!(r.steps.iter().all(|s| s.negative_eigenvalues == 0));

@@ -304,15 +304,23 @@ impl Symmetry {
         })
     }
 
-    /// Whether the state is symmetric (to [`TOLERANCE`]): positions, angles, frames.
+    /// Whether the state is symmetric (to [`TOLERANCE`]): positions, material
+    /// frames of the edges (the reference and the angle separately depend on the
+    /// path of the iterates, their combination does not), body frames, pin angles.
     pub fn holds_at(&self, s: &Structure, st: &State) -> bool {
         let r = rotation(self.order, 1);
         let l = s.reference_length;
+        // the material d1 of an edge: its reference d1 turned by theta about the reference tangent
+        let d1 = |e: usize| {
+            let (t, u) = (st.t_ref[e], st.u_ref[e]);
+            u * st.theta[e].cos() + t.cross(&u) * st.theta[e].sin()
+        };
         (0..s.n_points).all(|p| close_v(&st.x[self.point[p]], &(r * st.x[p]), l))
-            && self.edge.iter().enumerate().all(|(e, &f)| {
-                close(st.theta[f], st.theta[e], 1.0)
-                    && close_v(&st.u_ref[f], &(r * st.u_ref[e]), 1.0)
-            })
+            && self
+                .edge
+                .iter()
+                .enumerate()
+                .all(|(e, &f)| close_v(&d1(f), &(r * d1(e)), 1.0))
             && self.body.iter().enumerate().all(|(a, &b)| {
                 close_m(&st.body_frames[b], &(r * st.body_frames[a]))
                     && close(st.pin_angles[b], st.pin_angles[a], 1.0)
