@@ -123,7 +123,7 @@ pub fn record(
     };
     let residual = r.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
     let residual_floor = (residual > opts.newton.tolerance).then(|| sys.residual_floor(st, &ev));
-    let grads = response::rod_gradients(s, st, &sys.layout);
+    let grads = response::rod_gradients(s, &ev, &sys.layout);
     StepRecord {
         lambda: st.lambda,
         energy: ev.energy,

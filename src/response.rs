@@ -146,14 +146,18 @@ pub fn joint_reactions(
         .collect()
 }
 
-/// The gradient of each rod's own stencils on the full DOFs, in one pass over the stencils.
-pub fn rod_gradients(s: &Structure, st: &State, layout: &crate::system::Layout) -> Vec<Vec<f64>> {
+/// The gradient of each rod's own stencils on the full DOFs, from the stencils'
+/// local gradients of an evaluation (with `Order::Gradient` or higher).
+pub fn rod_gradients(
+    s: &Structure,
+    ev: &crate::system::Evaluation,
+    layout: &crate::system::Layout,
+) -> Vec<Vec<f64>> {
     let mut g = vec![vec![0.0; s.dofs.n_full()]; s.rods.len()];
     for (i, stc) in s.stencils.iter().enumerate() {
-        let e = st.stencil_input(s, i).with_gradient();
         let map = &layout.stencils[i];
         for &(k, p, c) in &map.terms {
-            g[stc.rod][map.dofs[p]] += c * e.g[k];
+            g[stc.rod][map.dofs[p]] += c * ev.stencil_grads[i][k];
         }
     }
     g

@@ -126,3 +126,64 @@ fn an_asymmetric_state_is_solved_whole() {
     // and it returns to the symmetric equilibrium
     assert!(sc.symmetry.holds_at(s, &out));
 }
+
+/// The whole structure's evaluation expanded from the cell's (`system::symmetric`)
+/// is the direct one at a symmetric state, to round-off: energy, gradient on
+/// every DOF (prescribed ones too: they give the reactions), the stencils' local
+/// gradients (the rods' own gradients) and Hessians.
+#[test]
+fn the_expanded_evaluation_is_the_whole_structures() {
+    use rodnet::system::{evaluate, Layout, Order, Pools};
+    for case in [1, 3] {
+        let text = assembly(4, case, 2, "", "");
+        let scene = rodnet::scene::parse(text.as_bytes()).unwrap();
+        let pb = rodnet::driver::problem(&scene).unwrap();
+        let s = &pb.structure;
+        let sc = s.symmetry.as_deref().unwrap();
+        let mut st = pb.state.clone();
+        st.set_lambda(s, 0.4);
+        let pools = Pools::default();
+        let full = evaluate(s, &Layout::new(s), &st, Order::Hessian, &pools);
+        let cst = sc.to_cell(st.clone());
+        let cell = evaluate(
+            &sc.cell,
+            &Layout::new(&sc.cell),
+            &cst,
+            Order::Hessian,
+            &pools,
+        );
+        let ex = rodnet::system::symmetric::expand(s, sc, &cell, &st, &pools);
+        assert!((ex.energy - full.energy).abs() <= 1e-12 * full.energy.abs());
+        let gmax = full.grad.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for (i, (a, b)) in ex.grad.iter().zip(full.grad.iter()).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-12 * gmax,
+                "case {case}, DOF {i}: {a} vs {b}"
+            );
+        }
+        for (i, (a, b)) in ex.hessians.iter().zip(full.hessians.iter()).enumerate() {
+            let hmax = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for k in 0..64 {
+                assert!(
+                    (a[k] - b[k]).abs() <= 1e-12 * hmax,
+                    "case {case}, stencil {i}"
+                );
+            }
+        }
+        for (i, (a, b)) in ex
+            .stencil_grads
+            .iter()
+            .zip(full.stencil_grads.iter())
+            .enumerate()
+        {
+            let m = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for k in 0..8 {
+                assert!(
+                    (a[k] - b[k]).abs() <= 1e-12 * m.max(gmax * 1e-3),
+                    "case {case}, stencil {i}"
+                );
+            }
+        }
+        assert_eq!(ex.constraints.len(), full.constraints.len());
+    }
+}

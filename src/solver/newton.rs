@@ -487,15 +487,18 @@ impl<'a> System<'a> {
     /// Newton iterations from `st` (lambda and prescribed values already set).
     /// Equilibrium iterations from a symmetric state run on the symmetry cell (the
     /// same iterates, restricted to the symmetric subspace, at a fraction of the
-    /// cost); the report then carries no evaluation, since the cell's covers only
-    /// its representatives.
+    /// cost); the report's evaluation is then the whole structure's, expanded
+    /// from the cell's by symmetry (`system::symmetric`).
     pub fn solve(&mut self, st: State, opts: &NewtonOptions, mode: Mode) -> (State, NewtonReport) {
         if mode == Mode::Equilibrium {
             if let (Some(cell), Some(sc)) = (self.cell.as_mut(), self.s.symmetry.as_deref()) {
                 if sc.symmetry.holds_at(self.s, &st) {
                     let (out, mut rep) = cell.solve_here(sc.to_cell(st), opts, mode);
-                    rep.evaluation = None;
-                    return (sc.from_cell(out), rep);
+                    let out = sc.from_cell(out);
+                    rep.evaluation = rep.evaluation.take().map(|ev| {
+                        crate::system::symmetric::expand(self.s, sc, &ev, &out, &self.pools)
+                    });
+                    return (out, rep);
                 }
             }
         }

@@ -55,10 +55,13 @@ pub struct SymmetryCell {
     pub constraint_in_cell: Vec<Option<usize>>,
     /// Per cell constraint: its index in the structure.
     pub cell_constraints: Vec<usize>,
-    /// (representative, power) of every point, edge and body.
-    point_orbit: Vec<(usize, usize)>,
-    edge_orbit: Vec<(usize, usize)>,
-    body_orbit: Vec<(usize, usize)>,
+    /// (representative, power) of every point, edge, body and stencil of the structure.
+    pub point_orbit: Vec<(usize, usize)>,
+    pub edge_orbit: Vec<(usize, usize)>,
+    pub body_orbit: Vec<(usize, usize)>,
+    pub stencil_orbit: Vec<(usize, usize)>,
+    /// Per stencil of the structure that represents its orbit: its index in the cell.
+    pub cell_stencil: Vec<Option<usize>>,
 }
 
 /// R^j for the turn by 2 pi/order about e3 (order 2 or 4).
@@ -426,6 +429,14 @@ impl SymmetryCell {
             })
             .collect();
         let rep_points: Vec<bool> = point_orbit.iter().map(|o| o.1 == 0).collect();
+        let mut cell_stencil = vec![None; s.stencils.len()];
+        let mut next = 0;
+        for (i, o) in stencil_orbit.iter().enumerate() {
+            if o.1 == 0 {
+                cell_stencil[i] = Some(next);
+                next += 1;
+            }
+        }
         let mut cell = s.clone();
         cell.symmetry = None;
         cell.dofs = dofs;
@@ -451,6 +462,8 @@ impl SymmetryCell {
             point_orbit,
             edge_orbit,
             body_orbit,
+            cell_stencil,
+            stencil_orbit,
         })
     }
 

@@ -27,6 +27,9 @@ pub struct Evaluation {
     /// Per stencil (with `Order::Hessian`): the Hessian of its energy in its eight
     /// local variables, row-major; `layout.stencils[i].terms` maps them to DOFs.
     pub hessians: Buffer<[f64; 64]>,
+    /// Per stencil (with `Order::Gradient` or `Order::Hessian`): the gradient of
+    /// its energy in its eight local variables (the rods' own gradients are sums of them).
+    pub stencil_grads: Buffer<[f64; 8]>,
     /// Constraint values, gradients (and Hessians).
     pub constraints: Vec<constraints::ConstraintEval>,
 }
@@ -90,6 +93,7 @@ fn block(
 #[derive(Debug, Default)]
 pub struct Pools {
     pub hessians: Pool<[f64; 64]>,
+    pub gradients: Pool<[f64; 8]>,
     pub vectors: Pool<f64>,
 }
 
@@ -130,6 +134,11 @@ pub fn evaluate(
     };
     let locals = blocks.iter().flatten();
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
+    let mut stencil_grads = if order == Order::Energy {
+        Buffer::unpooled(vec![])
+    } else {
+        pools.gradients.take(n_st, [0.0; 8], false)
+    };
     let mut energy = 0.0;
     for (i, (e, g)) in locals.enumerate() {
         energy += e;
@@ -138,6 +147,7 @@ pub fn evaluate(
             for &(k, p, c) in &map.terms {
                 grad[map.dofs[p]] += c * g[k];
             }
+            stencil_grads[i] = *g;
         }
     }
     let mut load_potential = 0.0;
@@ -148,9 +158,21 @@ pub fn evaluate(
             grad[s.dofs.pos(ld.point, k)] -= f;
         }
     }
+    Evaluation {
+        energy,
+        load_potential,
+        grad,
+        hessians,
+        stencil_grads,
+        constraints: constraint_evaluations(s, st),
+    }
+}
+
+/// Every constraint's value, gradient and Hessian at `st`, in parallel like the
+/// stencils (collect keeps the order: no dependence on threads).
+pub fn constraint_evaluations(s: &Structure, st: &State) -> Vec<constraints::ConstraintEval> {
     let q = |d: usize| st.q(s, d);
-    // in parallel like the stencils (collect keeps the order: no dependence on threads)
-    let constraints = if s.constraints.len() >= PARALLEL_STENCILS {
+    if s.constraints.len() >= PARALLEL_STENCILS {
         s.constraints
             .par_iter()
             .map(|c| constraints::evaluate(c, s, &st.x, q))
@@ -160,13 +182,6 @@ pub fn evaluate(
             .iter()
             .map(|c| constraints::evaluate(c, s, &st.x, q))
             .collect()
-    };
-    Evaluation {
-        energy,
-        load_potential,
-        grad,
-        hessians,
-        constraints,
     }
 }
 

@@ -6,6 +6,7 @@
 pub mod evaluate;
 pub mod layout;
 pub mod pool;
+pub mod symmetric;
 
 pub use evaluate::{evaluate, Evaluation, Order, Pools};
 pub use layout::Layout;

@@ -1,0 +1,129 @@
+//! The evaluation of a whole structure at a symmetric state, from its symmetry
+//! cell's (`structure::symmetry`), without evaluating the images.
+//!
+//! With g^j(r) the images of a representative r and R^j the turns:
+//! - energy and load potential: k times the cell's (k the order);
+//! - gradient, by equivariance: g[r] = sum_j (R^j)^T c[g^j(r)] for a point (the
+//!   cell's gradient c holds its representative stencils' and loads' terms on
+//!   whichever DOFs they touch), the plain sum for angles and body variables
+//!   (measured in the bodies' own axes), and g[g^j(r)] = R^j g[r];
+//! - stencil gradients and Hessians: the image g^j(s) of a representative
+//!   stencil s has g' = T g and H' = T H T^T in its local variables, T = diag(R^j or I, 1, R^j or I, 1):
+//!   an edge side's e turns, a body side's (w, beta) do not;
+//! - constraints: evaluated directly (they are cheap).
+
+use super::evaluate::{constraint_evaluations, Evaluation, Pools};
+use crate::structure::symmetry::{rotation, SymmetryCell};
+use crate::structure::{Side, State, Structure};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// The evaluation of `s` at the symmetric state `st` from its cell's evaluation
+/// `cell` there (with Hessians if the cell's has them).
+pub fn expand(
+    s: &Structure,
+    sc: &SymmetryCell,
+    cell: &Evaluation,
+    st: &State,
+    pools: &Pools,
+) -> Evaluation {
+    let k = sc.symmetry.order;
+    let d = &s.dofs;
+    let turns: Vec<Matrix3<f64>> = (0..k).map(|j| rotation(k, j)).collect();
+    let mut grad = pools.vectors.take(d.n_full(), 0.0, true);
+    // representatives: the orbit sums, turned back
+    for (p, &(r, j)) in sc.point_orbit.iter().enumerate() {
+        let c = Vector3::from_fn(|i, _| cell.grad[d.pos(p, i)]);
+        let back = turns[j].transpose() * c;
+        for i in 0..3 {
+            grad[d.pos(r, i)] += back[i];
+        }
+    }
+    for (e, &(r, _)) in sc.edge_orbit.iter().enumerate() {
+        grad[d.theta(r)] += cell.grad[d.theta(e)];
+    }
+    for (b, &(r, _)) in sc.body_orbit.iter().enumerate() {
+        for i in 0..4 {
+            grad[d.body(r, i)] += cell.grad[d.body(b, i)];
+        }
+    }
+    // images: turned copies
+    for (p, &(r, j)) in sc.point_orbit.iter().enumerate() {
+        if j > 0 {
+            let v = turns[j] * Vector3::from_fn(|i, _| grad[d.pos(r, i)]);
+            for i in 0..3 {
+                grad[d.pos(p, i)] = v[i];
+            }
+        }
+    }
+    for (e, &(r, j)) in sc.edge_orbit.iter().enumerate() {
+        if j > 0 {
+            grad[d.theta(e)] = grad[d.theta(r)];
+        }
+    }
+    for (b, &(r, j)) in sc.body_orbit.iter().enumerate() {
+        if j > 0 {
+            for i in 0..4 {
+                grad[d.body(b, i)] = grad[d.body(r, i)];
+            }
+        }
+    }
+    // the images' local variables: T = diag(R^j or I, 1, R^j or I, 1)
+    let local_turn = |i: usize, j: usize| {
+        let st_ = &s.stencils[i];
+        let mut t = SMatrix::<f64, 8, 8>::identity();
+        for (side, off) in [(&st_.a, 0), (&st_.b, 4)] {
+            if matches!(side, Side::Edge(_)) {
+                t.fixed_view_mut::<3, 3>(off, off).copy_from(&turns[j]);
+            }
+        }
+        t
+    };
+    let with_gradients = !cell.stencil_grads.is_empty();
+    let mut stencil_grads = if with_gradients {
+        pools.gradients.take(s.stencils.len(), [0.0; 8], false)
+    } else {
+        crate::system::Buffer::unpooled(vec![])
+    };
+    if with_gradients {
+        for (i, &(r, j)) in sc.stencil_orbit.iter().enumerate() {
+            let g = &cell.stencil_grads[sc.cell_stencil[r].expect("a representative")];
+            stencil_grads[i] = if j == 0 {
+                *g
+            } else {
+                let out = local_turn(i, j) * SVector::<f64, 8>::from_column_slice(g);
+                std::array::from_fn(|a| out[a])
+            };
+        }
+    }
+    let with_hessians = !cell.hessians.is_empty();
+    let mut hessians = if with_hessians {
+        pools.hessians.take(s.stencils.len(), [0.0; 64], false)
+    } else {
+        crate::system::Buffer::unpooled(vec![])
+    };
+    if with_hessians {
+        for (i, &(r, j)) in sc.stencil_orbit.iter().enumerate() {
+            let h = &cell.hessians[sc.cell_stencil[r].expect("a representative")];
+            if j == 0 {
+                hessians[i] = *h;
+                continue;
+            }
+            let t = local_turn(i, j);
+            let hm = SMatrix::<f64, 8, 8>::from_row_slice(h);
+            let out = t * hm * t.transpose();
+            for a in 0..8 {
+                for b in 0..8 {
+                    hessians[i][8 * a + b] = out[(a, b)];
+                }
+            }
+        }
+    }
+    Evaluation {
+        energy: k as f64 * cell.energy,
+        load_potential: k as f64 * cell.load_potential,
+        grad,
+        hessians,
+        stencil_grads,
+        constraints: constraint_evaluations(s, st),
+    }
+}
