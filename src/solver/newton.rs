@@ -332,7 +332,20 @@ impl<'a> System<'a> {
     /// Unlike moving only the prescribed values, it carries the whole structure
     /// along to first order (multipliers included). None if K cannot be factored
     /// or `st` is singular (zero eigenvalues of the reduced Hessian).
+    /// At a symmetric state the tangent is the symmetry cell's (the path's tangent
+    /// at a symmetric state is symmetric wherever the cell's is unique).
     pub fn tangent_predictor(&mut self, st: &State, target: f64) -> Option<State> {
+        if let (Some(cell), Some(sc)) = (self.cell.as_mut(), self.s.symmetry.as_deref()) {
+            if sc.symmetry.holds_at(self.s, st) {
+                return cell
+                    .tangent_here(&sc.to_cell(st.clone()), target)
+                    .map(|t| sc.from_cell(t));
+            }
+        }
+        self.tangent_here(st, target)
+    }
+
+    fn tangent_here(&mut self, st: &State, target: f64) -> Option<State> {
         let dl = target - st.lambda;
         let delta = 1e-4 * dl;
         let ev0 = self.evaluate(st, Order::Hessian);

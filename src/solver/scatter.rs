@@ -103,8 +103,9 @@ impl Scatter {
             .stencils
             .iter()
             .map(|st| {
-                // (slot, kl) -> summed coefficient, kl canonical (k <= l: h is symmetric)
-                let mut acc: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+                // ((slot, kl), coefficient) terms, kl canonical (k <= l: h is symmetric),
+                // summed per (slot, kl) after sorting
+                let mut acc: Vec<((usize, usize), f64)> = Vec::new();
                 // each DOF as unknowns (with their coefficients in a symmetry cell)
                 let unknowns: Vec<Vec<(usize, f64)>> =
                     st.dofs.iter().map(|&f| d.unknown_terms(f)).collect();
@@ -114,14 +115,15 @@ impl Scatter {
                             for &(b, cb) in &unknowns[q] {
                                 if a <= b {
                                     let kl = 8 * k.min(l) + k.max(l);
-                                    *acc.entry((pattern.slot(a, b), kl)).or_default() +=
-                                        c * e * ca * cb;
+                                    acc.push(((pattern.slot(a, b), kl), c * e * ca * cb));
                                 }
                             }
                         }
                     }
                 }
-                acc.into_iter()
+                acc.sort_by_key(|t| t.0);
+                acc.chunk_by(|x, y| x.0 == y.0)
+                    .map(|run| (run[0].0, run.iter().map(|t| t.1).sum::<f64>()))
                     .filter(|&(_, coef)| coef != 0.0)
                     .map(|((slot, kl), coef)| {
                         assert!(
