@@ -74,6 +74,7 @@ fn rod_force_at(
     s: &Structure,
     st: &State,
     ev: &Evaluation,
+    edge_constraint: &[Option<usize>],
     g: &[f64],
     r: usize,
     p: usize,
@@ -83,33 +84,42 @@ fn rod_force_at(
         g[s.dofs.pos(p, 1)],
         g[s.dofs.pos(p, 2)],
     );
-    for (c, (cev, &mu)) in s
-        .constraints
+    // the inextensibility constraints of the rod's edges at p
+    let at_p = s.rods[r]
+        .edges
         .iter()
-        .zip(ev.constraints.iter().zip(&st.multipliers))
-    {
-        if let crate::structure::Constraint::Inextensible { edge } = c {
-            if s.edges[*edge].rod != r {
-                continue;
-            }
-            for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
-                if d < 3 * s.n_points && d / 3 == p {
-                    f[d % 3] += mu * a;
-                }
+        .filter(|&&e| s.edges[e].tail == p || s.edges[e].head == p);
+    for j in at_p.filter_map(|&e| edge_constraint[e]) {
+        let (cev, mu) = (&ev.constraints[j], st.multipliers[j]);
+        for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
+            if d < 3 * s.n_points && d / 3 == p {
+                f[d % 3] += mu * a;
             }
         }
     }
     f
 }
 
+/// The inextensibility constraint of each edge, if any.
+fn edge_constraints(s: &Structure) -> Vec<Option<usize>> {
+    let mut out = vec![None; s.edges.len()];
+    for (j, c) in s.constraints.iter().enumerate() {
+        if let crate::structure::Constraint::Inextensible { edge } = c {
+            out[*edge] = Some(j);
+        }
+    }
+    out
+}
+
 /// Internal force of each rod in its last cell: the force its own terms put on
 /// its end point ([`rod_force_at`]).
 pub fn end_forces(s: &Structure, st: &State, ev: &Evaluation, grads: &[Vec<f64>]) -> Vec<[f64; 3]> {
+    let ec = edge_constraints(s);
     s.rods
         .iter()
         .enumerate()
         .map(|(r, rod)| {
-            let f = rod_force_at(s, st, ev, &grads[r], r, *rod.points.last().unwrap());
+            let f = rod_force_at(s, st, ev, &ec, &grads[r], r, *rod.points.last().unwrap());
             [f[0], f[1], f[2]]
         })
         .collect()
@@ -126,13 +136,14 @@ pub fn joint_reactions(
     ev: &Evaluation,
     grads: &[Vec<f64>],
 ) -> Vec<[[f64; 6]; 2]> {
+    let ec = edge_constraints(s);
     s.joints
         .iter()
         .map(|j| {
             let mut out = [[0.0; 6]; 2];
             for side in 0..2 {
                 let r = j.rods[side];
-                let f = rod_force_at(s, st, ev, &grads[r], r, j.point);
+                let f = rod_force_at(s, st, ev, &ec, &grads[r], r, j.point);
                 let b = j.bodies[side];
                 let fr = st.body_frames[b];
                 let mut m = Vector3::zeros();

@@ -15,7 +15,7 @@
 use super::evaluate::{constraint_evaluations, Evaluation, Pools};
 use crate::structure::symmetry::{rotation, SymmetryCell};
 use crate::structure::{Side, State, Structure};
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// The evaluation of `s` at the symmetric state `st` from its cell's evaluation
 /// `cell` there (with Hessians if the cell's has them).
@@ -67,16 +67,24 @@ pub fn expand(
             }
         }
     }
-    // the images' local variables: T = diag(R^j or I, 1, R^j or I, 1)
+    // the images' local variables: T = diag(R^j or I, 1, R^j or I, 1), a signed
+    // permutation for quarter and half turns: T[a][perm[a]] = sign[a]
     let local_turn = |i: usize, j: usize| {
         let st_ = &s.stencils[i];
-        let mut t = SMatrix::<f64, 8, 8>::identity();
+        let mut perm: [usize; 8] = std::array::from_fn(|a| a);
+        let mut sign = [1.0; 8];
         for (side, off) in [(&st_.a, 0), (&st_.b, 4)] {
             if matches!(side, Side::Edge(_)) {
-                t.fixed_view_mut::<3, 3>(off, off).copy_from(&turns[j]);
+                for a in 0..3 {
+                    let c = (0..3)
+                        .find(|&c| turns[j][(a, c)] != 0.0)
+                        .expect("a signed permutation");
+                    perm[off + a] = off + c;
+                    sign[off + a] = turns[j][(a, c)];
+                }
             }
         }
-        t
+        (perm, sign)
     };
     let with_gradients = !cell.stencil_grads.is_empty();
     let mut stencil_grads = if with_gradients {
@@ -90,8 +98,8 @@ pub fn expand(
             stencil_grads[i] = if j == 0 {
                 *g
             } else {
-                let out = local_turn(i, j) * SVector::<f64, 8>::from_column_slice(g);
-                std::array::from_fn(|a| out[a])
+                let (perm, sign) = local_turn(i, j);
+                std::array::from_fn(|a| sign[a] * g[perm[a]])
             };
         }
     }
@@ -108,12 +116,10 @@ pub fn expand(
                 hessians[i] = *h;
                 continue;
             }
-            let t = local_turn(i, j);
-            let hm = SMatrix::<f64, 8, 8>::from_row_slice(h);
-            let out = t * hm * t.transpose();
+            let (perm, sign) = local_turn(i, j);
             for a in 0..8 {
                 for b in 0..8 {
-                    hessians[i][8 * a + b] = out[(a, b)];
+                    hessians[i][8 * a + b] = sign[a] * sign[b] * h[8 * perm[a] + perm[b]];
                 }
             }
         }
