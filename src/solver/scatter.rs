@@ -27,6 +27,35 @@ struct HessianTerm {
     coef: i8,
 }
 
+/// One contribution of a constraint: vals[slot] += coef * (its gradient entry p,
+/// or its Hessian entry (p, q) and rho grad_p grad_q); coef is the chain-rule
+/// coefficient of the unknowns (1, or an image's +-1 in a symmetry cell). Packed
+/// in 12 bytes, like [`HessianTerm`]: the assembly streams these once per Newton iteration.
+#[derive(Clone, Copy, Debug)]
+struct ConstraintTerm {
+    slot: u32,
+    p: u16,
+    q: u16,
+    coef: i8,
+}
+
+impl ConstraintTerm {
+    fn new(slot: usize, p: usize, q: usize, coef: f64) -> Self {
+        assert!(
+            coef == coef.round() && coef.abs() <= 127.0,
+            "chain-rule coefficient {coef}"
+        );
+        ConstraintTerm {
+            slot: u32::try_from(slot).expect("KKT pattern below 2^32 entries"),
+            // inextensibility: 6 DOFs; linear (Case 3's centring): one per support,
+            // at most 2 per rod of an assembly of at most 1000 pairs
+            p: u16::try_from(p).expect("constraints of at most 65535 DOFs"),
+            q: u16::try_from(q).expect("constraints of at most 65535 DOFs"),
+            coef: coef as i8,
+        }
+    }
+}
+
 /// The terms of one slot range: (item, first term, end) runs into the sorted term
 /// lists of the stencils, the constraints' Jacobian entries and their Hessian entries.
 struct Part {
@@ -44,11 +73,10 @@ const PARTS: usize = 16;
 pub struct Scatter {
     nnz: usize,
     stencil_terms: Vec<Vec<HessianTerm>>,
-    /// Per constraint: (local index p, slot of (unknown, multiplier), chain-rule
-    /// coefficient: 1, or an image's in a symmetry cell), by slot.
-    jacobian: Vec<Vec<(usize, usize, f64)>>,
-    /// Per constraint: (local p, local q, slot of (unknown p, unknown q), coefficient), by slot.
-    hessian: Vec<Vec<(usize, usize, usize, f64)>>,
+    /// Per constraint: its Jacobian entries (p = local index), by slot.
+    jacobian: Vec<Vec<ConstraintTerm>>,
+    /// Per constraint: its Hessian entries (p, q local indices), by slot.
+    hessian: Vec<Vec<ConstraintTerm>>,
     /// Slot of each diagonal entry.
     pub diag: Vec<usize>,
     parts: Vec<Part>,
@@ -148,18 +176,18 @@ impl Scatter {
             let unknowns: Vec<Vec<(usize, f64)>> = cd.iter().map(|&f| d.unknown_terms(f)).collect();
             for p in 0..k {
                 for &(u, cu) in &unknowns[p] {
-                    a.push((p, pattern.slot(u, n + j), cu));
+                    a.push(ConstraintTerm::new(pattern.slot(u, n + j), p, 0, cu));
                     for q in 0..k {
                         for &(w, cw) in &unknowns[q] {
                             if u <= w {
-                                h.push((p, q, pattern.slot(u, w), cu * cw));
+                                h.push(ConstraintTerm::new(pattern.slot(u, w), p, q, cu * cw));
                             }
                         }
                     }
                 }
             }
-            a.sort_by_key(|x| x.1);
-            h.sort_by_key(|x| x.2);
+            a.sort_by_key(|x| x.slot);
+            h.sort_by_key(|x| x.slot);
             jacobian.push(a);
             hessian.push(h);
         }
@@ -171,8 +199,8 @@ impl Scatter {
                 Part {
                     start,
                     stencils: runs(&stencil_terms, |t| t.slot as usize, start, end),
-                    jacobian: runs(&jacobian, |t| t.1, start, end),
-                    hessian: runs(&hessian, |t| t.2, start, end),
+                    jacobian: runs(&jacobian, |t| t.slot as usize, start, end),
+                    hessian: runs(&hessian, |t| t.slot as usize, start, end),
                 }
             })
             .collect();
@@ -209,19 +237,20 @@ impl Scatter {
             }
             for &(j, a, b) in &part.jacobian {
                 let c = &ev.constraints[j as usize];
-                for &(p, sl, cu) in &self.jacobian[j as usize][a as usize..b as usize] {
-                    out[at(sl)] += cu * c.grad[p];
+                for t in &self.jacobian[j as usize][a as usize..b as usize] {
+                    out[at(t.slot as usize)] += f64::from(t.coef) * c.grad[t.p as usize];
                 }
             }
             for &(j, a, b) in &part.hessian {
                 let c = &ev.constraints[j as usize];
                 let k = c.dofs.len();
-                for &(p, q, sl, cpq) in &self.hessian[j as usize][a as usize..b as usize] {
+                for t in &self.hessian[j as usize][a as usize..b as usize] {
+                    let (p, q) = (t.p as usize, t.q as usize);
                     let mut x = rho * c.grad[p] * c.grad[q];
                     if let Some(h) = &c.hess {
                         x += mult[j as usize] * h[p * k + q];
                     }
-                    out[at(sl)] += cpq * x;
+                    out[at(t.slot as usize)] += f64::from(t.coef) * x;
                 }
             }
         };
@@ -253,8 +282,8 @@ impl Scatter {
     /// Add the constraint Jacobian A (the (unknown, multiplier) entries) to `v`.
     pub fn add_jacobian(&self, ev: &Evaluation, v: &mut [f64]) {
         for (c, entries) in ev.constraints.iter().zip(&self.jacobian) {
-            for &(p, sl, cu) in entries {
-                v[sl] += cu * c.grad[p];
+            for t in entries {
+                v[t.slot as usize] += f64::from(t.coef) * c.grad[t.p as usize];
             }
         }
     }

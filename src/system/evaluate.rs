@@ -43,15 +43,16 @@ const PARALLEL_STENCILS: usize = 2048;
 /// values do not depend on the blocking (a shared jet is the same computation).
 const BLOCK: usize = 256;
 
-/// (energy, gradient in the local variables) of the stencils in `range`; with
-/// `Order::Hessian` their local Hessians go to `hs` (one per stencil of the range).
+/// The energies of the stencils in `range`; with `Order::Gradient` or higher
+/// their gradients in the local variables go to `gs`, with `Order::Hessian` their
+/// local Hessians to `hs` (one per stencil of the range).
 fn block(
     s: &Structure,
     st: &State,
     range: std::ops::Range<usize>,
     order: Order,
-    hs: &mut [[f64; 64]],
-) -> Vec<(f64, [f64; 8])> {
+    (gs, hs): (&mut [[f64; 8]], &mut [[f64; 64]]),
+) -> Vec<f64> {
     let mut out = Vec::with_capacity(range.len());
     let second = order == Order::Hessian;
     // jet buffers; `ja` holds the jet of edge `held` when the last B side was an edge
@@ -65,17 +66,19 @@ fn block(
         }
         inp.b.jet_into(&mut jb, second);
         match order {
-            Order::Energy => out.push((inp.energy_from_jets(&ja, &jb), [0.0; 8])),
+            Order::Energy => out.push(inp.energy_from_jets(&ja, &jb)),
             Order::Gradient => {
                 let r = inp.gradient_from_jets(&ja, &jb);
-                out.push((r.v, r.g));
+                gs[n] = r.g;
+                out.push(r.v);
             }
             Order::Hessian => {
                 let r = inp.hessian_from_jets(&ja, &jb);
                 for k in 0..8 {
                     hs[n][8 * k..8 * k + 8].copy_from_slice(&r.h[k]);
                 }
-                out.push((r.v, r.g));
+                gs[n] = r.g;
+                out.push(r.v);
             }
         }
         held = match sten.b {
@@ -111,15 +114,27 @@ pub fn evaluate(
     } else {
         Buffer::unpooled(vec![])
     };
+    let mut stencil_grads = if order == Order::Energy {
+        Buffer::unpooled(vec![])
+    } else {
+        pools.gradients.take(n_st, [0.0; 8], false)
+    };
     let range = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n_st);
-    // each block's slice of the Hessians (empty when none are wanted)
-    let chunks: Vec<&mut [[f64; 64]]> = if order == Order::Hessian {
+    let n_blocks = n_st.div_ceil(BLOCK);
+    // each block's slices of the local gradients and Hessians (empty when none are wanted)
+    let grad_chunks: Vec<&mut [[f64; 8]]> = if order == Order::Energy {
+        (0..n_blocks).map(|_| &mut [][..]).collect()
+    } else {
+        stencil_grads.chunks_mut(BLOCK).collect()
+    };
+    let hess_chunks: Vec<&mut [[f64; 64]]> = if order == Order::Hessian {
         hessians.chunks_mut(BLOCK).collect()
     } else {
-        (0..n_st.div_ceil(BLOCK)).map(|_| &mut [][..]).collect()
+        (0..n_blocks).map(|_| &mut [][..]).collect()
     };
-    // (energy, local gradient) per stencil; Hessians written in place
-    let blocks: Vec<Vec<(f64, [f64; 8])>> = if n_st >= PARALLEL_STENCILS {
+    let chunks: Vec<_> = grad_chunks.into_iter().zip(hess_chunks).collect();
+    // energy per stencil; local gradients and Hessians written in place
+    let blocks: Vec<Vec<f64>> = if n_st >= PARALLEL_STENCILS {
         chunks
             .into_par_iter()
             .enumerate()
@@ -132,22 +147,11 @@ pub fn evaluate(
             .map(|(b, hs)| block(s, st, range(b), order, hs))
             .collect()
     };
-    let locals = blocks.iter().flatten();
+    let energy = blocks.iter().flatten().sum::<f64>();
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
-    let mut stencil_grads = if order == Order::Energy {
-        Buffer::unpooled(vec![])
-    } else {
-        pools.gradients.take(n_st, [0.0; 8], false)
-    };
-    let mut energy = 0.0;
-    for (i, (e, g)) in locals.enumerate() {
-        energy += e;
-        if order != Order::Energy {
-            let map = &layout.stencils[i];
-            for &(k, p, c) in &map.terms {
-                grad[map.dofs[p]] += c * g[k];
-            }
-            stencil_grads[i] = *g;
+    for (map, g) in layout.stencils.iter().zip(stencil_grads.iter()) {
+        for &(k, p, c) in &map.terms {
+            grad[map.dofs[p]] += c * g[k];
         }
     }
     let mut load_potential = 0.0;
