@@ -149,9 +149,15 @@ pub fn evaluate(
     };
     let energy = blocks.iter().flatten().sum::<f64>();
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
-    for (map, g) in layout.stencils.iter().zip(stencil_grads.iter()) {
-        for &(k, p, c) in &map.terms {
-            grad[map.dofs[p]] += c * g[k];
+    if order != Order::Energy {
+        // per DOF, its terms in stencil order: the same sums in parallel as in series
+        const CHUNK: usize = 4096;
+        if n_st >= PARALLEL_STENCILS {
+            grad.par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, out)| layout.gather.sum_into(&stencil_grads, c * CHUNK, out));
+        } else {
+            layout.gather.sum_into(&stencil_grads, 0, &mut grad);
         }
     }
     let mut load_potential = 0.0;
