@@ -84,7 +84,13 @@ pub struct System<'a> {
     /// The system of the structure's symmetry cell: Newton's equilibrium
     /// iterations run there while the state is symmetric (`structure::symmetry`).
     pub cell: Option<Box<System<'a>>>,
+    /// Per full DOF, the (constraint, local index) entries of the constraints'
+    /// gradients on it, in constraint order (a DOF-parallel A^T v in serial order).
+    constraint_gather: (Vec<usize>, Vec<(u32, u32)>),
 }
+
+/// Problems with at least this many constraints sum A^T v in parallel.
+const PARALLEL_CONSTRAINTS: usize = 2048;
 
 impl<'a> System<'a> {
     pub fn new(s: &'a Structure) -> Self {
@@ -127,6 +133,27 @@ impl<'a> System<'a> {
                 }
             }
         }
+        let constraint_gather = {
+            let n_full = d.n_full();
+            let mut start = vec![0usize; n_full + 1];
+            for cd in &cons_dofs {
+                for &f in cd {
+                    start[f + 1] += 1;
+                }
+            }
+            for f in 0..n_full {
+                start[f + 1] += start[f];
+            }
+            let mut next = start.clone();
+            let mut terms = vec![(0u32, 0u32); start[n_full]];
+            for (j, cd) in cons_dofs.iter().enumerate() {
+                for (p, &f) in cd.iter().enumerate() {
+                    terms[next[f]] = (j as u32, p as u32);
+                    next[f] += 1;
+                }
+            }
+            (start, terms)
+        };
         let pattern = Pattern::new(n + m, n, entries.into_iter());
         let scatter = Scatter::new(s, &layout, &pattern, &cons_dofs);
         let (b, l) = (s.reference_stiffness, s.reference_length);
@@ -166,6 +193,7 @@ impl<'a> System<'a> {
                 .symmetry
                 .as_deref()
                 .map(|sc| Box::new(System::new(&sc.cell))),
+            constraint_gather,
         }
     }
 
@@ -189,7 +217,7 @@ impl<'a> System<'a> {
 
     /// Scaled residual [grad L on unknowns * scale; c / L].
     pub fn residual(&self, ev: &Evaluation, mult: &[f64]) -> Vec<f64> {
-        let g = ev.lagrangian_gradient(mult);
+        let g = self.lagrangian_gradient(ev, mult, 0.0);
         let mut r: Vec<f64> = self
             .s
             .dofs
@@ -296,16 +324,43 @@ impl<'a> System<'a> {
     pub fn rhs(&self, ev: &Evaluation, mult: &[f64]) -> Vec<f64> {
         let d = &self.s.dofs;
         let n = d.n_unknowns();
-        let mut g = ev.lagrangian_gradient(mult);
-        for c in &ev.constraints {
-            for (&dof, &a) in c.dofs.iter().zip(&c.grad) {
-                g[dof] += self.rho * a * c.value;
-            }
-        }
+        let g = self.lagrangian_gradient(ev, mult, self.rho);
         let mut r: Vec<f64> = d.gather(&g).iter().map(|v| -v).collect();
         r.extend(ev.constraints.iter().map(|c| -c.value));
         debug_assert_eq!(r.len(), n + ev.constraints.len());
         r
+    }
+
+    /// grad Pi + A^T mu + rho A^T c on the full DOFs (`Evaluation::lagrangian_gradient`
+    /// plus the penalty term), summed per DOF in constraint order: in parallel
+    /// above [`PARALLEL_CONSTRAINTS`], with the same values.
+    fn lagrangian_gradient(&self, ev: &Evaluation, mult: &[f64], rho: f64) -> Vec<f64> {
+        let (start, terms) = &self.constraint_gather;
+        let mut g = ev.grad.to_vec();
+        let fill = |first: usize, out: &mut [f64]| {
+            for (k, o) in out.iter_mut().enumerate() {
+                let entries = &terms[start[first + k]..start[first + k + 1]];
+                for &(j, p) in entries {
+                    *o += mult[j as usize] * ev.constraints[j as usize].grad[p as usize];
+                }
+                if rho != 0.0 {
+                    for &(j, p) in entries {
+                        let c = &ev.constraints[j as usize];
+                        *o += rho * c.grad[p as usize] * c.value;
+                    }
+                }
+            }
+        };
+        const CHUNK: usize = 4096;
+        if ev.constraints.len() >= PARALLEL_CONSTRAINTS {
+            use rayon::prelude::*;
+            g.par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, out)| fill(c * CHUNK, out));
+        } else {
+            fill(0, &mut g);
+        }
+        g
     }
 
     /// Full-DOF increment from an unknown-space vector.
