@@ -923,12 +923,11 @@ mod tests {
                 };
                 let fd = derivative(|d| val(d, None), 1e-4);
                 assert!((fd - c.grad[p]).abs() < 1e-8, "constraint {j} gradient {p}");
-                let hess = c.hess.as_ref().unwrap();
+                let hmax = (0..k * k).fold(0.0f64, |a, i| a.max(c.hessian(i / k, i % k).abs()));
                 for q in 0..k {
                     let fd = derivative(|e| derivative(|d| val(d, Some((q, e))), 1e-3), 1e-3);
                     assert!(
-                        (fd - hess[p * k + q]).abs()
-                            < 1e-6 * hess.iter().fold(0.0f64, |a, b| a.max(b.abs())),
+                        (fd - c.hessian(p, q)).abs() < 1e-6 * hmax,
                         "constraint {j} Hessian ({p},{q})"
                     );
                 }

@@ -243,12 +243,11 @@ impl Scatter {
             }
             for &(j, a, b) in &part.hessian {
                 let c = &ev.constraints[j as usize];
-                let k = c.dofs.len();
                 for t in &self.hessian[j as usize][a as usize..b as usize] {
                     let (p, q) = (t.p as usize, t.q as usize);
                     let mut x = rho * c.grad[p] * c.grad[q];
-                    if let Some(h) = &c.hess {
-                        x += mult[j as usize] * h[p * k + q];
+                    if c.inverse_length.is_some() {
+                        x += mult[j as usize] * c.hessian(p, q);
                     }
                     out[at(t.slot as usize)] += f64::from(t.coef) * x;
                 }

@@ -6,6 +6,7 @@
 //! Linear constraints c = sum_k a_k q_k - target (e.g. a centroid) have no Hessian.
 
 use nalgebra::Vector3;
+use smallvec::SmallVec;
 
 #[derive(Clone, Debug)]
 pub enum Constraint {
@@ -18,13 +19,33 @@ pub enum Constraint {
     },
 }
 
-/// A constraint's value, gradient on its full DOFs, and Hessian (row-major, same DOFs).
+/// A constraint's value, gradient on its full DOFs and Hessian on them. Inline
+/// storage for the six DOFs of an edge: evaluating the constraints allocates nothing.
 #[derive(Clone, Debug)]
 pub struct ConstraintEval {
     pub value: f64,
-    pub dofs: Vec<usize>,
-    pub grad: Vec<f64>,
-    pub hess: Option<Vec<f64>>,
+    pub dofs: SmallVec<[usize; 6]>,
+    pub grad: SmallVec<[f64; 6]>,
+    /// 1/l of an inextensibility constraint, whose Hessian on (x_tail, x_head) is
+    /// (1/l) [[I, -I], [-I, I]] ([`ConstraintEval::hessian`]); None: linear, no Hessian.
+    pub inverse_length: Option<f64>,
+}
+
+impl ConstraintEval {
+    /// Hessian entry (p, q) on `dofs` (zero for a linear constraint).
+    #[inline]
+    pub fn hessian(&self, p: usize, q: usize) -> f64 {
+        match self.inverse_length {
+            Some(w) if p % 3 == q % 3 => {
+                if (p < 3) == (q < 3) {
+                    w
+                } else {
+                    -w
+                }
+            }
+            _ => 0.0,
+        }
+    }
 }
 
 /// The full DOFs a constraint touches, in the order of its gradient.
@@ -47,42 +68,43 @@ pub fn evaluate(
     x: &[Vector3<f64>],
     q: impl Fn(usize) -> f64,
 ) -> ConstraintEval {
-    let dofs = constraint_dofs(c, s);
     match c {
         Constraint::Inextensible { edge } => {
             let ed = &s.edges[*edge];
             let l = ed.rest_length;
             let e = x[ed.head] - x[ed.tail];
             let value = (e.norm_squared() - l * l) / (2.0 * l);
-            let grad = vec![
+            let grad = SmallVec::from_buf([
                 -e[0] / l,
                 -e[1] / l,
                 -e[2] / l,
                 e[0] / l,
                 e[1] / l,
                 e[2] / l,
-            ];
-            let mut h = vec![0.0; 36];
-            for k in 0..3 {
-                h[k * 6 + k] = 1.0 / l;
-                h[(k + 3) * 6 + k + 3] = 1.0 / l;
-                h[k * 6 + k + 3] = -1.0 / l;
-                h[(k + 3) * 6 + k] = -1.0 / l;
-            }
+            ]);
+            let d = &s.dofs;
+            let dofs = SmallVec::from_buf([
+                d.pos(ed.tail, 0),
+                d.pos(ed.tail, 1),
+                d.pos(ed.tail, 2),
+                d.pos(ed.head, 0),
+                d.pos(ed.head, 1),
+                d.pos(ed.head, 2),
+            ]);
             ConstraintEval {
                 value,
                 dofs,
                 grad,
-                hess: Some(h),
+                inverse_length: Some(1.0 / l),
             }
         }
         Constraint::Linear { terms, target } => {
             let value = terms.iter().map(|&(d, a)| a * q(d)).sum::<f64>() - target;
             ConstraintEval {
                 value,
-                dofs,
+                dofs: terms.iter().map(|t| t.0).collect(),
                 grad: terms.iter().map(|t| t.1).collect(),
-                hess: None,
+                inverse_length: None,
             }
         }
     }
