@@ -41,6 +41,14 @@ fn assemblies_have_the_turns_of_their_pairs() {
             assert_eq!(k * c.cell.stencils.len(), s.stencils.len());
         }
     }
+    // a fine mesh (1.3e5 unknowns at m = 512): the rest strains carry the
+    // positions' round-off times 1/h^2 (2e-9 / L here) and are made exactly symmetric
+    let s = structure(&assembly(4, 1, 512, "", ""));
+    let c = s.symmetry.as_ref().expect("the quarter turn at m = 512");
+    for (i, st) in s.stencils.iter().enumerate() {
+        let rep = &s.stencils[c.stencil_orbit[i].0];
+        assert_eq!(st.rest, rep.rest);
+    }
     // Case 3: the two centring constraints (mean x and y of the supports) hold
     // on every symmetric state and are left out of the cell
     let s = structure(&assembly(4, 3, 2, "", ""));

@@ -594,9 +594,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         }
     }
     check_rigid_modes(&structure, &state)?;
-    structure.symmetry = super::symmetry::Symmetry::detect(&structure, &state)
-        .and_then(|sym| super::symmetry::SymmetryCell::new(&structure, sym))
-        .map(Box::new);
+    super::symmetry::attach(&mut structure, &state);
     Ok((structure, state))
 }
 

@@ -190,8 +190,10 @@ impl Symmetry {
             }
             for (&i, &j) in list.iter().zip(images) {
                 let (a, b) = (&s.stencils[i], &s.stencils[j]);
+                // rest strains derive from the initial positions, whose round-off
+                // they amplify by 1/h^2: compare the rest rotations over the sample
                 if !close(a.length, b.length, l)
-                    || !(0..3).all(|k| close(a.rest[k] * l, b.rest[k] * l, 1.0))
+                    || !(0..3).all(|k| close(a.rest[k] * a.length, b.rest[k] * b.length, 1.0))
                 {
                     return None;
                 }
@@ -329,6 +331,31 @@ impl Symmetry {
                     && close(st.pin_angles[b], st.pin_angles[a], 1.0)
             })
     }
+}
+
+/// Detect the symmetry of `s` at its initial state `st`; if there is one, make
+/// the structure's data exactly symmetric (every image stencil and edge takes its
+/// representative's rest strains, length and rest length: changes of round-off
+/// size, so that the cell and the whole structure pose the same problem) and
+/// attach the cell.
+pub fn attach(s: &mut Structure, st: &State) {
+    let Some(sym) = Symmetry::detect(s, st) else {
+        return;
+    };
+    let (Some(edge_orbit), Some(stencil_orbit)) = (
+        orbits(&sym.edge, sym.order),
+        orbits(&sym.stencil, sym.order),
+    ) else {
+        return;
+    };
+    for (e, &(r, _)) in edge_orbit.iter().enumerate() {
+        s.edges[e].rest_length = s.edges[r].rest_length;
+    }
+    for (i, &(r, _)) in stencil_orbit.iter().enumerate() {
+        s.stencils[i].rest = s.stencils[r].rest;
+        s.stencils[i].length = s.stencils[r].length;
+    }
+    s.symmetry = SymmetryCell::new(s, sym).map(Box::new);
 }
 
 impl SymmetryCell {
