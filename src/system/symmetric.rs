@@ -13,6 +13,7 @@
 //! - constraints: evaluated directly (they are cheap).
 
 use super::evaluate::{constraint_evaluations, Evaluation, Pools};
+use super::pool::{Buffer, Pool};
 use crate::structure::symmetry::{rotation, SymmetryCell};
 use crate::structure::{Side, State, Structure};
 use nalgebra::{Matrix3, Vector3};
@@ -86,44 +87,17 @@ pub fn expand(
         }
         (perm, sign)
     };
-    let with_gradients = !cell.stencil_grads.is_empty();
-    let mut stencil_grads = if with_gradients {
-        pools.gradients.take(s.stencils.len(), [0.0; 8], false)
-    } else {
-        crate::system::Buffer::unpooled(vec![])
-    };
-    if with_gradients {
-        for (i, &(r, j)) in sc.stencil_orbit.iter().enumerate() {
-            let g = &cell.stencil_grads[sc.cell_stencil[r].expect("a representative")];
-            stencil_grads[i] = if j == 0 {
-                *g
-            } else {
-                let (perm, sign) = local_turn(i, j);
-                std::array::from_fn(|a| sign[a] * g[perm[a]])
-            };
-        }
-    }
-    let with_hessians = !cell.hessians.is_empty();
-    let mut hessians = if with_hessians {
-        pools.hessians.take(s.stencils.len(), [0.0; 64], false)
-    } else {
-        crate::system::Buffer::unpooled(vec![])
-    };
-    if with_hessians {
-        for (i, &(r, j)) in sc.stencil_orbit.iter().enumerate() {
-            let h = &cell.hessians[sc.cell_stencil[r].expect("a representative")];
-            if j == 0 {
-                hessians[i] = *h;
-                continue;
-            }
-            let (perm, sign) = local_turn(i, j);
-            for a in 0..8 {
-                for b in 0..8 {
-                    hessians[i][8 * a + b] = sign[a] * sign[b] * h[8 * perm[a] + perm[b]];
-                }
-            }
-        }
-    }
+    let stencil_grads = by_orbit(sc, &cell.stencil_grads, &pools.gradients, |i, j, g| {
+        let (perm, sign) = local_turn(i, j);
+        std::array::from_fn(|a| sign[a] * g[perm[a]])
+    });
+    let hessians = by_orbit(sc, &cell.hessians, &pools.hessians, |i, j, h| {
+        let (perm, sign) = local_turn(i, j);
+        std::array::from_fn(|ab| {
+            let (a, b) = (ab / 8, ab % 8);
+            sign[a] * sign[b] * h[8 * perm[a] + perm[b]]
+        })
+    });
     Evaluation {
         energy: k as f64 * cell.energy,
         load_potential: k as f64 * cell.load_potential,
@@ -132,4 +106,24 @@ pub fn expand(
         stencil_grads,
         constraints: constraint_evaluations(s, st),
     }
+}
+
+/// A per-stencil buffer of the whole structure from the cell's (empty if that is
+/// empty): each representative's value, turned into its image g^j(s) by
+/// `turn(stencil, j, value)`.
+fn by_orbit<const N: usize>(
+    sc: &SymmetryCell,
+    cell: &[[f64; N]],
+    pool: &Pool<[f64; N]>,
+    turn: impl Fn(usize, usize, &[f64; N]) -> [f64; N],
+) -> Buffer<[f64; N]> {
+    if cell.is_empty() {
+        return Buffer::unpooled(vec![]);
+    }
+    let mut out = pool.take(sc.stencil_orbit.len(), [0.0; N], false);
+    for (i, &(r, j)) in sc.stencil_orbit.iter().enumerate() {
+        let v = &cell[sc.cell_stencil[r].expect("a representative")];
+        out[i] = if j == 0 { *v } else { turn(i, j, v) };
+    }
+    out
 }
