@@ -176,13 +176,10 @@ impl Symmetry {
         // stencils, rod by rod in order; bodies through the stencils' sides
         let mut stencil = vec![usize::MAX; s.stencils.len()];
         let mut body = vec![usize::MAX; s.bodies.len()];
-        let by_rod: Vec<Vec<usize>> = (0..s.rods.len())
-            .map(|r| {
-                (0..s.stencils.len())
-                    .filter(|&i| s.stencils[i].rod == r)
-                    .collect()
-            })
-            .collect();
+        let mut by_rod: Vec<Vec<usize>> = vec![Vec::new(); s.rods.len()];
+        for (i, x) in s.stencils.iter().enumerate() {
+            by_rod[x.rod].push(i);
+        }
         for (rod, list) in by_rod.iter().enumerate() {
             let images = &by_rod[rod_image[rod]];
             if images.len() != list.len() {
