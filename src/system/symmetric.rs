@@ -8,8 +8,9 @@
 //!   whichever DOFs they touch), the plain sum for angles and body variables
 //!   (measured in the bodies' own axes), and g[g^j(r)] = R^j g[r];
 //! - stencil gradients and Hessians: the image g^j(s) of a representative
-//!   stencil s has g' = T g and H' = T H T^T in its local variables, T = diag(R^j or I, 1, R^j or I, 1):
-//!   an edge side's e turns, a body side's (w, beta) do not;
+//!   stencil s has g' = T g and H' = T H T^T in its local variables,
+//!   T = diag(R^j or I, 1, R^j or I, 1): an edge side's e turns, a body side's
+//!   (w, beta) do not;
 //! - constraints: evaluated directly (they are cheap).
 
 use super::evaluate::{constraint_evaluations, Evaluation, Pools};
