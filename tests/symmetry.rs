@@ -64,6 +64,42 @@ fn assemblies_have_the_turns_of_their_pairs() {
             "mesh": {"edges": 4}, "continuation": {"steps": 1}}"#,
     );
     assert!(twisted.symmetry.is_none());
+    // prescribed end rotations are world vectors: the half turn maps (a, b, c) on
+    // one helix to (-a, -b, c) on the other
+    let text = |ra: &str, rb: &str, solver: &str| {
+        format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"helix": {{"radius": 0.1, "pitch": 0.3, "turns": 1, "phase": 0}}}}}},
+                     {{"name": "B", "shape": {{"helix": {{"radius": 0.1, "pitch": 0.3, "turns": 1, "phase": 3.141592653589793}}}}}}],
+            "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+                         {{"rod": "B", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+                         {{"rod": "A", "end": "end", "translation": ["x", "y"], "rotation": "clamped", "rotate": {ra}}},
+                         {{"rod": "B", "end": "end", "translation": ["x", "y"], "rotation": "clamped", "rotate": {rb}}}],
+            "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "initial"}},
+            "mesh": {{"edges": 8}}, "continuation": {{"steps": 2}}, "solver": {{{solver}}}}}"#
+        )
+    };
+    let turned = |ra: &str, rb: &str| {
+        structure(&text(ra, rb, ""))
+            .symmetry
+            .map(|c| c.symmetry.order)
+    };
+    assert_eq!(turned("[0.1, 0.2, 0.3]", "[-0.1, -0.2, 0.3]"), Some(2));
+    assert_eq!(turned("[0.1, 0.2, 0.3]", "[0.1, 0.2, 0.3]"), None);
+    // and the cell follows the turned prescribed rotations like the whole structure
+    let (a, b) = ("[0.1, 0.2, 0.3]", "[-0.1, -0.2, 0.3]");
+    let cell = solve(&text(a, b, ""));
+    let full = solve(&text(a, b, r#""symmetry": "ignore""#));
+    assert_eq!(cell.status, "complete");
+    assert_eq!(full.status, "complete");
+    for (x, y) in cell.steps.iter().zip(&full.steps) {
+        assert!(
+            (x.energy - y.energy).abs() <= 1e-9 * y.energy.abs(),
+            "{} vs {}",
+            x.energy,
+            y.energy
+        );
+        assert_eq!(x.negative_eigenvalues, y.negative_eigenvalues);
+    }
 }
 
 /// Cases 1-4 on the cell and on the whole structure: the same equilibria (both

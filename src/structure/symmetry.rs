@@ -228,7 +228,8 @@ impl Symmetry {
             if point[x.point] != y.point
                 || x.rotation_free != y.rotation_free
                 || x.pin_free != y.pin_free
-                || !close_v(&x.rotate, &y.rotate, 1.0)
+                // a prescribed rotation vector is in world axes: it turns with the body
+                || !close_v(&y.rotate, &(r * x.rotate), 1.0)
                 || !close_m(&st.body_frames[b], &(r * st.body_frames[a]))
                 || !close(st.pin_angles[a], st.pin_angles[b], 1.0)
                 || (0..4)
