@@ -110,7 +110,7 @@ pub fn record(
 ) -> StepRecord {
     let s = sys.s;
     let ev = ev.unwrap_or_else(|| sys.evaluate(st, Order::Hessian));
-    let g = ev.lagrangian_gradient(&st.multipliers);
+    let g = sys.lagrangian_gradient(&ev, &st.multipliers, 0.0);
     let reactions = response::reactions(s, st, &g);
     let force = response::move_force(s, &reactions);
     let r = sys.residual(&ev, &st.multipliers);

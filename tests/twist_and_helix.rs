@@ -70,7 +70,7 @@ fn stress_free_helix_is_in_equilibrium_before_any_move() {
         let rn = r.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         assert!(rn <= 1e-12, "residual {rn:e} at {edges} edges");
         assert!(ev.energy.abs() <= 1e-24, "energy {}", ev.energy);
-        let g = ev.lagrangian_gradient(&pb.state.multipliers);
+        let g = sys.lagrangian_gradient(&ev, &pb.state.multipliers, 0.0);
         let re = rodnet::response::reactions(&pb.structure, &pb.state, &g);
         let f = rodnet::response::move_force(&pb.structure, &re).unwrap();
         assert!(f.abs() <= 1e-12, "force {f:e}");

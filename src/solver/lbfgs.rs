@@ -83,15 +83,15 @@ impl Gradient for Inner<'_, '_> {
             .zip(self.mult)
             .map(|(c, &mu)| mu + self.rho * c.value)
             .collect();
-        let g = ev.lagrangian_gradient(&eff);
+        let g = self.sys.lagrangian_gradient(&ev, &eff, 0.0);
         Ok(self
             .sys
             .s
             .dofs
-            .free
+            .gather(&g)
             .iter()
             .zip(self.scale)
-            .map(|(&f, s)| g[f] * s)
+            .map(|(v, s)| v * s)
             .collect())
     }
 }

@@ -26,7 +26,7 @@ use super::kkt::{Factorization, Pattern};
 use super::scatter::Scatter;
 use crate::structure::constraints::constraint_dofs;
 use crate::structure::{DofKind, State, Structure};
-use crate::system::{evaluate, Buffer, Evaluation, Layout, Order, Pool, Pools};
+use crate::system::{evaluate, Buffer, ByDof, Evaluation, Layout, Order, Pool, Pools};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -86,7 +86,7 @@ pub struct System<'a> {
     pub cell: Option<Box<System<'a>>>,
     /// Per full DOF, the (constraint, local index) entries of the constraints'
     /// gradients on it, in constraint order (a DOF-parallel A^T v in serial order).
-    constraint_gather: (Vec<usize>, Vec<(u32, u32)>),
+    constraint_gather: ByDof<(u32, u32)>,
 }
 
 /// Problems with at least this many constraints sum A^T v in parallel.
@@ -133,27 +133,16 @@ impl<'a> System<'a> {
                 }
             }
         }
-        let constraint_gather = {
-            let n_full = d.n_full();
-            let mut start = vec![0usize; n_full + 1];
-            for cd in &cons_dofs {
-                for &f in cd {
-                    start[f + 1] += 1;
-                }
-            }
-            for f in 0..n_full {
-                start[f + 1] += start[f];
-            }
-            let mut next = start.clone();
-            let mut terms = vec![(0u32, 0u32); start[n_full]];
-            for (j, cd) in cons_dofs.iter().enumerate() {
-                for (p, &f) in cd.iter().enumerate() {
-                    terms[next[f]] = (j as u32, p as u32);
-                    next[f] += 1;
-                }
-            }
-            (start, terms)
-        };
+        let constraint_items: Vec<(usize, (u32, u32))> = cons_dofs
+            .iter()
+            .enumerate()
+            .flat_map(|(j, cd)| {
+                cd.iter()
+                    .enumerate()
+                    .map(move |(p, &f)| (f, (j as u32, p as u32)))
+            })
+            .collect();
+        let constraint_gather = ByDof::new(d.n_full(), &constraint_items);
         let pattern = Pattern::new(n + m, n, entries.into_iter());
         let scatter = Scatter::new(s, &layout, &pattern, &cons_dofs);
         let (b, l) = (s.reference_stiffness, s.reference_length);
@@ -260,7 +249,7 @@ impl<'a> System<'a> {
         let n = self.n_unknowns();
         let v = self.metric_kkt_values(ev)?;
         let zero = vec![0.0; st.multipliers.len()];
-        let g = ev.lagrangian_gradient(&zero);
+        let g = self.lagrangian_gradient(ev, &zero, 0.0);
         let mut rhs: Vec<f64> = self.s.dofs.gather(&g).iter().map(|v| -v).collect();
         rhs.extend(std::iter::repeat_n(0.0, st.multipliers.len()));
         let z = self.fact.solve(&v, &rhs);
@@ -331,15 +320,15 @@ impl<'a> System<'a> {
         r
     }
 
-    /// grad Pi + A^T mu + rho A^T c on the full DOFs (`Evaluation::lagrangian_gradient`
-    /// plus the penalty term), summed per DOF in constraint order: in parallel
-    /// above [`PARALLEL_CONSTRAINTS`], with the same values.
-    fn lagrangian_gradient(&self, ev: &Evaluation, mult: &[f64], rho: f64) -> Vec<f64> {
-        let (start, terms) = &self.constraint_gather;
+    /// grad Pi + A^T mu + rho A^T c on the full DOFs (rho = 0: the gradient of the
+    /// Lagrangian), summed per DOF in constraint order: in parallel above
+    /// [`PARALLEL_CONSTRAINTS`], with the same values as a serial pass over the
+    /// constraints.
+    pub fn lagrangian_gradient(&self, ev: &Evaluation, mult: &[f64], rho: f64) -> Vec<f64> {
         let mut g = ev.grad.to_vec();
-        let fill = |first: usize, out: &mut [f64]| {
-            for (k, o) in out.iter_mut().enumerate() {
-                let entries = &terms[start[first + k]..start[first + k + 1]];
+        let parallel = ev.constraints.len() >= PARALLEL_CONSTRAINTS;
+        self.constraint_gather
+            .add_into(&mut g, parallel, |entries, o| {
                 for &(j, p) in entries {
                     *o += mult[j as usize] * ev.constraints[j as usize].grad[p as usize];
                 }
@@ -349,17 +338,7 @@ impl<'a> System<'a> {
                         *o += rho * c.grad[p as usize] * c.value;
                     }
                 }
-            }
-        };
-        const CHUNK: usize = 4096;
-        if ev.constraints.len() >= PARALLEL_CONSTRAINTS {
-            use rayon::prelude::*;
-            g.par_chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(|(c, out)| fill(c * CHUNK, out));
-        } else {
-            fill(0, &mut g);
-        }
+            });
         g
     }
 
@@ -848,7 +827,7 @@ mod tests {
             dy
         };
         let h = 1e-3;
-        let grad = s.dofs.gather(&ev.lagrangian_gradient(&mu));
+        let grad = s.dofs.gather(&sys.lagrangian_gradient(&ev, &mu, 0.0));
         let gmax = grad.iter().map(|g| g.abs()).fold(0.0, f64::max);
         for i in 0..n {
             let fd = derivative(|d| lagrangian(&along(i, d)), h);

@@ -151,14 +151,13 @@ pub fn evaluate(
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
     if order != Order::Energy {
         // per DOF, its terms in stencil order: the same sums in parallel as in series
-        const CHUNK: usize = 4096;
-        if n_st >= PARALLEL_STENCILS {
-            grad.par_chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(|(c, out)| layout.gather.sum_into(&stencil_grads, c * CHUNK, out));
-        } else {
-            layout.gather.sum_into(&stencil_grads, 0, &mut grad);
-        }
+        layout
+            .gather
+            .add_into(&mut grad, n_st >= PARALLEL_STENCILS, |terms, o| {
+                for &(i, k, c) in terms {
+                    *o += f64::from(c) * stencil_grads[i as usize][k as usize];
+                }
+            });
     }
     let mut load_potential = 0.0;
     for ld in &s.loads {
@@ -192,18 +191,5 @@ pub fn constraint_evaluations(s: &Structure, st: &State) -> Vec<constraints::Con
             .iter()
             .map(|c| constraints::evaluate(c, s, &st.x, q))
             .collect()
-    }
-}
-
-impl Evaluation {
-    /// Gradient of the Lagrangian, grad Pi + sum_j mu_j grad c_j, on the full DOFs.
-    pub fn lagrangian_gradient(&self, multipliers: &[f64]) -> Vec<f64> {
-        let mut g = self.grad.to_vec();
-        for (c, &mu) in self.constraints.iter().zip(multipliers) {
-            for (&d, &v) in c.dofs.iter().zip(&c.grad) {
-                g[d] += mu * v;
-            }
-        }
-        g
     }
 }

@@ -16,56 +16,56 @@ pub struct StencilMap {
 pub struct Layout {
     pub stencils: Vec<StencilMap>,
     /// The same maps transposed: per full DOF, the (stencil, local variable,
-    /// coefficient) terms of the stencils' gradients on it, in stencil order.
-    pub gather: GradientGather,
+    /// coefficient +-1) terms of the stencils' gradients on it, in stencil order.
+    pub gather: ByDof<(u32, u8, i8)>,
 }
 
-/// Per full DOF f, the terms of sum_s sum_k c T_s[k, f] g_s[k] in stencil order:
-/// the gradient on f summed in the same order as a serial pass over the
-/// stencils, so a DOF-parallel sum is bit-identical to it.
+/// Entries grouped by full DOF, each DOF's in the order they were given: sums
+/// over a DOF's entries taken in parallel over DOFs add in the same order as a
+/// serial pass over the items, so the result does not depend on the threads.
 #[derive(Clone, Debug)]
-pub struct GradientGather {
-    /// Terms of DOF f: `terms[start[f]..start[f + 1]]`.
-    pub start: Vec<usize>,
-    /// (stencil, local variable, coefficient +-1).
-    pub terms: Vec<(u32, u8, i8)>,
+pub struct ByDof<T> {
+    /// Entries of DOF f: `entries[start[f]..start[f + 1]]`.
+    start: Vec<usize>,
+    entries: Vec<T>,
 }
 
-impl GradientGather {
-    fn new(n_full: usize, stencils: &[StencilMap]) -> Self {
+impl<T: Copy + Default + Send + Sync> ByDof<T> {
+    /// Group `(dof, entry)` pairs (DOFs below `n_full`), keeping their order per DOF.
+    pub fn new(n_full: usize, items: &[(usize, T)]) -> Self {
         let mut start = vec![0usize; n_full + 1];
-        for map in stencils {
-            for &(_, p, _) in &map.terms {
-                start[map.dofs[p] + 1] += 1;
-            }
+        for &(f, _) in items {
+            start[f + 1] += 1;
         }
         for f in 0..n_full {
             start[f + 1] += start[f];
         }
         let mut next = start.clone();
-        let mut terms = vec![(0u32, 0u8, 0i8); start[n_full]];
-        for (i, map) in stencils.iter().enumerate() {
-            for &(k, p, c) in &map.terms {
-                let f = map.dofs[p];
-                assert!(c == 1.0 || c == -1.0, "layout coefficient {c}");
-                terms[next[f]] = (
-                    u32::try_from(i).expect("below 2^32 stencils"),
-                    k as u8,
-                    c as i8,
-                );
-                next[f] += 1;
-            }
+        let mut entries = vec![T::default(); items.len()];
+        for &(f, e) in items {
+            entries[next[f]] = e;
+            next[f] += 1;
         }
-        GradientGather { start, terms }
+        ByDof { start, entries }
     }
 
-    /// Sum of the stencils' local gradients `g` onto the DOFs `first..first + out.len()`.
-    pub fn sum_into(&self, g: &[[f64; 8]], first: usize, out: &mut [f64]) {
-        for (n, o) in out.iter_mut().enumerate() {
-            let f = first + n;
-            for &(i, k, c) in &self.terms[self.start[f]..self.start[f + 1]] {
-                *o += f64::from(c) * g[i as usize][k as usize];
+    /// out[f] += sum(f's entries) for every DOF, the sum given by `add(entries, out[f])`;
+    /// in parallel over chunks of DOFs if `parallel`.
+    pub fn add_into(&self, out: &mut [f64], parallel: bool, add: impl Fn(&[T], &mut f64) + Sync) {
+        const CHUNK: usize = 4096;
+        let fill = |first: usize, out: &mut [f64]| {
+            for (k, o) in out.iter_mut().enumerate() {
+                let f = first + k;
+                add(&self.entries[self.start[f]..self.start[f + 1]], o);
             }
+        };
+        if parallel {
+            use rayon::prelude::*;
+            out.par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, o)| fill(c * CHUNK, o));
+        } else {
+            fill(0, out);
         }
     }
 }
@@ -111,7 +111,15 @@ impl Layout {
                 map
             })
             .collect();
-        let gather = GradientGather::new(d.n_full(), &stencils);
+        let mut items = Vec::new();
+        for (i, map) in stencils.iter().enumerate() {
+            for &(k, p, c) in &map.terms {
+                assert!(c == 1.0 || c == -1.0, "layout coefficient {c}");
+                let i = u32::try_from(i).expect("below 2^32 stencils");
+                items.push((map.dofs[p], (i, k as u8, c as i8)));
+            }
+        }
+        let gather = ByDof::new(d.n_full(), &items);
         Layout { stencils, gather }
     }
 }

@@ -9,5 +9,5 @@ pub mod pool;
 pub mod symmetric;
 
 pub use evaluate::{evaluate, Evaluation, Order, Pools};
-pub use layout::Layout;
+pub use layout::{ByDof, Layout};
 pub use pool::{Buffer, Pool};
