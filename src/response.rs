@@ -100,21 +100,10 @@ fn rod_force_at(
     f
 }
 
-/// The inextensibility constraint of each edge, if any.
-fn edge_constraints(s: &Structure) -> Vec<Option<usize>> {
-    let mut out = vec![None; s.edges.len()];
-    for (j, c) in s.constraints.iter().enumerate() {
-        if let crate::structure::Constraint::Inextensible { edge } = c {
-            out[*edge] = Some(j);
-        }
-    }
-    out
-}
-
 /// Internal force of each rod in its last cell: the force its own terms put on
 /// its end point ([`rod_force_at`]).
 pub fn end_forces(s: &Structure, st: &State, ev: &Evaluation, grads: &[Vec<f64>]) -> Vec<[f64; 3]> {
-    let ec = edge_constraints(s);
+    let ec = crate::structure::constraints::of_edges(s);
     s.rods
         .iter()
         .enumerate()
@@ -136,7 +125,7 @@ pub fn joint_reactions(
     ev: &Evaluation,
     grads: &[Vec<f64>],
 ) -> Vec<[[f64; 6]; 2]> {
-    let ec = edge_constraints(s);
+    let ec = crate::structure::constraints::of_edges(s);
     s.joints
         .iter()
         .map(|j| {

@@ -25,6 +25,7 @@
 use super::kkt::{Factorization, Pattern};
 use super::scatter::Scatter;
 use crate::structure::constraints::constraint_dofs;
+use crate::structure::symmetry::SymmetryCell;
 use crate::structure::{DofKind, State, Structure};
 use crate::system::{evaluate, Buffer, ByDof, Evaluation, Layout, Order, Pool, Pools};
 
@@ -60,8 +61,6 @@ pub struct NewtonReport {
     pub floor: f64,
     pub converged: bool,
     pub message: String,
-    /// How many of the iterations were chord steps (see [`NewtonOptions::reuse_factorization`]).
-    pub chord_steps: usize,
     /// The evaluation (with Hessians) at the returned state, when Newton converged
     /// there: post-processing reuses it instead of evaluating again.
     pub evaluation: Option<Evaluation>,
@@ -369,14 +368,19 @@ impl<'a> System<'a> {
     /// At a symmetric state the tangent is the symmetry cell's (the path's tangent
     /// at a symmetric state is symmetric wherever the cell's is unique).
     pub fn tangent_predictor(&mut self, st: &State, target: f64) -> Option<State> {
-        if let (Some(cell), Some(sc)) = (self.cell.as_mut(), self.s.symmetry.as_deref()) {
-            if sc.symmetry.holds_at(self.s, st) {
-                return cell
-                    .tangent_here(&sc.to_cell(st.clone()), target)
-                    .map(|t| sc.from_cell(t));
-            }
+        if let Some((cell, sc)) = self.cell_at(st) {
+            return cell
+                .tangent_here(&sc.to_cell(st.clone()), target)
+                .map(|t| sc.from_cell(t));
         }
         self.tangent_here(st, target)
+    }
+
+    /// The symmetry cell's system and the cell, when there is one and `st` is symmetric.
+    fn cell_at(&mut self, st: &State) -> Option<(&mut System<'a>, &'a SymmetryCell)> {
+        let sc = self.s.symmetry.as_deref()?;
+        let cell = self.cell.as_deref_mut()?;
+        sc.symmetry.holds_at(self.s, st).then_some((cell, sc))
     }
 
     fn tangent_here(&mut self, st: &State, target: f64) -> Option<State> {
@@ -538,15 +542,14 @@ impl<'a> System<'a> {
     /// from the cell's by symmetry (`system::symmetric`).
     pub fn solve(&mut self, st: State, opts: &NewtonOptions, mode: Mode) -> (State, NewtonReport) {
         if mode == Mode::Equilibrium {
-            if let (Some(cell), Some(sc)) = (self.cell.as_mut(), self.s.symmetry.as_deref()) {
-                if sc.symmetry.holds_at(self.s, &st) {
-                    let (out, mut rep) = cell.solve_here(sc.to_cell(st), opts, mode);
-                    let out = sc.from_cell(out);
-                    rep.evaluation = rep.evaluation.take().map(|ev| {
-                        crate::system::symmetric::expand(self.s, sc, &ev, &out, &self.pools)
-                    });
-                    return (out, rep);
-                }
+            if let Some((cell, sc)) = self.cell_at(&st) {
+                let (out, mut rep) = cell.solve_here(sc.to_cell(st), opts, mode);
+                let out = sc.from_cell(out);
+                rep.evaluation = rep
+                    .evaluation
+                    .take()
+                    .map(|ev| crate::system::symmetric::expand(self.s, sc, &ev, &out, &self.pools));
+                return (out, rep);
             }
         }
         self.solve_here(st, opts, mode)
@@ -606,7 +609,6 @@ impl<'a> System<'a> {
                         st = t;
                         pending = evt;
                         chord = Some(vals);
-                        rep.chord_steps += 1;
                         continue;
                     }
                 }

@@ -39,19 +39,40 @@ struct ConstraintTerm {
     coef: i8,
 }
 
+/// A term's slot and chain-rule coefficient, packed: the coefficient is a small
+/// integer (a sum of products of +-1).
+fn packed(slot: usize, coef: f64) -> (u32, i8) {
+    assert!(
+        coef == coef.round() && coef.abs() <= 127.0,
+        "chain-rule coefficient {coef}"
+    );
+    (
+        u32::try_from(slot).expect("KKT pattern below 2^32 entries"),
+        coef as i8,
+    )
+}
+
+impl HessianTerm {
+    fn new(slot: usize, kl: usize, coef: f64) -> Self {
+        let (slot, coef) = packed(slot, coef);
+        HessianTerm {
+            slot,
+            kl: kl as u8,
+            coef,
+        }
+    }
+}
+
 impl ConstraintTerm {
     fn new(slot: usize, p: usize, q: usize, coef: f64) -> Self {
-        assert!(
-            coef == coef.round() && coef.abs() <= 127.0,
-            "chain-rule coefficient {coef}"
-        );
+        let (slot, coef) = packed(slot, coef);
         ConstraintTerm {
-            slot: u32::try_from(slot).expect("KKT pattern below 2^32 entries"),
+            slot,
             // inextensibility: 6 DOFs; linear (Case 3's centring): one per support,
             // at most 2 per rod of an assembly of at most 1000 pairs
             p: u16::try_from(p).expect("constraints of at most 65535 DOFs"),
             q: u16::try_from(q).expect("constraints of at most 65535 DOFs"),
-            coef: coef as i8,
+            coef,
         }
     }
 }
@@ -153,17 +174,7 @@ impl Scatter {
                 acc.chunk_by(|x, y| x.0 == y.0)
                     .map(|run| (run[0].0, run.iter().map(|t| t.1).sum::<f64>()))
                     .filter(|&(_, coef)| coef != 0.0)
-                    .map(|((slot, kl), coef)| {
-                        assert!(
-                            coef == coef.round() && coef.abs() <= 127.0,
-                            "chain-rule coefficient {coef}"
-                        );
-                        HessianTerm {
-                            slot: u32::try_from(slot).expect("KKT pattern below 2^32 entries"),
-                            kl: kl as u8,
-                            coef: coef as i8,
-                        }
-                    })
+                    .map(|((slot, kl), coef)| HessianTerm::new(slot, kl, coef))
                     .collect()
             })
             .collect();

@@ -48,6 +48,17 @@ impl ConstraintEval {
     }
 }
 
+/// The inextensibility constraint of each edge of `s`, if any.
+pub fn of_edges(s: &super::Structure) -> Vec<Option<usize>> {
+    let mut out = vec![None; s.edges.len()];
+    for (j, c) in s.constraints.iter().enumerate() {
+        if let Constraint::Inextensible { edge } = c {
+            out[*edge] = Some(j);
+        }
+    }
+    out
+}
+
 /// The full DOFs a constraint touches, in the order of its gradient.
 pub fn constraint_dofs(c: &Constraint, s: &super::Structure) -> Vec<usize> {
     match c {

@@ -29,8 +29,8 @@ use super::dofs::DofMap;
 use super::{Constraint, Side, State, Structure};
 use nalgebra::{Matrix3, Vector3};
 
-/// Positions agree to this times the reference length; angles, frames and
-/// strains (times L) to this.
+/// Positions agree to this times the reference length; angles, frames and rest
+/// rotations over a sample (rest strain times its length) to this.
 const TOLERANCE: f64 = 1e-9;
 
 /// A cyclic symmetry of order `order` (the images of every element under g).
@@ -119,6 +119,11 @@ fn free_mask(d: &DofMap, p: usize) -> u8 {
 }
 
 impl Symmetry {
+    /// R^j for j = 0..order.
+    pub fn turns(&self) -> Vec<Matrix3<f64>> {
+        (0..self.order).map(|j| rotation(self.order, j)).collect()
+    }
+
     /// The quarter or half turn about e3 that maps `s` and its state `st` onto
     /// themselves (the quarter turn preferred), or None.
     pub fn detect(s: &Structure, st: &State) -> Option<Symmetry> {
@@ -284,15 +289,7 @@ impl Symmetry {
             }
         }
         // constraints: an edge's onto its image's
-        let inextensible: Vec<Option<usize>> = {
-            let mut v = vec![None; s.edges.len()];
-            for (j, c) in s.constraints.iter().enumerate() {
-                if let Constraint::Inextensible { edge: e } = c {
-                    v[*e] = Some(j);
-                }
-            }
-            v
-        };
+        let inextensible = super::constraints::of_edges(s);
         for c in &s.constraints {
             if let Constraint::Inextensible { edge: e } = c {
                 inextensible[edge[*e]]?;
@@ -331,41 +328,37 @@ impl Symmetry {
     }
 }
 
-/// Detect the symmetry of `s` at its initial state `st`; if there is one, make
-/// the structure's data exactly symmetric (every image stencil and edge takes its
-/// representative's rest strains, length and rest length: changes of round-off
-/// size, so that the cell and the whole structure pose the same problem) and
-/// attach the cell.
+/// Detect the symmetry of `s` at its initial state `st` and, if there is one,
+/// attach its cell ([`SymmetryCell::new`]).
 pub fn attach(s: &mut Structure, st: &State) {
-    let Some(sym) = Symmetry::detect(s, st) else {
-        return;
-    };
-    let (Some(edge_orbit), Some(stencil_orbit)) = (
-        orbits(&sym.edge, sym.order),
-        orbits(&sym.stencil, sym.order),
-    ) else {
-        return;
-    };
-    for (e, &(r, _)) in edge_orbit.iter().enumerate() {
-        s.edges[e].rest_length = s.edges[r].rest_length;
+    if let Some(sym) = Symmetry::detect(s, st) {
+        s.symmetry = SymmetryCell::new(s, sym).map(Box::new);
     }
-    for (i, &(r, _)) in stencil_orbit.iter().enumerate() {
-        s.stencils[i].rest = s.stencils[r].rest;
-        s.stencils[i].length = s.stencils[r].length;
-    }
-    s.symmetry = SymmetryCell::new(s, sym).map(Box::new);
 }
 
 impl SymmetryCell {
     /// The cell of `s` under `sym`, or None if a linear constraint does not hold
     /// identically on symmetric states (it would have to be kept, and mapped).
-    pub fn new(s: &Structure, sym: Symmetry) -> Option<SymmetryCell> {
+    /// With a cell, the structure's data are first made exactly symmetric: every
+    /// image stencil and edge takes its representative's rest strains, length and
+    /// rest length (changes of round-off size), so that the cell and the whole
+    /// structure pose the same problem.
+    pub fn new(s: &mut Structure, sym: Symmetry) -> Option<SymmetryCell> {
         let k = sym.order;
-        let d = &s.dofs;
         let point_orbit = orbits(&sym.point, k)?;
         let edge_orbit = orbits(&sym.edge, k)?;
         let body_orbit = orbits(&sym.body, k)?;
         let stencil_orbit = orbits(&sym.stencil, k)?;
+        for (e, &(r, _)) in edge_orbit.iter().enumerate() {
+            s.edges[e].rest_length = s.edges[r].rest_length;
+        }
+        for (i, &(r, _)) in stencil_orbit.iter().enumerate() {
+            s.stencils[i].rest = s.stencils[r].rest;
+            s.stencils[i].length = s.stencils[r].length;
+        }
+        let s = &*s;
+        let d = &s.dofs;
+        let turns = sym.turns();
         // unknowns: the free DOFs of representatives, in the structure's order
         let n_full = d.n_full();
         let mut unknown = vec![None; n_full];
@@ -393,7 +386,7 @@ impl SymmetryCell {
             }
             images[f] = if f < 3 * d.n_points {
                 let (rep, j) = point_orbit[f / 3];
-                let rj = rotation(k, j);
+                let rj = turns[j];
                 (0..3)
                     .filter(|&c| rj[(f % 3, c)] != 0.0)
                     .map(|c| {
@@ -498,23 +491,22 @@ impl SymmetryCell {
     /// (round-off of a full solve, extrapolated by the predictor) would stay
     /// as a residual of the full equations.
     pub fn symmetrized(&self, mut st: State) -> State {
-        let k = self.symmetry.order;
+        let turns = self.symmetry.turns();
         for (p, &(r, j)) in self.point_orbit.iter().enumerate() {
             if j > 0 {
-                st.x[p] = rotation(k, j) * st.x[r];
+                st.x[p] = turns[j] * st.x[r];
             }
         }
         for (e, &(r, j)) in self.edge_orbit.iter().enumerate() {
             if j > 0 {
-                let rj = rotation(k, j);
                 st.theta[e] = st.theta[r];
-                st.t_ref[e] = rj * st.t_ref[r];
-                st.u_ref[e] = rj * st.u_ref[r];
+                st.t_ref[e] = turns[j] * st.t_ref[r];
+                st.u_ref[e] = turns[j] * st.u_ref[r];
             }
         }
         for (b, &(r, j)) in self.body_orbit.iter().enumerate() {
             if j > 0 {
-                st.body_frames[b] = rotation(k, j) * st.body_frames[r];
+                st.body_frames[b] = turns[j] * st.body_frames[r];
                 st.pin_angles[b] = st.pin_angles[r];
             }
         }

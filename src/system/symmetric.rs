@@ -15,9 +15,9 @@
 
 use super::evaluate::{constraint_evaluations, Evaluation, Pools};
 use super::pool::{Buffer, Pool};
-use crate::structure::symmetry::{rotation, SymmetryCell};
+use crate::structure::symmetry::SymmetryCell;
 use crate::structure::{Side, State, Structure};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 /// The evaluation of `s` at the symmetric state `st` from its cell's evaluation
 /// `cell` there (with Hessians if the cell's has them).
@@ -30,7 +30,7 @@ pub fn expand(
 ) -> Evaluation {
     let k = sc.symmetry.order;
     let d = &s.dofs;
-    let turns: Vec<Matrix3<f64>> = (0..k).map(|j| rotation(k, j)).collect();
+    let turns = sc.symmetry.turns();
     let mut grad = pools.vectors.take(d.n_full(), 0.0, true);
     // representatives: the orbit sums, turned back
     for (p, &(r, j)) in sc.point_orbit.iter().enumerate() {
