@@ -57,6 +57,7 @@ fn malformed_scenes_are_rejected_with_their_path() {
         ("both-assembly-and-rods", GOOD.replace("\"mesh\"", "\"assembly\": {\"pairs\": 1, \"turns\": 1, \"length\": 1, \"height\": 0.5}, \"mesh\""), "exactly one"),
         ("target-height-for-rods", GOOD.replace("\"steps\": 2", "\"steps\": 2, \"to_height\": 0.5"), "continuation.to_height"),
         ("negative-tolerance", GOOD.replace("\"mesh\"", "\"solver\": {\"tolerance\": -1}, \"mesh\""), "solver.tolerance"),
+        ("bad-symmetry", GOOD.replace("\"mesh\"", "\"solver\": {\"symmetry\": \"always\"}, \"mesh\""), "solver.symmetry"),
         ("zero-length-rod", GOOD.replace("\"to\": [1,0,0]", "\"to\": [0,0,0]"), "rods[0].shape.straight"),
         ("empty-file", String::new(), "line 1"),
         ("joint-unknown-rod", GOOD.replace("\"mesh\"", "\"joints\": [{\"rods\": [\"A\", \"Z\"], \"s\": [0.5, 0.5]}], \"mesh\""), "joints[0].rods[1]"),
