@@ -126,9 +126,11 @@ fn case3_is_cylindrical_up_to_second_order() {
         .map(|&m| cylindrical_spreads(&solve(&scene(&C3, m))))
         .collect();
     eprintln!("Case 3 spreads (radius, kappa1, Omega) at m = 4, 8, 16: {spreads:?}");
+    // 3x the spreads measured at m = 8 (1.12e-6, 8.70e-5, 1.82e-4)
+    let bounds = [3.4e-6, 2.6e-4, 5.5e-4];
     for k in 0..3 {
         let v: Vec<f64> = spreads.iter().map(|s| s[k]).collect();
-        assert!(v[1] <= 1e-3, "spread {k} at m = 8: {v:?}");
+        assert!(v[1] <= bounds[k], "spread {k} at m = 8: {v:?}");
         if v.iter().all(|&x| x <= 1e-10) {
             continue;
         }
@@ -200,7 +202,8 @@ fn naturally_straight_rods_follow_eq57() {
         ..C3
     };
     let errs = convergence(&c, &[4, 8, 16], |h| 4.0 * (1.3 - 1.0) * PI * PI * h, None);
-    assert!(errs[1] <= 2e-2, "err at m = 8: {}", errs[1]);
+    // measured 7.06e-4
+    assert!(errs[1] <= 2.1e-3, "err at m = 8: {}", errs[1]);
     assert_orders(&errs);
     // K3 = 1: the zero-stiffness plateau
     let model = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.0, "rest": "straight"}"#;
@@ -223,7 +226,9 @@ fn naturally_straight_rods_follow_eq57() {
 #[test]
 fn case3_centring_constraints_carry_no_reaction() {
     let c = Case { steps: 5, ..C3 };
-    let scene = rodnet::scene::parse(scene(&c, 4).as_bytes()).unwrap();
+    // the whole structure: the symmetry cell leaves the centring constraints out
+    // and writes zero multipliers for them
+    let scene = rodnet::scene::parse(whole(&scene(&c, 4)).as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
     let mut sys = rodnet::solver::System::new(&pb.structure);
     let opts = rodnet::driver::options(&scene);
@@ -275,6 +280,14 @@ fn cases_1_2_4_converge_and_stay_symmetric() {
         let extrapolated = f[3] + (f[3] - f[2]) / 3.0;
         eprintln!("case {case}: force_hat {f:?}, orders {p4:.3} (m = 4, 8, 16) {p:.3} (8, 16, 32), extrapolated {extrapolated:.6}");
         assert!(p >= 1.7, "case {case}: order {p}");
+        // the README's values at m = 32 (three decimals)
+        let readme = [(1, -28.386), (2, -27.656), (4, -25.795)];
+        let quoted = readme.iter().find(|x| x.0 == case).unwrap().1;
+        assert!(
+            (f[3] - quoted).abs() <= 5e-4,
+            "case {case}: force_hat {} at m = 32, README says {quoted}",
+            f[3]
+        );
     }
 }
 
@@ -291,7 +304,9 @@ fn rods_balance_the_forces_and_moments_of_their_joints() {
             steps: 10,
             ..C3
         };
-        let r = solve(&scene(&c, 4));
+        // the whole structure: on the symmetry cell the rods of an orbit share
+        // their unknowns, so the profiles below would agree by construction
+        let r = solve(&whole(&scene(&c, 4)));
         let rods = &r.final_state.rods;
         // ensemble symmetry: every R_i has R0's profiles (rotation), every L_i the
         // mirror image (reflection: kappa1 kept, kappa2 and Omega change sign)
@@ -439,10 +454,6 @@ fn case3_pair_end_moments_follow_eq35() {
     assert!(off <= 1e-8 * den, "e_r/e3 components {off:e}");
 }
 
-/// Fig. 3 (Case 1, n = 1, eps 0 -> -0.5): the single helix drifts away from its
-/// axis while staying stable (no bifurcation on the path: negative_eigenvalues = 0
-/// with `leave`), the assembly stays axisymmetric and stable. Measured, not forced:
-/// the scan over n in the closing note found the same picture for n = 1 .. 3.
 /// Largest distance of the node centroid of the rods from the e3 axis.
 fn centroid_offset(pts: &[[f64; 3]]) -> f64 {
     let (cx, cy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p[0], a.1 + p[1]));
@@ -532,6 +543,8 @@ fn richardson_estimates_the_error_and_extrapolates() {
     let r = r.unwrap();
     let (mut raw, mut ext, mut den): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut n = 0;
+    // largest |estimate - true error| / true error over the steps
+    let mut worst: f64 = 0.0;
     for s in r["steps"].as_array().unwrap() {
         let Some(fe) = s["force_extrapolated"].as_f64() else {
             continue;
@@ -541,18 +554,20 @@ fn richardson_estimates_the_error_and_extrapolates() {
         let f = s["force"].as_f64().unwrap();
         let true_err = (f - exact).abs();
         let est = s["force_error_estimate"].as_f64().unwrap();
-        assert!(
-            (est - true_err).abs() <= 0.1 * true_err,
-            "estimate {est} vs true {true_err}"
-        );
+        worst = worst.max((est - true_err).abs() / true_err);
         raw = raw.max(true_err);
         ext = ext.max((fe - exact).abs());
         den = den.max(exact.abs());
     }
     eprintln!(
-        "richardson: raw error {:e}, extrapolated {:e} ({n} steps)",
+        "richardson: raw error {:e}, extrapolated {:e} ({n} steps), estimate off the true error by {worst:e} at worst",
         raw / den,
         ext / den
+    );
+    // measured 1.2e-2
+    assert!(
+        worst <= 3.6e-2,
+        "the estimate is {worst:e} off the true error"
     );
     assert!(n >= 25);
     assert!(ext <= raw / 10.0);

@@ -69,7 +69,6 @@ fn malformed_scenes_are_rejected_with_their_path() {
         ("mesh-too-coarse", GOOD.replace("{\"straight\": {\"from\": [0,0,0], \"to\": [1,0,0]}}", "{\"helix\": {\"radius\": 0.1, \"pitch\": 0.3, \"turns\": 3.5}}"), "too coarse"),
         ("helix-base-overflow", GOOD.replace("{\"straight\": {\"from\": [0,0,0], \"to\": [1,0,0]}}", "{\"helix\": {\"radius\": 1e308, \"pitch\": 1, \"turns\": 1}}"), "rods[0].shape"),
     ];
-    assert!(cases.len() >= 12);
     assert_rejected(&cases);
 }
 

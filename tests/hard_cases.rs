@@ -63,27 +63,60 @@ fn report(name: &str, r: &rodnet::results::Results, e: Option<f64>) {
     );
 }
 
+/// Strong compression to eps = -0.95 (near the flat ring). Case 3 follows Eq. 49.
+/// Cases 1, 2, 4 (no closed form): the inertia along the path and the force
+/// against the Richardson extrapolation F_16 + (F_16 - F_8)/3.
+///
+/// Measured (40 steps of 0.02375 in eps, m = 8 and 16 alike): one negative
+/// eigenvalue at steps 30..=33 (eps -0.7125 .. -0.7838) in Cases 1 and 2, at
+/// steps 31..=34 (eps -0.7363 .. -0.8075) in Case 4, stable everywhere else;
+/// max_k |F_8 - F_ext| / max_k |F_ext| = 1.25e-2, 1.49e-2, 9.3e-3.
 #[test]
 fn near_the_flat_ring_all_cases_converge() {
-    for case in [3, 1, 2, 4] {
-        let r = solve(&assembly(
-            case,
-            4,
-            1.0,
-            r#""to_strain": -0.95"#,
-            40,
-            1.0,
-            0.769,
-            8,
-            "",
-        ));
-        assert_eq!(r.status, "complete", "case {case}: {:?}", r.failure);
-        finite(&r);
-        let e = (case == 3).then(|| err(&r, 1.0, 0.769));
-        report(&format!("eps -0.95 case {case}"), &r, e);
-        if let Some(e) = e {
-            assert!(e <= 5e-3, "Case 3 near the flat ring: err {e}");
+    let scene = |case: u32, m: usize| {
+        assembly(case, 4, 1.0, r#""to_strain": -0.95"#, 40, 1.0, 0.769, m, "")
+    };
+    let r = solve(&scene(3, 8));
+    assert_eq!(r.status, "complete", "case 3: {:?}", r.failure);
+    finite(&r);
+    let e = err(&r, 1.0, 0.769);
+    report("eps -0.95 case 3", &r, Some(e));
+    // measured 6.8e-4
+    assert!(e <= 2e-3, "Case 3 near the flat ring: err {e}");
+    assert!(r.steps.iter().all(|s| s.negative_eigenvalues == 0));
+    for (case, unstable, richardson) in [
+        (1, 30..=33, 3.75e-2),
+        (2, 30..=33, 4.5e-2),
+        (4, 31..=34, 2.8e-2),
+    ] {
+        let runs: Vec<_> = [8, 16].iter().map(|&m| solve(&scene(case, m))).collect();
+        for (r, m) in runs.iter().zip([8, 16]) {
+            assert_eq!(r.status, "complete", "case {case}: {:?}", r.failure);
+            assert_eq!(r.steps.len(), 40);
+            finite(r);
+            report(&format!("eps -0.95 case {case}, m = {m}"), r, None);
+            let negative: Vec<usize> = r.steps.iter().map(|s| s.negative_eigenvalues).collect();
+            for (k, &n) in negative.iter().enumerate() {
+                let expect = usize::from(unstable.contains(&(k + 1)));
+                assert_eq!(
+                    n, expect,
+                    "case {case}, m = {m}: negative eigenvalues along the path {negative:?}"
+                );
+            }
         }
+        let (mut dev, mut scale) = (0.0f64, 0.0f64);
+        for (a, b) in runs[0].steps.iter().zip(&runs[1].steps) {
+            let (f8, f16) = (a.force.unwrap(), b.force.unwrap());
+            let extrapolated = f16 + (f16 - f8) / 3.0;
+            dev = dev.max((f8 - extrapolated).abs());
+            scale = scale.max(extrapolated.abs());
+        }
+        eprintln!(
+            "case {case}: m = 8 force against Richardson: {:e}",
+            dev / scale
+        );
+        // 3x the measured deviation (the m = 8 mesh error of the force)
+        assert!(dev <= richardson * scale, "case {case}: {:e}", dev / scale);
     }
 }
 
@@ -170,35 +203,70 @@ fn almost_straight_and_single_step() {
     assert!((f1 - f25).abs() <= 1e-8 * f25.abs(), "{f1} vs {f25}");
 }
 
+/// Largest max/min - 1 over the rods of the nodes' distances to the axis
+/// (zero on the cylindrical state).
+fn radius_spread(r: &rodnet::results::Results) -> f64 {
+    let mut out = 0.0f64;
+    for rod in &r.final_state.rods {
+        let d: Vec<f64> = rod.positions.iter().map(|p| p[0].hypot(p[1])).collect();
+        let lo = d.iter().copied().fold(f64::MAX, f64::min);
+        let hi = d.iter().copied().fold(0.0, f64::max);
+        out = out.max(hi / lo - 1.0);
+    }
+    out
+}
+
+/// Extreme stiffness ratios in Case 3 with `leave`. Where the cylinder is stable
+/// (B2/B1 = 1e6, K3 = 1e-3) the path is Eq. 49 with the assembly's accuracy
+/// (measured 8.3e-4 and 1.3e-3 at m = 8). Where it is not (B2/B1 = 1e-3: one
+/// negative eigenvalue at the first step; K3 = 1e3: 131) the first step leaves
+/// the saddle and the run ends stable and far from the cylinder, with a force
+/// far below the cylinder's (Eq. 49: F^ = -12.10 and -12635): measured F^ =
+/// -2.596 and -99.40 at m = 8 (m = 16: -2.682 and -99.29, m = 4: -2.205 and
+/// -99.67), so the bands are 3x the m = 8 to m = 16 difference.
 #[test]
 fn extreme_stiffness_ratios_converge_or_say_why() {
-    // `leave`: where the cylindrical state is unstable (B2/B1 = 1e-3, K3 = 1e3 in
-    // Case 3) the run must reach a stable, reported state instead
-    for (b2, b3) in [(1e6, 0.769), (1e-3, 0.769), (1.0, 1e-3), (1.0, 1e3)] {
-        let t = std::time::Instant::now();
+    for (b2, b3, expect) in [
+        (1e6, 0.769, None),
+        (1e-3, 0.769, Some((-2.596, 0.26))),
+        (1.0, 1e-3, None),
+        (1.0, 1e3, Some((-99.40, 0.33))),
+    ] {
         let text = assembly(3, 4, 1.0, r#""to_strain": -0.5"#, 25, b2, b3, 8, "");
         let text = format!(
             "{}, \"solver\": {{\"on_saddle\": \"leave\"}}}}",
             text.strip_suffix('}').unwrap()
         );
         let r = solve(&text);
+        assert_eq!(r.status, "complete", "B2 {b2} B3 {b3}: {:?}", r.failure);
         finite(&r);
-        let e = (r.status == "complete").then(|| err(&r, 1.0, b3));
-        report(&format!("B2 {b2} B3 {b3}"), &r, e);
-        match e {
-            // either on the cylindrical branch with the assembly's accuracy, or
-            // in a stable state that is not cylindrical
-            Some(e) => assert!(
-                e <= 5e-3 || r.steps.last().unwrap().negative_eigenvalues == 0,
-                "B2 {b2} B3 {b3}: err {e}, unstable"
-            ),
-            None => assert!(
-                r.failure.as_deref().is_some_and(|f| f.contains("failed")),
-                "{:?}",
-                r.failure
-            ),
+        let e = err(&r, 1.0, b3);
+        let last = r.steps.last().unwrap();
+        let spread = radius_spread(&r);
+        report(&format!("B2 {b2} B3 {b3}"), &r, Some(e));
+        eprintln!("  final F^ {:?}, radius spread {spread:e}", last.force_hat);
+        assert_eq!(last.negative_eigenvalues, 0, "B2 {b2} B3 {b3}");
+        match expect {
+            None => {
+                assert!(e <= 4e-3, "B2 {b2} B3 {b3}: err {e}");
+                assert!(r.steps.iter().all(|s| s.left_saddle.is_none()));
+                // the cylinder to the discretization's spread (measured 7.6e-8, 6.9e-7)
+                assert!(spread <= 2.5e-6, "B2 {b2} B3 {b3}: spread {spread:e}");
+            }
+            Some((force, band)) => {
+                assert!(
+                    r.steps[0].left_saddle.is_some(),
+                    "B2 {b2} B3 {b3}: the first step did not leave the cylinder"
+                );
+                // non-cylindrical: measured spreads 21.5 and 0.99
+                assert!(spread >= 0.5, "B2 {b2} B3 {b3}: spread {spread:e}");
+                let f = last.force_hat.unwrap();
+                assert!(
+                    (f - force).abs() <= band,
+                    "B2 {b2} B3 {b3}: F^ {f} outside {force} +- {band}"
+                );
+            }
         }
-        assert!(t.elapsed().as_secs() < 120);
     }
 }
 
@@ -216,7 +284,10 @@ fn large_structures() {
         "",
     ));
     assert_eq!(r.status, "complete");
-    report("16 pairs, m = 2", &r, Some(err(&r, 1.0, 0.769)));
+    let e = err(&r, 1.0, 0.769);
+    report("16 pairs, m = 2", &r, Some(e));
+    // measured 6.06e-4
+    assert!(e <= 1.8e-3, "16 pairs, m = 2: err {e}");
     let r = solve(&assembly(
         3,
         4,
@@ -229,7 +300,10 @@ fn large_structures() {
         "",
     ));
     assert_eq!(r.status, "complete");
-    report("10 turns, m = 2", &r, Some(err(&r, 10.0, 0.769)));
+    let e = err(&r, 10.0, 0.769);
+    report("10 turns, m = 2", &r, Some(e));
+    // measured 9.71e-3 (m = 2: two edges between joints)
+    assert!(e <= 2.9e-2, "10 turns, m = 2: err {e}");
     // a single helix in extension (stable; in compression it may slide into the
     // tilted stress-free state of errata.md, a legitimate equilibrium)
     let text = assembly(
@@ -248,28 +322,32 @@ fn large_structures() {
     assert_eq!(r.status, "complete");
     let e = err_from(&r, 1.0, 0.769, 0.3);
     report("2000 edges, single helix", &r, Some(e));
-    assert!(e <= 1e-4, "err at 2000 edges {e}");
+    // measured 2.81e-6
+    assert!(e <= 8.5e-6, "err at 2000 edges {e}");
 }
 
 /// The full-size hard cases: 2000 edges per rod in the eight-rod assembly,
-/// 16 pairs and 10 turns at m = 8 (about 20 s together), each against Eq. 49.
+/// 16 pairs and 10 turns at m = 8 (a few seconds together), each against Eq. 49.
 #[test]
 fn full_size_structures() {
-    for (name, text) in [
+    // each bound is 3x the measured error (8.72e-7, 4.83e-5, 7.72e-4)
+    for (name, text, bound) in [
         (
             "2000 edges per rod",
             assembly(3, 4, 1.0, r#""to_strain": -0.5"#, 10, 1.0, 0.769, 250, ""),
+            2.6e-6,
         ),
         (
             "16 pairs, m = 8",
             assembly(3, 16, 1.0, r#""to_strain": -0.5"#, 10, 1.0, 0.769, 8, ""),
+            1.5e-4,
         ),
         (
             "10 turns, m = 8",
             assembly(3, 4, 10.0, r#""to_strain": -0.5"#, 10, 1.0, 0.769, 8, ""),
+            2.3e-3,
         ),
     ] {
-        let t = std::time::Instant::now();
         let r = solve(&text);
         finite(&r);
         let n = if name.starts_with("10") { 10.0 } else { 1.0 };
@@ -278,9 +356,8 @@ fn full_size_structures() {
             &r,
             (r.status == "complete").then(|| err(&r, n, 0.769)),
         );
-        eprintln!("{name}: {:.1} s", t.elapsed().as_secs_f64());
         assert_eq!(r.status, "complete", "{name}: {:?}", r.failure);
         let e = err(&r, n, 0.769);
-        assert!(e <= 5e-3, "{name}: err {e}");
+        assert!(e <= bound, "{name}: err {e}");
     }
 }

@@ -63,24 +63,31 @@ fn sigint_and_sigterm_keep_the_converged_steps() {
     }
 }
 
+/// SIGKILL at moments spread over a run, each after the first step is on disk:
+/// results.json exists, parses, and holds at least the steps that were there
+/// before the kill, in order and converged.
 #[test]
 fn sigkill_never_leaves_a_broken_results_file() {
-    for delay_ms in [150u64, 400, 700, 1100] {
+    for delay_ms in [0u64, 7, 40, 150, 400] {
         let dir = tempfile::tempdir().unwrap();
         let mut child = start(dir.path());
+        wait_for_steps(dir.path(), 1);
         std::thread::sleep(Duration::from_millis(delay_ms));
         child.kill().unwrap();
         child.wait().unwrap();
-        if let Some(v) = steps_written(dir.path()) {
-            let steps = v["steps"].as_array().unwrap();
-            let mut last = 0.0;
-            for s in steps {
-                let l = s["lambda"].as_f64().unwrap();
-                assert!(l > last, "steps out of order");
-                last = l;
-                assert!(s["residual"].as_f64().unwrap() <= 1e-8);
-                assert!(s["force"].as_f64().is_some());
-            }
+        let v = steps_written(dir.path()).expect("results.json missing after a kill");
+        let steps = v["steps"].as_array().unwrap();
+        assert!(
+            !steps.is_empty(),
+            "killed after {delay_ms} ms: no step kept"
+        );
+        let mut last = 0.0;
+        for s in steps {
+            let l = s["lambda"].as_f64().unwrap();
+            assert!(l > last, "steps out of order");
+            last = l;
+            assert!(s["residual"].as_f64().unwrap() <= 1e-8);
+            assert!(s["force"].as_f64().is_some());
         }
     }
 }

@@ -199,7 +199,8 @@ fn the_zeta_term_adds_no_force_in_the_limit() {
         eprintln!("m = {m}: force_hat at h = 0.9 for zeta 0.2, 0.02, 0.002, 0: {f:?}, spread {spread:.3e}");
         spreads.push(spread);
     }
-    assert!(spreads[0] <= 2e-4, "{spreads:?}");
+    // measured 6.2e-9 at m = 8 (7.8e-10 at m = 16)
+    assert!(spreads[0] <= 1.9e-8, "{spreads:?}");
     assert!(spreads[1] < spreads[0], "{spreads:?}");
 }
 
@@ -236,15 +237,39 @@ fn ribbons_in_cases_1_2_4_complete_or_stop_with_a_message() {
     }
 }
 
+/// The exact ribbon (zeta = 0) in Case 3 at m = 8: followed with `stay`, the
+/// cylinder is a saddle (one negative eigenvalue) at the four steps between
+/// h = 0.714 and 0.827 (measured); with `leave` the run leaves it at the first
+/// of them and every state reached is stable. Where the cylinder is a saddle the
+/// `leave` states are frayed: the joints' |kappa1^| spread, (max - min)/max,
+/// measured 0.033, 0.116, 0.153, 0.144, and their energy is below the
+/// cylinder's (by 2.0e-7 .. 6.9e-6 relative); where the cylinder is stable they are the
+/// cylinder (the same energy, joint spread at round-off).
 #[test]
 fn exact_ribbon_with_leave_finds_the_frayed_states_and_they_are_stable() {
     let stay = solve(&scene(3, 0.0, 8, 0.99, 12, "stay"));
     let leave = solve(&scene(3, 0.0, 8, 0.99, 12, "leave"));
+    assert_eq!(stay.status, "complete", "{:?}", stay.failure);
     assert_eq!(leave.status, "complete", "{:?}", leave.failure);
-    let mut left = 0;
+    let saddles: Vec<f64> = stay
+        .steps
+        .iter()
+        .filter(|s| s.negative_eigenvalues > 0)
+        .map(|s| s.height.unwrap())
+        .collect();
+    eprintln!("stay: saddle steps at h = {saddles:?}");
+    assert_eq!(saddles.len(), 4, "{saddles:?}");
+    assert!(saddles.iter().all(|&h| (0.71..0.83).contains(&h)));
+    let spread = |v: &[f64]| {
+        let a: Vec<f64> = v.iter().map(|x| x.abs()).collect();
+        let hi = a.iter().copied().fold(0.0, f64::max);
+        (hi - a.iter().copied().fold(f64::MAX, f64::min)) / hi
+    };
+    let (mut left, mut frayed) = (0, 0);
     for s in &leave.steps {
+        let h = s.height.unwrap();
         // every state reached with `leave` is stable
-        assert_eq!(s.negative_eigenvalues, 0, "h = {:?}", s.height);
+        assert_eq!(s.negative_eigenvalues, 0, "h = {h}");
         if let Some(sad) = &s.left_saddle {
             left += 1;
             assert!(
@@ -254,32 +279,40 @@ fn exact_ribbon_with_leave_finds_the_frayed_states_and_they_are_stable() {
                 sad.energy
             );
         }
-        // never above the cylindrical branch followed with `stay` at the same height
-        if let Some(c) = stay
+        let joints = spread(&s.joint_curvatures.as_ref().unwrap().kappa1_hat);
+        let Some(c) = stay
             .steps
             .iter()
-            .find(|c| (c.height.unwrap() - s.height.unwrap()).abs() < 1e-12)
-        {
-            assert!(s.energy <= c.energy * (1.0 + 1e-12), "h = {:?}", s.height);
-            eprintln!(
-                "h = {:.4}: cylindrical E = {:.9} F^ = {:.6} (negative {}), leave E = {:.9} F^ = {:.6}, kappa1_hat at joints {:.4}..{:.4}",
-                s.height.unwrap(),
-                c.energy,
-                c.force_hat.unwrap(),
-                c.negative_eigenvalues,
+            .find(|c| (c.height.unwrap() - h).abs() < 1e-12)
+        else {
+            continue;
+        };
+        eprintln!(
+            "h = {h:.4}: cylindrical E = {:.9} F^ = {:.6} (negative {}), leave E = {:.9} F^ = {:.6}, joint |kappa1^| spread {joints:.4}",
+            c.energy,
+            c.force_hat.unwrap(),
+            c.negative_eigenvalues,
+            s.energy,
+            s.force_hat.unwrap(),
+        );
+        if c.negative_eigenvalues > 0 {
+            frayed += 1;
+            assert!(joints >= 1e-2, "h = {h}: not frayed, spread {joints:e}");
+            assert!(
+                c.energy - s.energy >= 6e-8 * c.energy,
+                "h = {h}: {} not below the cylinder's {}",
                 s.energy,
-                s.force_hat.unwrap(),
-                s.joint_curvatures.as_ref().unwrap().kappa1_hat.iter().fold(f64::MAX, |a, &x| a.min(x.abs())),
-                s.joint_curvatures.as_ref().unwrap().kappa1_hat.iter().fold(0.0f64, |a, &x| a.max(x.abs())),
+                c.energy
             );
+        } else {
+            assert!(
+                joints <= 1e-6,
+                "h = {h}: frayed where the cylinder is stable"
+            );
+            assert!((s.energy - c.energy).abs() <= 1e-12 * c.energy, "h = {h}");
         }
     }
-    // the saddles of the `stay` run are where `leave` left
-    let saddles = stay
-        .steps
-        .iter()
-        .filter(|s| s.negative_eigenvalues > 0)
-        .count();
-    eprintln!("stay: {saddles} saddle steps; leave: left {left} times");
-    assert!(saddles == 0 || left >= 1);
+    eprintln!("leave: left {left} times, {frayed} frayed states");
+    assert!(left >= 1);
+    assert_eq!(frayed, saddles.len());
 }

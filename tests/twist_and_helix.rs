@@ -82,7 +82,12 @@ fn stress_free_helix_is_in_equilibrium_before_any_move() {
 }
 
 /// Explicit rods joined at their midpoints (pin, ball, weld): the joint forces on
-/// the two rods are opposite, and a weld transmits a moment a ball does not.
+/// the two rods are opposite (a tip load on A across and along the plane of the
+/// rods); a ball transmits no moment; a pin transmits none
+/// about its axis (the joint body's d2, which rod B turns about freely) but
+/// does about the other axes; a weld transmits a moment about every axis,
+/// the pin's axis included. The pin axis is read from the solved state's joint
+/// body (its frame is rod A's material frame at the joint, turned with it).
 #[test]
 fn explicit_joints_transmit_what_their_kind_allows() {
     for kind in ["pin", "ball", "weld"] {
@@ -93,12 +98,13 @@ fn explicit_joints_transmit_what_their_kind_allows() {
   "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
                {{"rod": "B", "end": "start", "translation": "fixed", "rotation": "clamped"}},
                {{"rod": "B", "end": "end", "translation": ["x", "z"], "rotation": "clamped"}}],
-  "loads": [{{"rod": "A", "end": "end", "force": [0, 0, -0.5]}}],
+  "loads": [{{"rod": "A", "end": "end", "force": [0, 0.2, -0.5]}}],
   "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
   "mesh": {{"edges": 16}}, "continuation": {{"steps": 2}}}}"#
         );
         let r = solve(&text);
         assert_eq!(r.status, "complete", "{kind}: {:?}", r.failure);
+        let residual = r.steps.last().unwrap().residual;
         let j = &r.final_state.joints[0];
         let v = |key: &str, rod: &str| -> Vec<f64> {
             j[key][rod]
@@ -115,12 +121,37 @@ fn explicit_joints_transmit_what_their_kind_allows() {
                 "{kind}: joint forces {fa:?} {fb:?}"
             );
         }
+        // the joint body's frame in the same (deterministic) solve
+        let sc = rodnet::scene::parse(text.as_bytes()).unwrap();
+        let pb = rodnet::driver::problem(&sc).unwrap();
+        let mut sys = rodnet::solver::System::new(&pb.structure);
+        let out = rodnet::continuation::run(
+            &mut sys,
+            pb.state,
+            &rodnet::driver::options(&sc),
+            |_, _, _| true,
+        );
+        assert!(out.failure.is_none());
+        let body = pb.structure.joints[0].bodies[0];
+        let frame = out.state.body_frames[body];
         let ma = v("moment_on", "A");
+        let about = |k: usize| (0..3).map(|i| ma[i] * frame[(i, k)]).sum::<f64>().abs();
         let m = ma.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        if kind == "ball" {
-            assert!(m <= 1e-8, "a ball joint carried a moment {ma:?}");
-        } else {
-            assert!(m > 1e-3, "{kind} joint carried no moment");
+        let axis = about(1);
+        let across = about(0).max(about(2));
+        eprintln!("{kind}: |M_A| {m:e}, about the pin axis {axis:e}, across it {across:e}, residual {residual:e}");
+        match kind {
+            "ball" => assert!(m <= 1e-8, "a ball joint carried a moment {ma:?}"),
+            // the moment about the axis is zero to the residual of the solve
+            // (scaled residual about 1e-12, moments about 0.1)
+            "pin" => {
+                assert!(axis <= 1e-10, "the pin carried {axis:e} about its axis");
+                assert!(across > 1e-3, "the pin carried no moment across its axis");
+            }
+            _ => assert!(
+                axis > 1e-3 && across > 1e-3,
+                "the weld carried {axis:e} about d2, {across:e} across"
+            ),
         }
     }
 }

@@ -110,7 +110,27 @@ mod tests {
             ribbon_moments(1.0, 0.2, hk + 1e-9),
         );
         assert!((a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6);
-        // K3 = 1: the plateau
-        assert_eq!(straight_force(2.0, 1.0, 0.3), 0.0);
+        // naturally straight rods: F^ = dE^/dh^ of the energy per helix
+        // E^ = (kappa1^2 + K3 Omega^2)/2 with Eq. 47's strains, by a central
+        // difference (error O(d^2) ~ 1e-8 of F^); K3 = 1 is the plateau
+        for (n, k3, h) in [
+            (2.0f64, 1.3f64, 0.3f64),
+            (1.0, 0.769, 0.64),
+            (1.5, 1.0, 0.5),
+        ] {
+            let energy = |h: f64| {
+                let (k1, om) = strains(n, h);
+                0.5 * (k1 * k1 + k3 * om * om)
+            };
+            let d = 1e-5;
+            let fd = (energy(h + d) - energy(h - d)) / (2.0 * d);
+            let f = straight_force(n, k3, h);
+            assert!((f - fd).abs() <= 1e-7 * (1.0 + fd.abs()), "{f} vs {fd}");
+            if k3 == 1.0 {
+                assert_eq!(f, 0.0);
+            } else {
+                assert!(f.abs() > 1.0);
+            }
+        }
     }
 }
