@@ -7,7 +7,7 @@
 //! - Newton against L-BFGS on the clamped elastica (64 edges, Delta/L = 0.1).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use rodnet::report::bench::{case_scene, elastica_scene};
+use rodnet::scene::workloads::{case_scene, elastica_scene};
 use rodnet::solver::System;
 use rodnet::system::Order;
 

@@ -59,10 +59,7 @@ pub enum Command {
     Schema,
 }
 
-pub const EXIT_OK: i32 = 0;
-pub const EXIT_OTHER: i32 = 1;
-pub const EXIT_INVALID: i32 = 2;
-pub const EXIT_INCOMPLETE: i32 = 3;
+pub use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 
 /// Progress on stderr: a bar on a terminal, plain lines otherwise, nothing when quiet.
 pub struct Progress {

@@ -35,7 +35,7 @@
 use crate::geometry::rotation::log_map;
 use crate::response::{self, Reaction};
 use crate::scene::format::Method;
-use crate::solver::{Mode, NewtonOptions, System};
+use crate::solver::{Mode, NewtonOptions, SolverFailure, System};
 use crate::structure::{State, Structure};
 use crate::system::{Evaluation, Order};
 use std::time::Instant;
@@ -93,10 +93,48 @@ pub struct StepRecord {
     pub seconds: f64,
 }
 
+/// Why a continuation stopped before lambda = 1. `Display` gives the message
+/// written to results.json's `failure`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Failure {
+    /// The step to `target` failed at the smallest step the halving allows.
+    StepFailed {
+        /// The lambda the failed step aimed at.
+        target: f64,
+        /// The step length at the last attempt (the grid step / 2^max_halvings).
+        step: f64,
+        /// Failed attempts in a row, the last one included.
+        consecutive: usize,
+        /// Why the solver failed at the last attempt.
+        cause: SolverFailure,
+    },
+    /// The per-step observer asked to stop (SIGINT or SIGTERM in `rodnet run`).
+    Interrupted,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::StepFailed {
+                target,
+                step,
+                consecutive,
+                cause,
+            } => write!(
+                f,
+                "step to lambda = {target:.6} failed at the minimum step {step:.3e} ({consecutive} consecutive failures): {cause}"
+            ),
+            Self::Interrupted => write!(f, "interrupted"),
+        }
+    }
+}
+
+impl std::error::Error for Failure {}
+
 pub struct Outcome {
     pub steps: Vec<StepRecord>,
     pub state: State,
-    pub failure: Option<String>,
+    pub failure: Option<Failure>,
     pub symbolic_factorizations: usize,
 }
 
@@ -401,10 +439,19 @@ pub fn run(
         if !rep.converged {
             // the smallest step is the grid step / 2^max_halvings
             if dl <= dl0 / f64::powi(2.0, opts.max_halvings as i32) * (1.0 + 1e-9) {
-                failure = Some(format!(
-                    "step to lambda = {target:.6} failed at the minimum step {dl:.3e} ({halvings} consecutive failures): {}",
-                    rep.message
-                ));
+                failure = Some(Failure::StepFailed {
+                    target,
+                    step: dl,
+                    consecutive: halvings as usize + 1,
+                    // every unconverged return of the solvers names its reason
+                    cause: rep
+                        .failure
+                        .clone()
+                        .unwrap_or(SolverFailure::IterationLimit {
+                            iterations: rep.iterations,
+                            residual: rep.residuals.last().copied().unwrap_or(f64::NAN),
+                        }),
+                });
                 break;
             }
             halvings += 1;
@@ -453,7 +500,7 @@ pub fn run(
         st_degenerate = degenerate_cells(s, &st);
         steps.push(rec);
         if !on_step(&st, steps.last().unwrap(), &steps) {
-            failure = Some("interrupted".into());
+            failure = Some(Failure::Interrupted);
             break;
         }
         if jumped {

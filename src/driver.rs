@@ -154,7 +154,7 @@ pub fn solve(
         }
         Some(f) => {
             results.status = "incomplete";
-            results.failure = Some(f);
+            results.failure = Some(f.to_string());
         }
     }
     if let Some(f) = file.as_mut() {

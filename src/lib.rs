@@ -11,18 +11,23 @@
 //! - [`analytic`]: closed forms used by tests and the report.
 //! - [`scene`]: the scene JSON format, validation, and building a structure from it.
 //! - [`results`]: the results.json record.
-//! - [`driver`]: solving a scene end to end; [`cli`]: the command line; [`report`]: `reproduce` and `bench`.
+//! - [`driver`]: solving a scene end to end.
+//! - `cli`: the command line and `report`: `reproduce` and `bench` (feature `cli`, on by default);
+//!   [`exit`]: the command's exit codes.
 
 // Index loops over small fixed-size stencils and sparse patterns read more
 // clearly than iterator chains in this numerical code.
 #![allow(clippy::needless_range_loop)]
 
 pub mod analytic;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod continuation;
 pub mod driver;
 pub mod energy;
+pub mod exit;
 pub mod geometry;
+#[cfg(feature = "cli")]
 pub mod report;
 pub mod response;
 pub mod results;

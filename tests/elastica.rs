@@ -113,26 +113,61 @@ fn newton_converges_quadratically_in_few_iterations() {
 
 /// L-BFGS on the augmented Lagrangian reaches the same equilibria as Newton, to
 /// the precision of minimization by function values: its scaled residual stops
-/// at the documented floor (`residual_floor`, about 5e-5 B/L^2 at 64 edges). At
-/// Delta/L = 0.1 the force is within 1e-6 of Newton's (the acceptance target;
-/// measured 9.2e-7, so the margin is small: intermediate steps show 4e-8 to 2e-6).
+/// at the documented floor (`residual_floor`; at 64 edges measured 5.2e-5 at
+/// Delta/L = 0.01 rising to 1.2e-4 at 0.1, as stated in the README and
+/// src/solver/lbfgs.rs). At Delta/L = 0.1 the force is within 2.1e-7 (relative)
+/// of Newton's (measured; the acceptance target is 1e-6), and 1.5e-9 to 1.2e-6
+/// at the steps before. Every bound below is about 3x the measured value (the
+/// run is deterministic: the same numbers on every run and thread count).
 #[test]
 fn lbfgs_reaches_newtons_equilibrium() {
     let newton = solve(&elastica(64, 0.1, 10, "{}"));
     let lbfgs = solve(&elastica(64, 0.1, 10, r#"{"method": "lbfgs"}"#));
     assert_eq!(lbfgs.status, "complete", "{:?}", lbfgs.failure);
+    assert_eq!(lbfgs.steps.len(), newton.steps.len());
+    let rel = |a: &rodnet::results::StepOut, b: &rodnet::results::StepOut| {
+        (a.force.unwrap() - b.force.unwrap()).abs() / a.force.unwrap()
+    };
+    let mut worst = 0.0f64;
+    for (a, b) in newton.steps.iter().zip(&lbfgs.steps) {
+        eprintln!(
+            "lambda {:.2}: relative force difference {:e}, residual {:e}, floor {:?}, edge lengths {:e}",
+            a.lambda,
+            rel(a, b),
+            b.residual,
+            b.residual_floor,
+            b.constraint_violation
+        );
+        worst = worst.max(rel(a, b));
+        assert!(b.residual <= b.residual_floor.unwrap_or(0.0).max(1e-10));
+    }
     let (a, b) = (newton.steps.last().unwrap(), lbfgs.steps.last().unwrap());
-    let rel = (a.force.unwrap() - b.force.unwrap()).abs() / a.force.unwrap();
+    let last = rel(a, b);
     eprintln!(
-        "force Newton {} L-BFGS {} relative difference {rel:e}; time ratio L-BFGS/Newton {:.1}; L-BFGS residual {:e} (floor {:?})",
+        "force Newton {} L-BFGS {} relative difference {last:e}; time ratio L-BFGS/Newton {:.1}",
         a.force.unwrap(),
         b.force.unwrap(),
         lbfgs.statistics.seconds / newton.statistics.seconds,
-        b.residual,
-        b.residual_floor
     );
-    assert!(rel <= 1e-6, "relative force difference {rel:e}");
-    assert!(b.residual <= b.residual_floor.unwrap_or(0.0).max(1e-10));
+    assert!(
+        last <= 6e-7,
+        "relative force difference {last:e} (measured 2.1e-7)"
+    );
+    assert!(
+        worst <= 3.5e-6,
+        "relative force difference {worst:e} (measured 1.2e-6)"
+    );
+    // the floor stated in the docs, within a factor 3 either way
+    let floor = |k: usize| lbfgs.steps[k].residual_floor.expect("stopped on the floor");
+    let (first, at_end) = (floor(0), floor(lbfgs.steps.len() - 1));
+    assert!(
+        (5.2e-5 / 3.0..=5.2e-5 * 3.0).contains(&first),
+        "floor {first:e}"
+    );
+    assert!(
+        (1.2e-4 / 3.0..=1.2e-4 * 3.0).contains(&at_end),
+        "floor {at_end:e}"
+    );
     assert_eq!(b.negative_eigenvalues, 0);
 }
 

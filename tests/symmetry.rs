@@ -156,7 +156,7 @@ fn an_asymmetric_state_is_solved_whole() {
     let opts = rodnet::driver::options(&scene);
     let mut sys = rodnet::solver::System::new(s);
     let (out, rep) = sys.solve(st, &opts.newton, rodnet::solver::newton::Mode::Equilibrium);
-    assert!(rep.converged, "{}", rep.message);
+    assert!(rep.converged, "{:?}", rep.failure);
     assert_eq!(sys.cell.as_ref().unwrap().fact.numeric_count, 0);
     let ev = sys.evaluate(&out, rodnet::system::Order::Gradient);
     let r = sys.residual(&ev, &out.multipliers);

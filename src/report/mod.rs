@@ -5,8 +5,8 @@ pub mod bench;
 pub mod figures;
 pub mod plot;
 
-use crate::cli::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 use crate::driver;
+use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 use crate::results::Results;
 use crate::scene::Scene;
 use std::fmt::Write as _;

@@ -6,6 +6,7 @@ pub mod build;
 pub mod format;
 pub mod load;
 pub mod validate;
+pub mod workloads;
 
 pub use format::Scene;
 pub use load::{load, parse, InputError, SceneError};

@@ -19,7 +19,8 @@
 //! Stopping: the scaled residual is below the tolerance, or it has stagnated
 //! below the floor of minimization by function values, sqrt(2 eps |f| lambda_max)
 //! in the scaled variables (converted to residual units), which is reported as
-//! the step's `residual_floor`. This floor (about 1e-7 at 64 edges) is far above
+//! the step's `residual_floor`. This floor (on the elastica at 64 edges, 5.2e-5
+//! at Delta/L = 0.01 rising to 1.2e-4 at 0.1; tests/elastica.rs) is far above
 //! Newton's: L-BFGS is the slower and less precise method here, offered for
 //! comparison and for problems too large to factor. The first
 //! multipliers are the least-squares estimate at the starting state when that
@@ -27,6 +28,7 @@
 //! with zero multipliers a compressed straight rod would rather shorten its
 //! edges against the penalty than buckle.
 
+use super::failure::SolverFailure;
 use super::newton::{NewtonOptions, NewtonReport, System};
 use crate::structure::State;
 use crate::system::{Evaluation, Order};
@@ -179,7 +181,7 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         {
             Ok(s) => s,
             Err(e) => {
-                rep.message = format!("L-BFGS set-up: {e}");
+                rep.failure = Some(SolverFailure::LbfgsSetup(e.to_string()));
                 return (st, rep);
             }
         };
@@ -195,7 +197,7 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
                 }
             }
             Err(e) => {
-                rep.message = format!("L-BFGS failed: {e}");
+                rep.failure = Some(SolverFailure::LbfgsFailed(e.to_string()));
                 return (st, rep);
             }
         };
@@ -207,7 +209,7 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         }
         st = next;
     }
-    rep.message = format!("L-BFGS: no convergence in {max_outer} multiplier updates");
+    rep.failure = Some(SolverFailure::MultiplierUpdates { updates: max_outer });
     (st, rep)
 }
 
@@ -233,7 +235,7 @@ mod tests {
 
     #[test]
     fn augmented_lagrangian_gradient_matches_its_cost() {
-        let text = crate::report::bench::elastica_scene(8, 0.1, 2, "lbfgs");
+        let text = crate::scene::workloads::elastica_scene(8, 0.1, 2, "lbfgs");
         let scene = crate::scene::parse(text.as_bytes()).unwrap();
         let pb = crate::driver::problem(&scene).unwrap();
         let sys = System::new(&pb.structure);

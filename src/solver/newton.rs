@@ -22,6 +22,7 @@
 //! edges per unit length). Such a step is accepted and its `residual` says what
 //! was reached.
 
+use super::failure::SolverFailure;
 use super::kkt::{Factorization, Pattern};
 use super::scatter::Scatter;
 use crate::structure::constraints::constraint_dofs;
@@ -60,7 +61,8 @@ pub struct NewtonReport {
     /// Estimated round-off floor of the scaled residual at the last iterate (see [`System::residual_floor`]).
     pub floor: f64,
     pub converged: bool,
-    pub message: String,
+    /// Why the solver stopped, when it did not converge.
+    pub failure: Option<SolverFailure>,
     /// The evaluation (with Hessians) at the returned state, when Newton converged
     /// there: post-processing reuses it instead of evaluating again.
     pub evaluation: Option<Evaluation>,
@@ -486,7 +488,7 @@ impl<'a> System<'a> {
     ) -> bool {
         rep.residuals.push(rn);
         if !rn.is_finite() {
-            rep.message = "the residual is not finite".into();
+            rep.failure = Some(SolverFailure::NonFiniteResidual);
             return true;
         }
         if rn <= tolerance {
@@ -585,10 +587,10 @@ impl<'a> System<'a> {
                 return (st, rep);
             }
             if rep.iterations >= max_it {
-                rep.message = format!(
-                    "no convergence in {} iterations (scaled residual {rn:.3e})",
-                    rep.iterations
-                );
+                rep.failure = Some(SolverFailure::IterationLimit {
+                    iterations: rep.iterations,
+                    residual: rn,
+                });
                 return (st, rep);
             }
             rep.iterations += 1;
@@ -614,12 +616,12 @@ impl<'a> System<'a> {
                 }
             }
             let Some(vals) = self.factor_with_shift(&ev, &st.multipliers, mode, prox) else {
-                rep.message = "the Newton system is singular".into();
+                rep.failure = Some(SolverFailure::Singular);
                 return (st, rep);
             };
             let dz = self.fact.solve(&vals, &rhs);
             if dz.iter().any(|v| !v.is_finite()) {
-                rep.message = "the Newton step is not finite".into();
+                rep.failure = Some(SolverFailure::NonFiniteStep);
                 return (st, rep);
             }
             let mut alpha = 1.0;
@@ -648,7 +650,7 @@ impl<'a> System<'a> {
             if mode == Mode::Equilibrium {
                 damped = if alpha < 1e-3 { damped + 1 } else { 0 };
                 if damped >= 8 {
-                    rep.message = format!("Newton is not converging (8 line searches in a row cut the step below 1e-3; scaled residual {rn:.3e})");
+                    rep.failure = Some(SolverFailure::NotConverging { residual: rn });
                     return (st, rep);
                 }
             }
@@ -666,9 +668,7 @@ impl<'a> System<'a> {
                         if rn <= rep.floor {
                             rep.converged = true;
                         } else {
-                            rep.message = format!(
-                                "the line search found no decrease of the residual ({rn:.3e})"
-                            );
+                            rep.failure = Some(SolverFailure::NoDecrease { residual: rn });
                         }
                         return (st, rep);
                     }

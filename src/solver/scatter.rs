@@ -308,7 +308,7 @@ mod tests {
     /// The split into slot ranges changes nothing, bit for bit.
     #[test]
     fn partitioned_scatter_equals_the_serial_one() {
-        let text = crate::report::bench::case_scene(1, 4, 10);
+        let text = crate::scene::workloads::case_scene(1, 4, 10);
         let pb = crate::driver::problem(&crate::scene::parse(text.as_bytes()).unwrap()).unwrap();
         let s = &pb.structure;
         let sys = crate::solver::System::new(s);

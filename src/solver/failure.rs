@@ -1,0 +1,74 @@
+//! Why a solver stopped without converging: a typed reason whose `Display` is
+//! the message written to results.json (`failure`, after the continuation's
+//! own context).
+
+use std::fmt;
+
+/// The reason Newton's method or L-BFGS returned an unconverged state.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolverFailure {
+    /// The scaled residual became NaN or infinite.
+    NonFiniteResidual,
+    /// The iteration limit was reached with this scaled residual.
+    IterationLimit {
+        /// Newton iterations taken.
+        iterations: usize,
+        /// Scaled residual (max norm) at the last iterate.
+        residual: f64,
+    },
+    /// The KKT matrix could not be factored, even shifted.
+    Singular,
+    /// The Newton step has a NaN or infinite entry.
+    NonFiniteStep,
+    /// Eight line searches in a row cut the step below 1e-3 (the caller halves the load step).
+    NotConverging {
+        /// Scaled residual at the last iterate.
+        residual: f64,
+    },
+    /// The line search found no decrease of the merit, above the residual's round-off floor.
+    NoDecrease {
+        /// Scaled residual at the last iterate.
+        residual: f64,
+    },
+    /// L-BFGS could not be configured (argmin's message).
+    LbfgsSetup(String),
+    /// argmin's L-BFGS run returned an error (its message).
+    LbfgsFailed(String),
+    /// L-BFGS ran out of multiplier updates (the method of multipliers' outer loop).
+    MultiplierUpdates {
+        /// The number of outer updates allowed.
+        updates: usize,
+    },
+}
+
+impl fmt::Display for SolverFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFiniteResidual => write!(f, "the residual is not finite"),
+            Self::IterationLimit {
+                iterations,
+                residual,
+            } => write!(
+                f,
+                "no convergence in {iterations} iterations (scaled residual {residual:.3e})"
+            ),
+            Self::Singular => write!(f, "the Newton system is singular"),
+            Self::NonFiniteStep => write!(f, "the Newton step is not finite"),
+            Self::NotConverging { residual } => write!(
+                f,
+                "Newton is not converging (8 line searches in a row cut the step below 1e-3; scaled residual {residual:.3e})"
+            ),
+            Self::NoDecrease { residual } => write!(
+                f,
+                "the line search found no decrease of the residual ({residual:.3e})"
+            ),
+            Self::LbfgsSetup(e) => write!(f, "L-BFGS set-up: {e}"),
+            Self::LbfgsFailed(e) => write!(f, "L-BFGS failed: {e}"),
+            Self::MultiplierUpdates { updates } => {
+                write!(f, "L-BFGS: no convergence in {updates} multiplier updates")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolverFailure {}
