@@ -135,10 +135,13 @@ pub fn run_scene(
         }
     };
     // build first, so that an ill-posed scene writes nothing
-    if let Err(e) = driver::problem(&scene) {
-        eprintln!("{}: {e}", scene_path.display());
-        return EXIT_INVALID;
-    }
+    let pb = match driver::problem(&scene) {
+        Ok(pb) => pb,
+        Err(e) => {
+            eprintln!("{}: {e}", scene_path.display());
+            return EXIT_INVALID;
+        }
+    };
     let fine_scene = match richardson.then(|| driver::refined(&scene)).transpose() {
         Ok(f) => f,
         Err(e) => {
@@ -147,7 +150,10 @@ pub fn run_scene(
         }
     };
     let progress = Progress::new(scene.continuation.steps, quiet);
-    let mut r = driver::solve(&scene, Some(out), states, |so| progress.step(so));
+    let mut r = driver::solve_problem(&scene, pb, Some(out), states, |so| {
+        progress.step(so);
+        std::ops::ControlFlow::Continue(())
+    });
     progress.finish();
     if let (Some(fine), Ok(res)) = (&fine_scene, r.as_mut()) {
         if !quiet {

@@ -34,7 +34,6 @@
 
 use crate::geometry::rotation::log_map;
 use crate::response::{self, Reaction};
-use crate::scene::format::Method;
 use crate::solver::{Mode, NewtonOptions, SolverFailure, System};
 use crate::structure::{State, Structure};
 use crate::system::{Evaluation, Order};
@@ -52,6 +51,15 @@ pub enum Predictor {
     None,
 }
 
+/// The solver of each step's equilibrium.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Sparse Newton on the KKT system (exact Hessian, line search).
+    Newton,
+    /// L-BFGS on the augmented Lagrangian (method of multipliers).
+    Lbfgs,
+}
+
 #[derive(Clone, Debug)]
 pub struct ContinuationOptions {
     pub steps: usize,
@@ -62,7 +70,7 @@ pub struct ContinuationOptions {
     /// Halvings allowed before giving up.
     pub max_halvings: u32,
     /// Newton (default) or L-BFGS for each step's equilibrium.
-    pub method: crate::scene::format::Method,
+    pub method: Method,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]

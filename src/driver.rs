@@ -1,12 +1,13 @@
 //! Solving a scene end to end: build the structure, run the continuation,
 //! write results.json after every accepted step.
 
-use crate::continuation::{self, ContinuationOptions, OnSaddle, Predictor};
+use crate::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
 use crate::results::{self, Drive, Results, Statistics, StepOut};
-use crate::scene::format::{OnSaddleDef, PredictorDef, SymmetryDef};
+use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SymmetryDef};
 use crate::scene::{Scene, SceneError};
 use crate::solver::{NewtonOptions, System};
 use crate::structure::{State, Structure};
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -66,7 +67,10 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
         },
         min_eigenvalue: sv.min_eigenvalue,
         max_halvings: 10,
-        method: sv.method,
+        method: match sv.method {
+            MethodDef::Newton => Method::Newton,
+            MethodDef::Lbfgs => Method::Lbfgs,
+        },
     }
 }
 
@@ -79,8 +83,25 @@ pub fn solve(
     states: bool,
     mut observer: impl FnMut(&StepOut),
 ) -> Result<Results, RunError> {
-    let t0 = Instant::now();
     let pb = problem(scene).map_err(RunError::Invalid)?;
+    solve_problem(scene, pb, out, states, |so| {
+        observer(so);
+        ControlFlow::Continue(())
+    })
+}
+
+/// Solve the problem built from `scene` (by [`problem`]); as [`solve`], but the
+/// observer may stop the continuation after any accepted step by returning
+/// `ControlFlow::Break(())`: the steps so far are kept, the status is
+/// `incomplete` and the failure "interrupted".
+pub fn solve_problem(
+    scene: &Scene,
+    pb: Problem,
+    out: Option<&Path>,
+    states: bool,
+    mut observer: impl FnMut(&StepOut) -> ControlFlow<()>,
+) -> Result<Results, RunError> {
+    let t0 = Instant::now();
     let s = &pb.structure;
     let opts = options(scene);
     let mut sys = System::new(s);
@@ -117,7 +138,7 @@ pub fn solve(
     let mut last_reactions = None;
     let outcome = continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
         let so = results::step_out(s, st, pb.drive, rec);
-        observer(&so);
+        let go_on = observer(&so).is_continue();
         results.steps.push(so);
         results.statistics.seconds = t0.elapsed().as_secs_f64();
         last_reactions = Some((rec.end_forces.clone(), rec.joint_reactions.clone()));
@@ -136,7 +157,7 @@ pub fn solve(
                 return false;
             }
         }
-        !INTERRUPTED.load(Ordering::SeqCst)
+        go_on && !INTERRUPTED.load(Ordering::SeqCst)
     });
     if let Some(e) = io_error {
         return Err(RunError::Io(e));

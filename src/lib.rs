@@ -38,3 +38,12 @@ pub mod system;
 #[doc(hidden)]
 pub mod testing;
 pub mod vtk;
+
+// The main types at the root: read a scene, solve it, read the results; or
+// build a structure, run the continuation and Newton yourself.
+pub use continuation::{ContinuationOptions, Failure, Outcome};
+pub use driver::{problem, solve, solve_problem, Problem, RunError};
+pub use results::Results;
+pub use scene::{load, parse, Scene, SceneError};
+pub use solver::{SolverFailure, System};
+pub use structure::{State, Structure};

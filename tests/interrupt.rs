@@ -73,6 +73,12 @@ fn sigkill_never_leaves_a_broken_results_file() {
         let mut child = start(dir.path());
         wait_for_steps(dir.path(), 1);
         std::thread::sleep(Duration::from_millis(delay_ms));
+        // the kill must land mid-run (400 steps take seconds): a file written only
+        // at the end would otherwise pass
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before the kill"
+        );
         child.kill().unwrap();
         child.wait().unwrap();
         let v = steps_written(dir.path()).expect("results.json missing after a kill");

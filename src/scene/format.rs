@@ -325,7 +325,7 @@ impl Default for Continuation {
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
-pub enum Method {
+pub enum MethodDef {
     #[default]
     Newton,
     Lbfgs,
@@ -367,7 +367,7 @@ pub enum SymmetryDef {
 #[serde(deny_unknown_fields)]
 pub struct SolverDef {
     #[serde(default)]
-    pub method: Method,
+    pub method: MethodDef,
     /// On the scaled residual (forces in B/L^2, moments in B/L, constraints in L).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
@@ -394,7 +394,7 @@ fn default_max_iterations() -> usize {
 impl Default for SolverDef {
     fn default() -> Self {
         SolverDef {
-            method: Method::Newton,
+            method: MethodDef::Newton,
             tolerance: default_tolerance(),
             max_iterations: default_max_iterations(),
             on_saddle: OnSaddleDef::Stay,
