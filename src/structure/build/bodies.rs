@@ -1,0 +1,202 @@
+//! Phase 4 of building a structure: the rigid bodies. A joint puts a body at
+//! its point with the first rod's frame (a ball: a second body for the second
+//! rod); the second rod attaches through the pin angle about the body's d2
+//! (pin), rigidly (weld) or to its own body (ball), at its initial relative
+//! rotation. A supported end whose rotation is constrained (clamped or
+//! about_d2) gets a body with the curve's exact end frame, or constrains the
+//! joint's body already there.
+
+use super::nodes::Mesh;
+use super::{BuildError, JointKind, Network, RotationBc};
+use crate::structure::{Body, JointInfo, Side, SupportInfo};
+use nalgebra::{Matrix3, Vector3};
+
+/// The bodies and where the rods meet them.
+pub(super) struct Bodies {
+    pub bodies: Vec<Body>,
+    /// Initial frame of each body.
+    pub frames: Vec<Matrix3<f64>>,
+    /// Per rod, per node: the body side the rod meets there.
+    pub attach_at: Vec<Vec<Option<Side>>>,
+    pub joints: Vec<JointInfo>,
+}
+
+/// The supports' prescribed coordinates and their reaction records.
+pub(super) struct Supports {
+    /// Per full position DOF: its prescribed displacement at lambda = 1, if fixed.
+    pub prescribed_mask: Vec<Option<f64>>,
+    pub info: Vec<SupportInfo>,
+}
+
+/// Phase 4a: the joints' bodies.
+pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildError> {
+    let out_rods = &mesh.rods;
+    let joint_nodes = &mesh.joint_nodes;
+    let node_frame = |r: usize, k: usize| mesh.node_frame(&net.rods, r, k);
+    let mut bodies: Vec<Body> = Vec::new();
+    let mut body_frames: Vec<Matrix3<f64>> = Vec::new();
+    // per rod, per node: the body side the rod meets there
+    let mut joint_info: Vec<JointInfo> = Vec::new();
+    let mut attach_at: Vec<Vec<Option<Side>>> = out_rods
+        .iter()
+        .map(|r| vec![None; r.points.len()])
+        .collect();
+    for (ji, (j, &(ka, kb))) in net.joints.iter().zip(joint_nodes).enumerate() {
+        let [ra, rb] = j.rods;
+        let (fa, fb) = (node_frame(ra, ka), node_frame(rb, kb));
+        let point = out_rods[ra].points[ka];
+        let b = bodies.len();
+        bodies.push(Body {
+            point,
+            rotation_free: [true; 3],
+            pin_free: j.kind == JointKind::Pin,
+            rotate: Vector3::zeros(),
+        });
+        body_frames.push(fa);
+        attach_at[ra][ka] = Some(Side::Body {
+            body: b,
+            attach: Matrix3::identity(),
+            pinned: false,
+        });
+        let second_body = if j.kind == JointKind::Ball { b + 1 } else { b };
+        joint_info.push(JointInfo {
+            rods: [ra, rb],
+            s: j.s,
+            point,
+            bodies: [b, second_body],
+        });
+        match j.kind {
+            JointKind::Pin | JointKind::Weld => {
+                if j.kind == JointKind::Pin {
+                    let (da, db): (Vector3<f64>, Vector3<f64>) =
+                        (fa.column(1).into(), fb.column(1).into());
+                    if da.dot(&db).abs() < 1.0 - 1e-6 {
+                        return Err(BuildError::IllPosed(format!(
+                            "joint {ji}: a pin needs the two rods' d2 directors to be parallel at the joint (angle {:.3} rad)",
+                            da.dot(&db).clamp(-1.0, 1.0).acos()
+                        )));
+                    }
+                }
+                attach_at[rb][kb] = Some(Side::Body {
+                    body: b,
+                    attach: fa.transpose() * fb,
+                    pinned: j.kind == JointKind::Pin,
+                });
+            }
+            JointKind::Ball => {
+                let b2 = bodies.len();
+                bodies.push(Body {
+                    point,
+                    rotation_free: [true; 3],
+                    pin_free: false,
+                    rotate: Vector3::zeros(),
+                });
+                body_frames.push(fb);
+                attach_at[rb][kb] = Some(Side::Body {
+                    body: b2,
+                    attach: Matrix3::identity(),
+                    pinned: false,
+                });
+            }
+        }
+    }
+    Ok(Bodies {
+        bodies,
+        frames: body_frames,
+        attach_at,
+        joints: joint_info,
+    })
+}
+
+/// Phase 4b: the supports: prescribed coordinates, and bodies at the ends
+/// whose rotation they constrain (recorded as the rods' start and end bodies).
+pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> Supports {
+    let n_points = mesh.x.len();
+    let Bodies {
+        bodies,
+        frames: body_frames,
+        attach_at,
+        ..
+    } = b;
+    let out_rods = &mesh.rods;
+    let node_frame = |r: usize, k: usize| mesh.node_frame(&net.rods, r, k);
+    let mut prescribed_mask = vec![None::<f64>; 3 * n_points];
+    let mut support_info: Vec<SupportInfo> = Vec::new();
+    let mut end_bodies = Vec::new();
+    for sp in &net.supports {
+        let k_end = if sp.at_end {
+            out_rods[sp.rod].points.len() - 1
+        } else {
+            0
+        };
+        let point = out_rods[sp.rod].points[k_end];
+        for k in 0..3 {
+            if sp.fixed[k] {
+                prescribed_mask[3 * point + k] = Some(sp.moves[k]);
+            }
+        }
+        let allowed = match sp.rotation {
+            RotationBc::Clamped => [false; 3],
+            RotationBc::AboutD2 => [false, true, false],
+            RotationBc::Free => [true; 3],
+        };
+        let body = match &attach_at[sp.rod][k_end] {
+            // an end that is also a joint: the condition acts on the joint's body
+            Some(Side::Body { body, pinned, .. }) => {
+                let b = *body;
+                for k in 0..3 {
+                    bodies[b].rotation_free[k] &= allowed[k];
+                }
+                if sp.rotation == RotationBc::Clamped && *pinned {
+                    bodies[b].pin_free = false;
+                }
+                if sp.rotate.norm() > 0.0 {
+                    bodies[b].rotate = sp.rotate;
+                }
+                Some(b)
+            }
+            _ if sp.rotation != RotationBc::Free => {
+                let b = bodies.len();
+                bodies.push(Body {
+                    point,
+                    rotation_free: allowed,
+                    pin_free: false,
+                    rotate: sp.rotate,
+                });
+                body_frames.push(node_frame(sp.rod, k_end));
+                attach_at[sp.rod][k_end] = Some(Side::Body {
+                    body: b,
+                    attach: Matrix3::identity(),
+                    pinned: false,
+                });
+                Some(b)
+            }
+            _ => None,
+        };
+        if let Some(b) = body {
+            end_bodies.push((sp.rod, sp.at_end, b));
+        }
+        // one reaction per point: a linked end shared by two rods reports once
+        if !support_info.iter().any(|i| i.point == point) {
+            support_info.push(SupportInfo {
+                rod: sp.rod,
+                at_end: sp.at_end,
+                point,
+                body,
+                moves: sp.moves,
+            });
+        }
+    }
+
+    for (r, at_end, b) in end_bodies {
+        if at_end {
+            mesh.rods[r].end_body = Some(b);
+        } else {
+            mesh.rods[r].start_body = Some(b);
+        }
+    }
+    Supports {
+        prescribed_mask,
+        info: support_info,
+    }
+}
