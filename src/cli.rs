@@ -1,4 +1,4 @@
-//! The `rodnet` command line (interface page): run, reproduce, bench, validate, schema.
+//! The `rodnet` command line (README, "Command line"): run, reproduce, bench, validate, schema.
 //! Exit codes: 0 complete, 2 invalid input, 3 solved only part of the way, 1 anything else.
 
 use crate::driver::{self, RunError};

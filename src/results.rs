@@ -1,4 +1,4 @@
-//! results.json: the record of a continuation (interface page), rewritten
+//! results.json: the record of a continuation (its fields: README, "Outputs"), rewritten
 //! atomically (temporary file + rename) after every accepted step.
 
 use crate::continuation::{LeftSaddle, StepRecord};

@@ -1,6 +1,6 @@
-//! The paper's assembly against the closed forms of errata.md (Case 3 is a
-//! cylindrical deformation): force, order of convergence, stability, and the
-//! single helix.
+//! The paper's assembly against its closed forms (Eq. 35, Eq. 57 and the corrected
+//! Eq. 49 of `rodnet::analytic::helix`; Case 3 is a cylindrical deformation):
+//! force, order of convergence, stability, and the single helix.
 
 mod common;
 use common::*;

@@ -304,8 +304,9 @@ fn large_structures() {
     report("10 turns, m = 2", &r, Some(e));
     // measured 9.71e-3 (m = 2: two edges between joints)
     assert!(e <= 2.9e-2, "10 turns, m = 2: err {e}");
-    // a single helix in extension (stable; in compression it may slide into the
-    // tilted stress-free state of errata.md, a legitimate equilibrium)
+    // a single helix in extension (stable; in compression it may slide into a
+    // tilted stress-free helix, a legitimate equilibrium: the rigid tilt by beta
+    // about the e_r line through its bottom end has d2E/dbeta2 = F h < 0)
     let text = assembly(
         3,
         4,

@@ -1,4 +1,4 @@
-//! Sadowsky ribbons (paper Sect. 3.4, errata.md): the Case 3 extension of the
+//! Sadowsky ribbons (paper Sect. 3.4, Eq. 59-62): the Case 3 extension of the
 //! assembly against the closed form, regularized (zeta = 0.2 B) and exact
 //! (zeta = 0), the zeta -> 0 limit, the internal moments of Eq. 62, and the
 //! other end cases (complete or a clear stop).
@@ -20,7 +20,8 @@ fn scene(case: u32, zeta: f64, m: usize, h1: f64, steps: usize, saddle: &str) ->
     )
 }
 
-/// errata.md: F^ per ribbon (L = B = 1, n = 1).
+/// The cylindrical state's F^ per ribbon (L = B = 1, n = 1): 4 pi^2 h^/(1 - h^2)^2 up to
+/// h^ = 1/sqrt 2, 16 pi^2 h^ above.
 fn closed_form(h: f64) -> f64 {
     helix::ribbon_force(1.0, h)
 }

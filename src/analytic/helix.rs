@@ -1,5 +1,6 @@
 //! Closed forms of the cylindrical deformation of an inextensible helix
-//! (errata.md, paper Sect. 2.3, 3.3, 3.4), in the paper's normalization:
+//! (paper Sect. 2.3, 3.3, 3.4; Eq. 42/48/49 corrected, see [`force`] and
+//! [`stress_free_force`]), in the paper's normalization:
 //! h^ = h/L, kappa^ = L kappa, F^ = L^2 F/B per helix (B = B1 for rods, B for
 //! ribbons), n turns, K3 = B3/B1. Signs as in the paper: kappa1 = -a/c^2 < 0,
 //! Omega = +b/c^2 for a right-handed helix.
@@ -16,7 +17,7 @@ pub fn strains(n: f64, h: f64) -> (f64, f64) {
     (-2.0 * PI * n * (1.0 - h * h).sqrt(), 2.0 * PI * n * h)
 }
 
-/// General rest curvature (errata.md, corrected Eq. 42/48), right-handed:
+/// General rest curvature (corrected Eq. 42/48), right-handed:
 /// F^ = 4 pi^2 n^2 (K3 - 1) h^ - 2 pi n K3 Omega_s^ - 2 pi n kappa_s^ h^/sqrt(1 - h^2).
 pub fn force(n: f64, k3: f64, kappa_s: f64, omega_s: f64, h: f64) -> f64 {
     4.0 * PI * PI * n * n * (k3 - 1.0) * h
@@ -24,7 +25,12 @@ pub fn force(n: f64, k3: f64, kappa_s: f64, omega_s: f64, h: f64) -> f64 {
         - 2.0 * PI * n * kappa_s * h / (1.0 - h * h).sqrt()
 }
 
-/// Corrected Eq. 49: a helix stress-free at h0^.
+/// Corrected Eq. 49: a helix stress-free at h0^,
+/// F^ = 4 pi^2 n^2 [K3 (h^ - h0^) + h^ (sqrt((1 - h0^2)/(1 - h^2)) - 1)]:
+/// [`force`] (the corrected Eq. 42/48) with the rest strains of the helix at h0^. The printed
+/// Eq. 42, 48 and 49 have 4 (2/pi) n^2 where 4 pi^2 n^2 is meant, and the printed last term
+/// of Eq. 42/48 has the wrong sign for the paper's own kappa_s^ <= 0 (as printed, the force
+/// of a stress-free helix is not zero at h0).
 pub fn stress_free_force(n: f64, k3: f64, h0: f64, h: f64) -> f64 {
     let (ks, os) = strains(n, h0);
     force(n, k3, ks, os, h)
@@ -44,7 +50,8 @@ pub fn pair_end_moment(n: f64, k3: f64, kappa_s: f64, omega_s: f64, h: f64) -> f
     2.0 * ((k1 - kappa_s) * b / c + k3 * (om - omega_s) * a / c)
 }
 
-/// The Sadowsky ribbon in Case 3 (errata.md): F^ = 4 pi^2 n^2 h^/(1 - h^2)^2 for
+/// The Sadowsky ribbon in Case 3 (Eq. 59-61 on the cylindrical deformation, paper
+/// Sect. 3.4; F^ per ribbon in units of B): F^ = 4 pi^2 n^2 h^/(1 - h^2)^2 for
 /// h^ <= 1/sqrt(2) (|kappa1| >= |Omega|), 16 pi^2 n^2 h^ above; any zeta.
 pub fn ribbon_force(n: f64, h: f64) -> f64 {
     if h <= std::f64::consts::FRAC_1_SQRT_2 {
@@ -75,7 +82,7 @@ mod tests {
 
     #[test]
     fn closed_forms_are_consistent() {
-        // stress-free: zero force at h0, the errata's initial stiffness
+        // stress-free: zero force at h0, initial stiffness 4 pi^2 n^2 (K3 + h0^2/(1 - h0^2))
         let (n, k3, h0) = (1.0, 0.769, 0.64);
         assert!(stress_free_force(n, k3, h0, h0).abs() < 1e-12);
         let d = 1e-6;
@@ -83,7 +90,7 @@ mod tests {
             / (2.0 * d);
         let expect = 4.0 * PI * PI * (k3 + h0 * h0 / (1.0 - h0 * h0));
         assert!((slope - expect).abs() < 1e-6 * expect);
-        // the general form reduces to errata.md's corrected Eq. 49 as printed there
+        // the general form reduces to the corrected Eq. 49 written out
         for (n, k3, h0, h) in [
             (1.0f64, 0.769f64, 0.64f64, 0.32f64),
             (2.0, 1.3, 0.3, 0.8),

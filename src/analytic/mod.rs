@@ -1,5 +1,5 @@
-//! Closed forms: the Euler elastica, and (errata.md) the cylindrical deformations
-//! of helices.
+//! Closed forms: the Euler elastica, and the cylindrical deformations of helices
+//! (paper Sect. 2.3, 3.4, with the corrected Eq. 42/48/49 of [`helix`]).
 
 pub mod cantilever;
 pub mod elastica;

@@ -81,10 +81,17 @@ impl Material {
         matches!(*self, Material::Sadowsky { zeta, .. } if zeta == 0.0)
     }
 
+    /// Whether the density has regimes with a kink between them (Sadowsky:
+    /// |kappa1| < |Omega| and |kappa1| >= |Omega|, where W is C^1 but its second
+    /// derivative jumps): continuation bisects the steps that cross it.
+    pub fn has_regimes(&self) -> bool {
+        matches!(self, Material::Sadowsky { .. })
+    }
+
     /// The regime of the Sadowsky density at given strains: true where
     /// |kappa1| < |Omega| (the degenerate branch). Always false for Kirchhoff rods.
     pub fn in_degenerate_branch(&self, strains: [f64; 3]) -> bool {
-        matches!(self, Material::Sadowsky { .. }) && strains[0].abs() < strains[2].abs()
+        self.has_regimes() && strains[0].abs() < strains[2].abs()
     }
 }
 

@@ -175,7 +175,7 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
     let mut md = String::from("# rodnet report: the paper's figures\n\n");
     let _ = writeln!(
         md,
-        "Made by `rodnet reproduce{}` from the scenes in scenes/ (n = 1, h0 = 0.64 L, K3 = 0.769, B2 = B1, m = 8 unless a scene says otherwise). Errors: the maximum over the steps of |F^ - F^exact| / max |F^exact| where a closed form exists (errata.md), else the Richardson estimate max |F_2m extrapolated - F_m| / max |F_m| from a solve on the doubled mesh.\n",
+        "Made by `rodnet reproduce{}` from the scenes in scenes/ (n = 1, h0 = 0.64 L, K3 = 0.769, B2 = B1, m = 8 unless a scene says otherwise). Errors: the maximum over the steps of |F^ - F^exact| / max |F^exact| where a closed form exists (the paper's, with Eq. 42/48/49 corrected: docs/numerics.md), else the Richardson estimate max |F_2m extrapolated - F_m| / max |F_m| from a solve on the doubled mesh.\n",
         if quick_mode { " --quick (coarse meshes, few steps)" } else { "" }
     );
     md.push_str("## Summary\n\n| figure | scenes | measured error |\n|---|---|---|\n");

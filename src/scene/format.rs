@@ -1,4 +1,4 @@
-//! The scene file format (JSON), as the user writes it: see the interface page
+//! The scene file format (JSON), as the user writes it: see the README ("Scenes")
 //! and `rodnet schema`. Every struct rejects unknown keys; defaults are filled
 //! in when read, and the filled-in scene is echoed in results.json.
 

@@ -13,7 +13,8 @@
 //! Rigid bodies: a rod end whose rotation is constrained (clamped or about_d2)
 //! gets a body with the curve's exact end frame, and a half-cell stencil (Voronoi
 //! length l/2) between that frame and the end edge: the end half-cells keep the
-//! scheme second order (errata: dropping them is first order). A joint merges the
+//! scheme second order (without them the energy misses half a Voronoi cell at
+//! each end, and the force converges at first order only). A joint merges the
 //! two rods' nodes into one point (no relative translation, exactly) and puts a
 //! body there with the first rod's frame; each rod meets it through two
 //! half-cells, one on each side, so the moment jump at the joint is never

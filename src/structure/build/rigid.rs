@@ -114,7 +114,7 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
 /// coordinates unchanged at first order may still move them at second order,
 /// (w x (w x r))/2: then it is not a rigid motion of the constrained problem
 /// (e.g. the tilt of a single helix with Case 3 ends, whose energy changes at
-/// rate F h, errata.md), and the problem is well posed.
+/// rate F h: E(beta) = E(h/cos beta), d2E/dbeta2 = F h), and the problem is well posed.
 fn blocked_at_second_order(
     s: &Structure,
     st: &State,

@@ -1,0 +1,282 @@
+//! Continuation in the load parameter lambda from 0 to 1.
+//!
+//! The initial state is first brought to equilibrium at lambda = 0 (Newton; not
+//! recorded as a step): naturally straight rods built in a helical shape are
+//! not in discrete equilibrium there.
+//! lambda advances in `steps` equal increments; a failed step is retried with
+//! half the increment (down to 2^-max_halvings of it, 1/1024 by default), and
+//! the increment doubles back after a success, always landing on the grid k/steps. Each step starts from a
+//! predictor (`secant`): the quadratic through the last three converged states
+//! (positions, angles, body rotations, multipliers; with lambda_k the last one
+//! and x the step, increment c1 (y_k - y_k-1) + c2 (y_k-1 - y_k-2) with
+//! c1 = x/h1 + x (x + h1)/((lambda_k - lambda_k-2) h1), c2 = -x (x + h1)/((lambda_k - lambda_k-2) h2),
+//! h1, h2 the last two increments; 8% fewer Newton iterations than the secant on
+//! the Fig. 9 cases), the secant through the last two when only two are on the
+//! branch, or, on the first step (and after a jump), the tangent of the path
+//! (`System::tangent_predictor`; the prescribed end moves interpolated linearly
+//! in arc length along each rod if that starts closer to equilibrium).
+//!
+//! Straight rods under prescribed shortening: the straight state is singular
+//! (lateral motion changes lengths only at second order), so on the first step a
+//! rod that is straight and whose fixed ends approach each other gets a seed
+//! w(s) = A sin^2(pi s/L) along its first edge's d1, with A = (2/pi) sqrt(Delta L),
+//! the amplitude whose shortening equals the step's Delta (a documented rule).
+//!
+//! A step that changes the regime of the density (the Sadowsky ribbon's
+//! |kappa1| = |Omega| line) is bisected up to 3 times, so steps bracket the kink.
+//!
+//! `on_saddle: leave`: a converged state with negative eigenvalues is left along
+//! its lowest mode (inverse iteration from a fixed start vector), scaled to a
+//! largest displacement of 1e-2 L, with the sign that lowers the energy (plus if
+//! equal), and re-converged at the same lambda by descent; the saddle is recorded.
+//! With `leave`, a step on which Newton fails is retried by descent from the
+//! same predictor (a branch of stable states may end at a bifurcation).
+
+mod predictor;
+mod record;
+mod saddle;
+mod steps;
+
+pub use record::record;
+
+use crate::response::Reaction;
+use crate::solver::{Mode, NewtonOptions, SolverFailure, System};
+use crate::structure::State;
+use std::time::Instant;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnSaddle {
+    Stay,
+    Leave,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Predictor {
+    Secant,
+    None,
+}
+
+/// The solver of each step's equilibrium.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Sparse Newton on the KKT system (exact Hessian, line search).
+    Newton,
+    /// L-BFGS on the augmented Lagrangian (method of multipliers).
+    Lbfgs,
+}
+
+#[derive(Clone, Debug)]
+pub struct ContinuationOptions {
+    pub steps: usize,
+    pub newton: NewtonOptions,
+    pub on_saddle: OnSaddle,
+    pub predictor: Predictor,
+    pub min_eigenvalue: bool,
+    /// Halvings allowed before giving up.
+    pub max_halvings: u32,
+    /// Newton (default) or L-BFGS for each step's equilibrium.
+    pub method: Method,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LeftSaddle {
+    pub negative_eigenvalues: usize,
+    pub energy: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct StepRecord {
+    pub lambda: f64,
+    pub energy: f64,
+    pub iterations: usize,
+    pub residual: f64,
+    pub residual_history: Vec<f64>,
+    /// The residual's round-off floor, when Newton stopped on it above the tolerance.
+    pub residual_floor: Option<f64>,
+    pub constraint_violation: f64,
+    pub negative_eigenvalues: usize,
+    pub zero_eigenvalues: usize,
+    pub min_eigenvalue: Option<f64>,
+    pub reactions: Vec<Reaction>,
+    pub force: Option<f64>,
+    pub end_forces: Vec<[f64; 3]>,
+    /// Per joint, per rod: force and moment the joint exerts on the rod.
+    pub joint_reactions: Vec<[[f64; 6]; 2]>,
+    pub left_saddle: Option<LeftSaddle>,
+    pub seconds: f64,
+}
+
+/// Why a continuation stopped before lambda = 1. `Display` gives the message
+/// written to results.json's `failure`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Failure {
+    /// The step to `target` failed at the smallest step the halving allows.
+    StepFailed {
+        /// The lambda the failed step aimed at.
+        target: f64,
+        /// The step length at the last attempt (the grid step / 2^max_halvings).
+        step: f64,
+        /// Failed attempts in a row, the last one included.
+        consecutive: usize,
+        /// Why the solver failed at the last attempt.
+        cause: SolverFailure,
+    },
+    /// The per-step observer asked to stop (SIGINT or SIGTERM in `rodnet run`).
+    Interrupted,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::StepFailed {
+                target,
+                step,
+                consecutive,
+                cause,
+            } => write!(
+                f,
+                "step to lambda = {target:.6} failed at the minimum step {step:.3e} ({consecutive} consecutive failures): {cause}"
+            ),
+            Self::Interrupted => write!(f, "interrupted"),
+        }
+    }
+}
+
+impl std::error::Error for Failure {}
+
+pub struct Outcome {
+    pub steps: Vec<StepRecord>,
+    pub state: State,
+    pub failure: Option<Failure>,
+    pub symbolic_factorizations: usize,
+}
+
+/// Run the continuation; `on_step` sees every accepted step (for incremental output).
+pub fn run(
+    sys: &mut System,
+    mut st: State,
+    opts: &ContinuationOptions,
+    mut on_step: impl FnMut(&State, &StepRecord, &[StepRecord]) -> bool,
+) -> Outcome {
+    let s = sys.s;
+    let mut control = steps::StepControl::new(opts.steps, opts.max_halvings);
+    let mut prev: Option<State> = None;
+    let mut prev2: Option<State> = None;
+    let mut steps: Vec<StepRecord> = Vec::new();
+    let mut failure = None;
+    // equilibrate the initial state at its own lambda first (it is one already
+    // when the rods are stress-free in it); the tangent predictor then starts
+    // from an equilibrium. If this fails, the first step does it.
+    if opts.method == Method::Newton {
+        let (sol, rep) = sys.solve(st.clone(), &opts.newton, Mode::Equilibrium);
+        if rep.converged {
+            st = sol;
+        }
+    }
+    // the regime count of the current state (kept, not recomputed per attempt)
+    let mut st_degenerate = steps::degenerate_cells(s, &st);
+    while st.lambda < 1.0 - 1e-14 {
+        let t0 = Instant::now();
+        // next target: not past the next grid point
+        let target = control.target(st.lambda);
+        let mut trial = predictor::predict(
+            sys,
+            &st,
+            prev.as_ref(),
+            prev2.as_ref(),
+            target,
+            opts.predictor,
+            prev.is_none() && steps.is_empty(),
+        );
+        trial.set_lambda(s, target);
+        // `leave`: a branch of stable states may end (it merges with another at a
+        // bifurcation); when Newton cannot follow it, descend to a minimum instead
+        let descent_start = (opts.on_saddle == OnSaddle::Leave && opts.method == Method::Newton)
+            .then(|| trial.clone());
+        let (mut sol, mut rep) = match opts.method {
+            Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
+            Method::Lbfgs => crate::solver::lbfgs::solve(sys, trial, &opts.newton),
+        };
+        let mut descended = false;
+        if let (false, Some(start)) = (rep.converged, descent_start) {
+            let (s2, r2) = sys.solve(start, &opts.newton, Mode::Descent);
+            if r2.converged {
+                (sol, rep, descended) = (s2, r2, true);
+            }
+        }
+        if !rep.converged {
+            if control.at_minimum() {
+                failure = Some(Failure::StepFailed {
+                    target,
+                    step: control.step(),
+                    consecutive: control.failures(),
+                    // every unconverged return of the solvers names its reason
+                    cause: rep
+                        .failure
+                        .clone()
+                        .unwrap_or(SolverFailure::IterationLimit {
+                            iterations: rep.iterations,
+                            residual: rep.residuals.last().copied().unwrap_or(f64::NAN),
+                        }),
+                });
+                break;
+            }
+            control.failed();
+            continue;
+        }
+        // resolve a change of regime of the density (the Sadowsky kink) by
+        // bisecting the step that crosses it
+        if control.can_bisect_kink() && steps::degenerate_cells(s, &sol) != st_degenerate {
+            control.bisect();
+            continue;
+        }
+        control.converged();
+        let mut rec = record(sys, &sol, opts, rep.evaluation.take());
+        let mut iterations = rep.iterations;
+        let mut history = rep.residuals.clone();
+        if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
+            let saddle = LeftSaddle {
+                negative_eigenvalues: rec.negative_eigenvalues,
+                energy: rec.energy,
+            };
+            if let Some(left) = saddle::leave_saddle(sys, &sol, opts) {
+                sol = left;
+                rec = record(sys, &sol, opts, None);
+                rec.left_saddle = Some(saddle);
+                iterations += 1;
+                history.push(rec.residual);
+                // the secant through a jump is meaningless: restart the predictor here
+                prev = None;
+                prev2 = None;
+            }
+        }
+        rec.iterations = iterations;
+        // the solver's own floor (L-BFGS) may lie above the round-off floor
+        rec.residual_floor = rec.residual_floor.map(|f| f.max(rep.floor));
+        rec.residual_history = history;
+        rec.seconds = t0.elapsed().as_secs_f64();
+        let jumped = rec.left_saddle.is_some() || descended;
+        if !jumped {
+            prev2 = prev.take();
+            prev = Some(st.clone());
+        }
+        st = sol;
+        st_degenerate = steps::degenerate_cells(s, &st);
+        steps.push(rec);
+        if !on_step(&st, steps.last().unwrap(), &steps) {
+            failure = Some(Failure::Interrupted);
+            break;
+        }
+        if jumped {
+            prev = None;
+            prev2 = None;
+        }
+        control.accepted();
+    }
+    Outcome {
+        steps,
+        state: st,
+        failure,
+        symbolic_factorizations: sys.symbolic_factorizations(),
+    }
+}

@@ -1,0 +1,186 @@
+//! The predictor of each continuation step: the quadratic through the last
+//! three converged states, the secant through two, or on the first step (and
+//! after a jump) the tangent of the path, with the seed for straight rods
+//! under shortening (see the module doc of [`super`]).
+
+use super::Predictor;
+use crate::geometry::rotation::log_map;
+use crate::solver::System;
+use crate::structure::{State, Structure};
+
+/// The predicted state for the step from `st` to `target`, given the last two
+/// converged states on the branch (`prev`, `prev2`, None after a jump), and
+/// whether this is the continuation's first step. Prescribed values are set
+/// to `target` by the caller.
+pub(super) fn predict(
+    sys: &mut System,
+    st: &State,
+    prev: Option<&State>,
+    prev2: Option<&State>,
+    target: f64,
+    predictor: Predictor,
+    first: bool,
+) -> State {
+    let s = sys.s;
+    let mut trial = st.clone();
+    if predictor == Predictor::Secant {
+        match prev {
+            Some(p) => {
+                let (x, h1) = (target - st.lambda, st.lambda - p.lambda);
+                // quadratic through the last three converged states (Newton's
+                // divided differences), or the secant through two
+                let (dq, dm) = match prev2 {
+                    Some(p2) => {
+                        let h2 = p.lambda - p2.lambda;
+                        let span = st.lambda - p2.lambda;
+                        let c1 = x / h1 + x * (x + h1) / (span * h1);
+                        let c2 = -x * (x + h1) / (span * h2);
+                        let (a, am) = secant(s, p, st, c1);
+                        let (b, bm) = secant(s, p2, p, c2);
+                        (
+                            a.iter().zip(&b).map(|(u, v)| u + v).collect::<Vec<_>>(),
+                            am.iter().zip(&bm).map(|(u, v)| u + v).collect::<Vec<_>>(),
+                        )
+                    }
+                    None => secant(s, p, st, x / h1),
+                };
+                trial = st.apply(s, &dq);
+                for (m, d) in trial.multipliers.iter_mut().zip(dm) {
+                    *m += d;
+                }
+            }
+            None => {
+                // the tangent, unless the simple predictor starts closer to
+                // equilibrium (near a singular state the tangent can be huge)
+                let mut simple = st.apply(s, &first_predictor(s, st, target));
+                simple.set_lambda(s, target);
+                trial = match sys.tangent_predictor(st, target) {
+                    Some(t) => {
+                        let t = t.apply(s, &straight_seed(s, st, target));
+                        if sys.residual_norm(&t) <= sys.residual_norm(&simple) {
+                            t
+                        } else {
+                            simple
+                        }
+                    }
+                    None => simple,
+                }
+            }
+        }
+    } else if first {
+        // even without a predictor the straight-rod seed is needed
+        trial = st.apply(s, &first_predictor(s, st, target));
+    }
+    trial
+}
+
+/// Full-DOF secant increment from `prev` to `cur`, times `ratio`, on the unknowns
+/// (prescribed coordinates and rotations are set by `State::set_lambda`); multipliers too.
+fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Vec<f64>) {
+    let d = &s.dofs;
+    let mut dq = vec![0.0; d.n_full()];
+    for p in 0..s.n_points {
+        for k in 0..3 {
+            dq[d.pos(p, k)] = ratio * (cur.x[p][k] - prev.x[p][k]);
+        }
+    }
+    for e in 0..s.edges.len() {
+        dq[d.theta(e)] = ratio * (cur.theta[e] - prev.theta[e]);
+    }
+    for b in 0..s.bodies.len() {
+        let f = cur.body_frames[b];
+        let w = log_map(&(f * prev.body_frames[b].transpose()));
+        let wb = f.transpose() * w;
+        // only free rotation components: prescribed ones follow `set_lambda`
+        for k in 0..3 {
+            if d.unknown[d.body(b, k)].is_some() {
+                dq[d.body(b, k)] = ratio * wb[k];
+            }
+        }
+        dq[d.body(b, 3)] = ratio * (cur.pin_angles[b] - prev.pin_angles[b]);
+    }
+    let dm = cur
+        .multipliers
+        .iter()
+        .zip(&prev.multipliers)
+        .map(|(c, p)| ratio * (c - p))
+        .collect();
+    (dq, dm)
+}
+
+/// The prescribed moves from `st` to `lambda` at one point.
+fn prescribed_move(s: &Structure, point: usize, dl: f64) -> nalgebra::Vector3<f64> {
+    let mut v = nalgebra::Vector3::zeros();
+    for p in &s.prescribed {
+        if p.dof / 3 == point {
+            v[p.dof % 3] = dl * p.delta;
+        }
+    }
+    v
+}
+
+/// Fallback first-step predictor (when the tangent cannot be formed): prescribed
+/// end moves interpolated linearly in arc length along each rod, plus the seed
+/// for straight rods under shortening.
+fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
+    let d = &s.dofs;
+    let mut dq = straight_seed(s, st, lambda);
+    let dl = lambda - st.lambda;
+    for rod in &s.rods {
+        let (p0, p1) = (rod.points[0], *rod.points.last().unwrap());
+        let (u0, u1) = (prescribed_move(s, p0, dl), prescribed_move(s, p1, dl));
+        for (i, &p) in rod.points.iter().enumerate() {
+            let t = rod.s_nodes[i] / rod.length;
+            let u = u0 * (1.0 - t) + u1 * t;
+            for k in 0..3 {
+                if d.unknown[d.pos(p, k)].is_some() {
+                    dq[d.pos(p, k)] += u[k];
+                }
+            }
+        }
+    }
+    dq
+}
+
+/// The seed for a straight rod whose fixed ends approach each other (module doc):
+/// the straight state is singular, so the tangent has no lateral part.
+fn straight_seed(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
+    let d = &s.dofs;
+    let mut dq = vec![0.0; d.n_full()];
+    let dl = lambda - st.lambda;
+    for (r, rod) in s.rods.iter().enumerate() {
+        let (p0, p1) = (rod.points[0], *rod.points.last().unwrap());
+        let (u0, u1) = (prescribed_move(s, p0, dl), prescribed_move(s, p1, dl));
+        let len = rod.length;
+        let straight = s
+            .stencils
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| x.rod == r)
+            .all(|(i, _)| {
+                let k = st.strains(s, i);
+                k[0].abs() + k[1].abs() < 1e-12 / len
+            });
+        let fixed = |p: usize| (0..3).all(|k| d.unknown[d.pos(p, k)].is_none());
+        if straight && fixed(p0) && fixed(p1) {
+            let before = (st.x[p1] - st.x[p0]).norm();
+            let after = (st.x[p1] + u1 - st.x[p0] - u0).norm();
+            let shortening = before - after;
+            if shortening > 0.0 {
+                let amp = 2.0 / std::f64::consts::PI * (shortening * len).sqrt();
+                let e0 = rod.edges[0];
+                let dir = st.u_ref[e0] * st.theta[e0].cos()
+                    + st.t_ref[e0].cross(&st.u_ref[e0]) * st.theta[e0].sin();
+                for (i, &p) in rod.points.iter().enumerate() {
+                    let w = amp * (std::f64::consts::PI * rod.s_nodes[i] / len).sin().powi(2);
+                    for k in 0..3 {
+                        if d.unknown[d.pos(p, k)].is_some() {
+                            dq[d.pos(p, k)] += w * dir[k];
+                        }
+                    }
+                }
+            }
+        }
+    }
+    dq
+}

@@ -1,0 +1,53 @@
+//! The record of a converged step: energy, residual, the inertia of the
+//! reduced Hessian (with the zero band widened by the residual), reactions,
+//! the force conjugate to the prescribed motion, end forces and joint reactions.
+
+use super::{ContinuationOptions, StepRecord};
+use crate::response;
+use crate::solver::System;
+use crate::structure::State;
+use crate::system::{Evaluation, Order};
+
+/// Post-processing of a converged state; `ev` is its evaluation with Hessians
+/// when the solver has it (else it is evaluated here).
+pub fn record(
+    sys: &mut System,
+    st: &State,
+    opts: &ContinuationOptions,
+    ev: Option<Evaluation>,
+) -> StepRecord {
+    let s = sys.s;
+    let ev = ev.unwrap_or_else(|| sys.evaluate(st, Order::Hessian));
+    let g = sys.lagrangian_gradient(&ev, &st.multipliers, 0.0);
+    let reactions = response::reactions(s, st, &g);
+    let force = response::move_force(s, &reactions);
+    let r = sys.residual(&ev, &st.multipliers);
+    let band = sys.zero_band(&r);
+    let (neg, zero) = sys.inertia_within(&ev, &st.multipliers, band);
+    let min_eigenvalue = if opts.min_eigenvalue {
+        sys.min_eigenvalue(&ev, &st.multipliers)
+    } else {
+        None
+    };
+    let residual = r.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+    let residual_floor = (residual > opts.newton.tolerance).then(|| sys.residual_floor(st, &ev));
+    let grads = response::rod_gradients(s, &ev, &sys.layout);
+    StepRecord {
+        lambda: st.lambda,
+        energy: ev.energy,
+        iterations: 0,
+        residual,
+        residual_history: vec![],
+        residual_floor,
+        constraint_violation: response::inextensibility_violation(s, st),
+        negative_eigenvalues: neg,
+        zero_eigenvalues: zero,
+        min_eigenvalue,
+        reactions,
+        force,
+        end_forces: response::end_forces(s, st, &ev, &grads),
+        joint_reactions: response::joint_reactions(s, st, &ev, &grads),
+        left_saddle: None,
+        seconds: 0.0,
+    }
+}
