@@ -1,7 +1,11 @@
 //! Elastic energies: the material models (energy densities in the paper's
-//! curvatures) and the discrete bending-twist stencil between two frames.
+//! curvatures), the discrete bending-twist stencil between two frames, and
+//! energy terms as plug-ins ([`term::EnergyTerm`]; the distributed dead load
+//! is one, in [`distributed`]).
 
+pub mod distributed;
 pub mod jet;
 pub mod model;
 pub mod scalar;
 pub mod stencil;
+pub mod term;

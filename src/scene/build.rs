@@ -2,6 +2,7 @@
 
 use super::format::*;
 use super::load::SceneError;
+use crate::energy::distributed::EdgeLoad;
 use crate::energy::model::Material;
 use crate::geometry::curves::Curve;
 use crate::structure::build::{
@@ -141,11 +142,18 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
     let loads: Vec<LoadSpec> = scene
         .loads
         .iter()
-        .map(|l| LoadSpec {
-            rod: index(&l.rod),
-            at_end: l.end == End::End,
-            force: v3(&l.force),
+        .filter_map(|l| {
+            Some(LoadSpec {
+                rod: index(&l.rod),
+                at_end: l.end? == End::End,
+                force: v3(l.force.as_ref()?),
+            })
         })
+        .collect();
+    let distributed: Vec<(usize, Vector3<f64>)> = scene
+        .loads
+        .iter()
+        .filter_map(|l| Some((index(&l.rod), v3(l.distributed.as_ref()?))))
         .collect();
     let joints: Vec<JointSpec> = scene
         .joints
@@ -166,7 +174,7 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
     } else {
         "joints"
     };
-    build_network(&Network {
+    let (mut s, st) = build_network(&Network {
         rods: specs,
         joints,
         supports,
@@ -175,7 +183,13 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         rest,
         remove_free_translations: false,
     })
-    .map_err(|e| SceneError::new(at, e.to_string()))
+    .map_err(|e| SceneError::new(at, e.to_string()))?;
+    for (r, q) in distributed {
+        for term in EdgeLoad::on_rod(&s, r, q) {
+            s.add_term(std::sync::Arc::new(term));
+        }
+    }
+    Ok((s, st))
 }
 
 /// A rod whose two ends are both fixed in some components cannot have them

@@ -208,9 +208,16 @@ pub struct SupportDef {
 #[serde(deny_unknown_fields)]
 pub struct LoadDef {
     pub rod: String,
-    pub end: End,
-    /// Dead force at lambda = 1.
-    pub force: [f64; 3],
+    /// With `force`: the rod end the force acts at.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end: Option<End>,
+    /// Dead force at lambda = 1 (at `end`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<[f64; 3]>,
+    /// Instead of `end` and `force`: a uniform dead load per unit length on the
+    /// whole rod at lambda = 1, in world axes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distributed: Option<[f64; 3]>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]

@@ -387,7 +387,26 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
     for (i, ld) in s.loads.iter().enumerate() {
         let at = format!("loads[{i}]");
         find(format!("{at}.rod"), &ld.rod)?;
-        finite3(&format!("{at}.force"), &ld.force)?;
+        match (&ld.end, &ld.force, &ld.distributed) {
+            (Some(_), Some(f), None) => finite3(&format!("{at}.force"), f)?,
+            (None, None, Some(q)) => finite3(&format!("{at}.distributed"), q)?,
+            (_, _, Some(_)) => {
+                return err(
+                    format!("{at}.distributed"),
+                    "a distributed load acts on the whole rod: give it without `end` and `force`",
+                )
+            }
+            (None, _, None) => return err(
+                format!("{at}.end"),
+                "give `end` and `force` (a force at a rod end) or `distributed` (per unit length)",
+            ),
+            (Some(_), None, None) => {
+                return err(
+                    format!("{at}.force"),
+                    "a load at a rod end needs its `force`",
+                )
+            }
+        }
     }
     for (i, j) in s.joints.iter().enumerate() {
         let at = format!("joints[{i}]");

@@ -351,3 +351,233 @@ fn kkt_ordering(p: &Pattern) -> Vec<usize> {
     out.extend(orphans);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    //! Factorization, solve and negative pivots on small KKT matrices of known
+    //! inertia, on each of the two paths faer chooses between by the flops per
+    //! factor nonzero ([`SUPERNODAL_THRESHOLD`], 10): a banded matrix (about 2.5)
+    //! is factored simplicially, a dense 40 x 40 block (about 14) supernodally;
+    //! each test asserts the path it exercises.
+    use super::*;
+    use crate::testing::SplitMix64;
+    use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+    /// A symmetric KKT matrix [[K, A^T], [A, 0]] with n unknowns, given densely.
+    struct Kkt {
+        n: usize,
+        dense: DMatrix<f64>,
+    }
+
+    impl Kkt {
+        /// The pattern (the nonzeros of the upper triangle) and its values.
+        fn pattern(&self) -> (Pattern, Vec<f64>) {
+            let dim = self.dense.nrows();
+            let entries: Vec<(usize, usize)> = (0..dim)
+                .flat_map(|j| (0..=j).map(move |i| (i, j)))
+                .filter(|&(i, j)| self.dense[(i, j)] != 0.0)
+                .collect();
+            let p = Pattern::new(dim, self.n, entries.into_iter());
+            let mut vals = vec![0.0; p.row_idx.len()];
+            for j in 0..dim {
+                for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+                    vals[k] = self.dense[(p.row_idx[k], j)];
+                }
+            }
+            (p, vals)
+        }
+
+        fn factored(&self) -> (Factorization, Vec<f64>) {
+            let (p, vals) = self.pattern();
+            let mut f = Factorization::new(p);
+            f.factor(&vals).expect("factorization");
+            (f, vals)
+        }
+
+        fn negative_eigenvalues(&self) -> usize {
+            let e = SymmetricEigen::new(self.dense.clone()).eigenvalues;
+            e.iter().filter(|&&x| x < 0.0).count()
+        }
+
+        /// Pin unknown `u` with a new constraint row e_u.
+        fn pinned(mut self, pins: &[usize]) -> Self {
+            let (n, m) = (self.n, self.dense.nrows() - self.n);
+            let dim = n + m + pins.len();
+            let mut d = DMatrix::zeros(dim, dim);
+            d.view_mut((0, 0), (n + m, n + m)).copy_from(&self.dense);
+            for (c, &u) in pins.iter().enumerate() {
+                d[(u, n + m + c)] = 1.0;
+                d[(n + m + c, u)] = 1.0;
+            }
+            self.dense = d;
+            self
+        }
+    }
+
+    fn supernodal(f: &Factorization) -> bool {
+        matches!(f.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))
+    }
+
+    /// tridiag(-1, 2 - sigma, -1) on 12 unknowns, its two end unknowns pinned by
+    /// constraint rows: the reduced Hessian is tridiag(-1, 2, -1) - sigma I on the
+    /// 10 interior unknowns (Dirichlet ends), eigenvalues 2 - 2 cos(k pi/11) - sigma.
+    const TRIDIAGONAL: usize = 12;
+    fn bordered_tridiagonal(sigma: f64) -> Kkt {
+        let n = TRIDIAGONAL;
+        let dense = DMatrix::from_fn(n, n, |i, j| match i.abs_diff(j) {
+            0 => 2.0 - sigma,
+            1 => -1.0,
+            _ => 0.0,
+        });
+        Kkt { n, dense }.pinned(&[0, n - 1])
+    }
+
+    /// A dense 40 x 40 K = diag(+-(25 + i)) + E, E symmetric with entries in
+    /// [-0.5, 0.5] (deterministic), negative diagonal at `NEGATIVE`: by
+    /// Gershgorin (radius at most 19.5 < 25) every principal submatrix has as many
+    /// negative eigenvalues as negative diagonal entries. Three unknowns pinned
+    /// (one of them negative): the reduced Hessian, K without those rows and
+    /// columns, has 6 negative eigenvalues.
+    const DENSE: usize = 40;
+    const NEGATIVE: [usize; 7] = [1, 5, 12, 19, 26, 33, 38];
+    const DENSE_PINS: [usize; 3] = [5, 8, 30];
+    fn dense_kkt() -> Kkt {
+        let n = DENSE;
+        let mut g = SplitMix64(13);
+        let mut dense = DMatrix::zeros(n, n);
+        for j in 0..n {
+            for i in 0..j {
+                let e = g.uniform(-0.5, 0.5);
+                dense[(i, j)] = e;
+                dense[(j, i)] = e;
+            }
+            let d = 25.0 + j as f64;
+            dense[(j, j)] = if NEGATIVE.contains(&j) { -d } else { d };
+        }
+        Kkt { n, dense }.pinned(&DENSE_PINS)
+    }
+
+    /// Simplicial path: for shifts sigma across the spectrum (counts 0 to 10),
+    /// negative pivots = constraints + #{k: 2 - 2 cos(k pi/11) < sigma}, equal to
+    /// the dense eigenvalue count of the whole KKT matrix; one symbolic analysis,
+    /// one numeric factorization per shift. Each sigma is at least 0.024 from
+    /// every eigenvalue of a tridiagonal block of 1 to 12 unknowns (where an
+    /// LDL^T without pivoting meets a zero pivot, e.g. sigma = 1).
+    #[test]
+    fn simplicial_path_counts_the_negative_pivots_of_a_bordered_tridiagonal() {
+        let sigmas = [
+            -0.5, 0.293, 0.638, 1.085, 1.432, 1.879, 2.568, 2.915, 3.362, 3.707, 4.599,
+        ];
+        let (p, _) = bordered_tridiagonal(0.0).pattern();
+        let mut f = Factorization::new(p);
+        assert!(!supernodal(&f), "banded matrix factored supernodally");
+        for (k, &sigma) in sigmas.iter().enumerate() {
+            let kkt = bordered_tridiagonal(sigma);
+            let (_, vals) = kkt.pattern();
+            f.factor(&vals).expect("factorization");
+            let interior = TRIDIAGONAL - 2;
+            let below = (1..=interior)
+                .filter(|&j| 2.0 - 2.0 * (j as f64 * PI_F / (interior + 1) as f64).cos() < sigma)
+                .count();
+            assert_eq!(below, k, "sigma {sigma}");
+            assert_eq!(f.negative_pivots(), 2 + below, "sigma {sigma}");
+            assert_eq!(kkt.negative_eigenvalues(), 2 + below, "sigma {sigma}");
+            assert_eq!((f.symbolic_count, f.numeric_count), (1, k + 1));
+        }
+    }
+
+    const PI_F: f64 = std::f64::consts::PI;
+
+    /// Supernodal path: the dense block's negative pivots are the 3 constraints
+    /// plus the reduced Hessian's 6 negative eigenvalues (and the dense count).
+    #[test]
+    fn supernodal_path_counts_the_negative_pivots_of_a_dense_kkt_matrix() {
+        let kkt = dense_kkt();
+        let (f, _) = kkt.factored();
+        assert!(supernodal(&f), "dense matrix factored simplicially");
+        let reduced = NEGATIVE.iter().filter(|i| !DENSE_PINS.contains(i)).count();
+        assert_eq!(reduced, 6);
+        assert_eq!(f.negative_pivots(), DENSE_PINS.len() + reduced);
+        assert_eq!(kkt.negative_eigenvalues(), DENSE_PINS.len() + reduced);
+    }
+
+    /// solve against a dense LU solution on both paths (indefinite matrices, the
+    /// tridiagonal at sigma = 1.085, between its third and fourth eigenvalues).
+    /// Measured max difference relative to the largest component: 8.2e-16
+    /// (simplicial), 4.9e-17 (supernodal); asserted to 3e-15 (3x the larger).
+    #[test]
+    fn solve_matches_the_dense_solution_on_both_paths() {
+        let mut g = SplitMix64(7);
+        for (name, kkt, path) in [
+            ("simplicial", bordered_tridiagonal(1.085), false),
+            ("supernodal", dense_kkt(), true),
+        ] {
+            let (mut f, vals) = kkt.factored();
+            assert_eq!(supernodal(&f), path, "{name}");
+            let dim = kkt.dense.nrows();
+            let rhs: Vec<f64> = (0..dim).map(|_| g.uniform(-1.0, 1.0)).collect();
+            let x = f.solve(&vals, &rhs);
+            let exact = kkt
+                .dense
+                .clone()
+                .lu()
+                .solve(&DVector::from_vec(rhs.clone()))
+                .expect("dense solve");
+            let scale = exact.amax();
+            let err = x
+                .iter()
+                .zip(exact.iter())
+                .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()))
+                / scale;
+            eprintln!("{name}: solve relative difference {err:e}");
+            assert!(err <= 3e-15, "{name}: {err:e}");
+        }
+    }
+
+    /// kkt_ordering: a permutation of all indices; each multiplier right after
+    /// the last (in the elimination order) of the unknowns it touches, or at the
+    /// end if it touches none.
+    #[test]
+    fn kkt_ordering_places_each_multiplier_after_its_last_unknown() {
+        let n = 10;
+        // constraints: the unknowns each touches (the fourth touches none)
+        let touches: [&[usize]; 5] = [&[2, 5, 7], &[0], &[3, 4], &[], &[7, 2, 9]];
+        let dim = n + touches.len();
+        let mut entries: Vec<(usize, usize)> = (0..n - 1).map(|i| (i, i + 1)).collect();
+        entries.extend(
+            touches
+                .iter()
+                .enumerate()
+                .flat_map(|(c, us)| us.iter().map(move |&u| (u, n + c))),
+        );
+        let p = Pattern::new(dim, n, entries.into_iter());
+        let perm = kkt_ordering(&p);
+        let mut seen = perm.clone();
+        seen.sort_unstable();
+        assert_eq!(
+            seen,
+            (0..dim).collect::<Vec<_>>(),
+            "not a permutation: {perm:?}"
+        );
+        let mut pos = vec![0; dim];
+        for (k, &v) in perm.iter().enumerate() {
+            pos[v] = k;
+        }
+        for (c, us) in touches.iter().enumerate() {
+            let at = pos[n + c];
+            match us.iter().map(|&u| pos[u]).max() {
+                Some(last) => {
+                    assert!(at > last, "multiplier {c} before an unknown: {perm:?}");
+                    assert!(
+                        perm[last + 1..at].iter().all(|&v| v >= n),
+                        "an unknown between multiplier {c} and its last unknown: {perm:?}"
+                    );
+                }
+                None => assert!(
+                    perm[at..].iter().all(|&v| v >= n),
+                    "orphan multiplier {c} not at the end: {perm:?}"
+                ),
+            }
+        }
+    }
+}

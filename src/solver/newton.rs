@@ -110,8 +110,13 @@ impl<'a> System<'a> {
             us.dedup();
             us
         };
-        for st in &layout.stencils {
-            let us = unknowns_of(&st.dofs);
+        for st in layout
+            .stencils
+            .iter()
+            .map(|st| &st.dofs[..])
+            .chain(s.terms.iter().map(|t| t.dofs()))
+        {
+            let us = unknowns_of(st);
             for &a in &us {
                 for &b in &us {
                     if a <= b {
@@ -765,6 +770,90 @@ mod tests {
     #[test]
     fn assembled_derivatives_match_finite_differences() {
         let (s, st) = sample();
+        check_assembled_derivatives(&s, &st);
+    }
+
+    /// A nonlinear test term: E = k/4 (|x_a - x_b|^2 - r^2)^2 + c theta^2 x_a,z,
+    /// coupling two points' positions and an edge angle.
+    #[derive(Debug)]
+    struct Spring {
+        dofs: [usize; 7],
+        k: f64,
+        r: f64,
+        c: f64,
+    }
+
+    impl crate::energy::term::EnergyTerm for Spring {
+        fn dofs(&self) -> &[usize] {
+            &self.dofs
+        }
+        fn evaluate(
+            &self,
+            q: &[f64],
+            _lambda: f64,
+            grad: Option<&mut [f64]>,
+            hess: Option<&mut [f64]>,
+        ) -> f64 {
+            let d = [q[0] - q[3], q[1] - q[4], q[2] - q[5]];
+            let u = d.iter().map(|v| v * v).sum::<f64>() - self.r * self.r;
+            let th = q[6];
+            if let Some(g) = grad {
+                for i in 0..3 {
+                    g[i] = self.k * u * d[i];
+                    g[3 + i] = -self.k * u * d[i];
+                }
+                g[2] += self.c * th * th;
+                g[6] = 2.0 * self.c * th * q[2];
+            }
+            if let Some(h) = hess {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let v = self.k * (2.0 * d[i] * d[j] + if i == j { u } else { 0.0 });
+                        h[i * 7 + j] = v;
+                        h[(3 + i) * 7 + 3 + j] = v;
+                        h[i * 7 + 3 + j] = -v;
+                        h[(3 + i) * 7 + j] = -v;
+                    }
+                }
+                h[2 * 7 + 6] = 2.0 * self.c * th;
+                h[6 * 7 + 2] = 2.0 * self.c * th;
+                h[6 * 7 + 6] = 2.0 * self.c * q[2];
+            }
+            0.25 * self.k * u * u + self.c * th * th * q[2]
+        }
+    }
+
+    /// The assembled derivatives with an energy term added (`Structure::add_term`):
+    /// its gradient and Hessian reach the Lagrangian's through the chain rule,
+    /// a clamped point's DOFs included.
+    #[test]
+    fn assembled_derivatives_with_an_energy_term_match_finite_differences() {
+        let (mut s, st) = sample();
+        let (a, b) = (0, 4);
+        let d = &s.dofs;
+        let dofs = [
+            d.pos(a, 0),
+            d.pos(a, 1),
+            d.pos(a, 2),
+            d.pos(b, 0),
+            d.pos(b, 1),
+            d.pos(b, 2),
+            d.theta(2),
+        ];
+        let term = Spring {
+            dofs,
+            k: 2.3,
+            r: 0.2,
+            c: 0.7,
+        };
+        let (eg, eh) = crate::energy::term::finite_difference_error(
+            &term,
+            &dofs.map(|f| st.q(&s, f)),
+            0.7,
+            1e-5,
+        );
+        assert!(eg <= 1e-8 && eh <= 1e-8, "{eg:e} {eh:e}");
+        s.add_term(std::sync::Arc::new(term));
         check_assembled_derivatives(&s, &st);
     }
 

@@ -94,6 +94,9 @@ const PARTS: usize = 16;
 pub struct Scatter {
     nnz: usize,
     stencil_terms: Vec<Vec<HessianTerm>>,
+    /// Per energy term of the structure (`Structure::terms`): (slot, entry of its
+    /// n x n local Hessian, chain-rule coefficient), added serially in term order.
+    energy_terms: Vec<Vec<(usize, usize, f64)>>,
     /// Per constraint: its Jacobian entries (p = local index), by slot.
     jacobian: Vec<Vec<ConstraintTerm>>,
     /// Per constraint: its Hessian entries (p, q local indices), by slot.
@@ -202,6 +205,29 @@ impl Scatter {
             jacobian.push(a);
             hessian.push(h);
         }
+        let energy_terms = s
+            .terms
+            .iter()
+            .map(|t| {
+                let dofs = t.dofs();
+                let n = dofs.len();
+                let unknowns: Vec<Vec<(usize, f64)>> =
+                    dofs.iter().map(|&f| d.unknown_terms(f)).collect();
+                let mut out = Vec::new();
+                for a in 0..n {
+                    for b in 0..n {
+                        for &(u, cu) in &unknowns[a] {
+                            for &(w, cw) in &unknowns[b] {
+                                if u <= w {
+                                    out.push((pattern.slot(u, w), a * n + b, cu * cw));
+                                }
+                            }
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
         let diag = (0..pattern.dim).map(|i| pattern.slot(i, i)).collect();
         let nnz = pattern.row_idx.len();
         let parts = (0..n_parts)
@@ -218,6 +244,7 @@ impl Scatter {
         Scatter {
             nnz,
             stencil_terms,
+            energy_terms,
             jacobian,
             hessian,
             diag,
@@ -281,6 +308,11 @@ impl Scatter {
         } else {
             for (part, out) in self.parts.iter().zip(chunks) {
                 fill(part, out);
+            }
+        }
+        for (terms, h) in self.energy_terms.iter().zip(&ev.term_hessians) {
+            for &(slot, kl, c) in terms {
+                v[slot] += c * h[kl];
             }
         }
         for (i, &m) in metric.iter().enumerate() {

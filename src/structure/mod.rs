@@ -15,7 +15,9 @@ pub mod state;
 pub mod symmetry;
 
 use crate::energy::model::Material;
+use crate::energy::term::EnergyTerm;
 use nalgebra::{Matrix3, Vector3};
+use std::sync::Arc;
 
 pub use constraints::Constraint;
 pub use dofs::{DofKind, DofMap};
@@ -138,4 +140,17 @@ pub struct Structure {
     /// A cyclic symmetry of the structure and its initial state, with the cell
     /// Newton solves on while the state stays symmetric (`symmetry`).
     pub symmetry: Option<Box<symmetry::SymmetryCell>>,
+    /// Energy terms added to the built structure ([`Structure::add_term`]),
+    /// beyond its stencils and point loads.
+    pub terms: Vec<Arc<dyn EnergyTerm>>,
+}
+
+impl Structure {
+    /// Add an energy term (its DOFs are this structure's full DOFs). The
+    /// structure is then solved whole: its symmetry cell, if any, is dropped,
+    /// since the term's own symmetry is not known.
+    pub fn add_term(&mut self, term: Arc<dyn EnergyTerm>) {
+        self.symmetry = None;
+        self.terms.push(term);
+    }
 }

@@ -6,6 +6,7 @@
 use super::layout::Layout;
 use super::pool::{Buffer, Pool};
 use crate::energy::jet::FrameJet;
+use crate::energy::term::TermKind;
 use crate::structure::{constraints, Side, State, Structure};
 use rayon::prelude::*;
 
@@ -32,6 +33,11 @@ pub struct Evaluation {
     pub stencil_grads: Buffer<[f64; 8]>,
     /// Constraint values, gradients (and Hessians).
     pub constraints: Vec<constraints::ConstraintEval>,
+    /// Per energy term of the structure (`Structure::terms`): its gradient in
+    /// its local variables (with `Order::Gradient` or higher) and its Hessian,
+    /// n x n row-major (with `Order::Hessian`); empty otherwise.
+    pub term_grads: Vec<Vec<f64>>,
+    pub term_hessians: Vec<Vec<f64>>,
 }
 
 /// Problems at or above this many stencils are assembled in parallel.
@@ -147,7 +153,7 @@ pub fn evaluate(
             .map(|(b, hs)| block(s, st, range(b), order, hs))
             .collect()
     };
-    let energy = blocks.iter().flatten().sum::<f64>();
+    let mut energy = blocks.iter().flatten().sum::<f64>();
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
     if order != Order::Energy {
         // per DOF, its terms in stencil order: the same sums in parallel as in series
@@ -167,6 +173,8 @@ pub fn evaluate(
             grad[s.dofs.pos(ld.point, k)] -= f;
         }
     }
+    let (term_grads, term_hessians) =
+        add_terms(s, st, order, &mut energy, &mut load_potential, &mut grad);
     Evaluation {
         energy,
         load_potential,
@@ -174,7 +182,48 @@ pub fn evaluate(
         hessians,
         stencil_grads,
         constraints: constraint_evaluations(s, st),
+        term_grads,
+        term_hessians,
     }
+}
+
+/// The structure's energy terms at `st`, in the order they were added: their
+/// values added to the energy or the loads' potential (by kind), their
+/// gradients to `grad`; their local gradients and Hessians returned.
+#[allow(clippy::type_complexity)]
+fn add_terms(
+    s: &Structure,
+    st: &State,
+    order: Order,
+    energy: &mut f64,
+    load_potential: &mut f64,
+    grad: &mut [f64],
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let mut grads = Vec::with_capacity(s.terms.len());
+    let mut hessians = Vec::with_capacity(s.terms.len());
+    for t in &s.terms {
+        let dofs = t.dofs();
+        let n = dofs.len();
+        let q: Vec<f64> = dofs.iter().map(|&d| st.q(s, d)).collect();
+        let mut g = vec![0.0; if order == Order::Energy { 0 } else { n }];
+        let mut h = vec![0.0; if order == Order::Hessian { n * n } else { 0 }];
+        let v = t.evaluate(
+            &q,
+            st.lambda,
+            (order != Order::Energy).then_some(&mut g[..]),
+            (order == Order::Hessian).then_some(&mut h[..]),
+        );
+        match t.kind() {
+            TermKind::Elastic => *energy += v,
+            TermKind::Load => *load_potential += v,
+        }
+        for (k, &d) in dofs.iter().enumerate().take(g.len()) {
+            grad[d] += g[k];
+        }
+        grads.push(g);
+        hessians.push(h);
+    }
+    (grads, hessians)
 }
 
 /// Every constraint's value, gradient and Hessian at `st`, in parallel like the

@@ -106,6 +106,9 @@ pub fn expand(
         hessians,
         stencil_grads,
         constraints: constraint_evaluations(s, st),
+        // a structure with energy terms has no symmetry cell (`Structure::add_term`)
+        term_grads: vec![],
+        term_hessians: vec![],
     }
 }
 

@@ -19,11 +19,16 @@ FILTER=${1:-}
 
 mkdir -p "$SCRATCH"
 # copy the working tree (tracked and untracked, not ignored), keeping mtimes
-# of unchanged files so that the scratch build stays incremental
-(cd "$ROOT" && git ls-files -co --exclude-standard) | while read -r f; do
+# of unchanged files so that the scratch build stays incremental; files gone
+# from the tree are removed from the copy
+FILES=$(cd "$ROOT" && git ls-files -co --exclude-standard)
+echo "$FILES" | while read -r f; do
     [ -f "$ROOT/$f" ] || continue
     mkdir -p "$SCRATCH/$(dirname "$f")"
     cmp -s "$ROOT/$f" "$SCRATCH/$f" || cp -p "$ROOT/$f" "$SCRATCH/$f"
+done
+(cd "$SCRATCH" && find . -type f -not -name last.log | sed 's|^\./||') | while read -r f; do
+    echo "$FILES" | grep -qxF "$f" || rm -f "$SCRATCH/$f"
 done
 
 # MANIFEST: one line per mutation: PATCH TARGET TEST

@@ -179,6 +179,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         reference_length,
         reference_stiffness,
         symmetry: None,
+        terms: vec![],
     };
     let n_st = structure.stencils.len();
     let n_c = structure.constraints.len();

@@ -1,0 +1,97 @@
+//! The uniform distributed dead load on a rod: a force q per unit length
+//! (world axes), ramped by lambda, lumped on each edge as q l/2 at both ends
+//! (l the edge's rest length: the consistent load of linear interpolation,
+//! and the rod is inextensible). On edge e = (tail, head) the potential is
+//!
+//!   V_e = -lambda (l/2) q . (x_tail + x_head),
+//!
+//! linear in the positions: gradient -lambda (l/2) (q, q), Hessian zero.
+
+use super::term::{EnergyTerm, TermKind};
+use crate::structure::Structure;
+use nalgebra::Vector3;
+
+/// The distributed load on one edge (a term of six position DOFs).
+#[derive(Clone, Debug)]
+pub struct EdgeLoad {
+    dofs: [usize; 6],
+    /// (l/2) q: the force on each end at lambda = 1.
+    half: Vector3<f64>,
+}
+
+impl EdgeLoad {
+    /// The load q (per unit length) on edge `e` of `s`.
+    pub fn new(s: &Structure, e: usize, q: Vector3<f64>) -> Self {
+        let ed = &s.edges[e];
+        let d = &s.dofs;
+        EdgeLoad {
+            dofs: [
+                d.pos(ed.tail, 0),
+                d.pos(ed.tail, 1),
+                d.pos(ed.tail, 2),
+                d.pos(ed.head, 0),
+                d.pos(ed.head, 1),
+                d.pos(ed.head, 2),
+            ],
+            half: q * (0.5 * ed.rest_length),
+        }
+    }
+
+    /// One term per edge of rod `r`: the load q per unit length on the whole rod.
+    pub fn on_rod(s: &Structure, r: usize, q: Vector3<f64>) -> Vec<EdgeLoad> {
+        s.rods[r]
+            .edges
+            .iter()
+            .map(|&e| Self::new(s, e, q))
+            .collect()
+    }
+}
+
+impl EnergyTerm for EdgeLoad {
+    fn dofs(&self) -> &[usize] {
+        &self.dofs
+    }
+
+    fn kind(&self) -> TermKind {
+        TermKind::Load
+    }
+
+    fn evaluate(
+        &self,
+        q: &[f64],
+        lambda: f64,
+        grad: Option<&mut [f64]>,
+        _hess: Option<&mut [f64]>,
+    ) -> f64 {
+        let f = self.half * lambda;
+        if let Some(g) = grad {
+            for k in 0..3 {
+                g[k] = -f[k];
+                g[3 + k] = -f[k];
+            }
+        }
+        -(0..3).map(|k| f[k] * (q[k] + q[3 + k])).sum::<f64>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::energy::term::finite_difference_error;
+
+    #[test]
+    fn edge_load_derivatives_match_finite_differences() {
+        let t = EdgeLoad {
+            dofs: [0, 1, 2, 3, 4, 5],
+            half: Vector3::new(0.3, -1.2, 0.7),
+        };
+        let q = [0.1, -0.4, 0.9, 1.3, 0.2, -0.6];
+        let (eg, eh) = finite_difference_error(&t, &q, 0.7, 1e-4);
+        // linear in q: central differences are exact up to round-off
+        assert!(eg <= 1e-10 && eh <= 1e-10, "{eg:e} {eh:e}");
+        // the value: -lambda (l/2) q . (x_t + x_h)
+        let (v, _, _) = crate::energy::term::evaluate_all(&t, &q, 0.7);
+        let expect = -0.7 * (0.3 * 1.4 - 1.2 * -0.2 + 0.7 * 0.3);
+        assert!((v - expect).abs() <= 1e-14, "{v} vs {expect}");
+    }
+}
