@@ -7,9 +7,9 @@
 //! - Newton against L-BFGS on the clamped elastica (64 edges, Delta/L = 0.1).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use rodnet::evaluation::Derivatives;
 use rodnet::scene::workloads::{case_scene, elastica_scene};
 use rodnet::solver::System;
-use rodnet::system::Order;
 
 fn problem(text: &str) -> rodnet::driver::Problem {
     let scene = rodnet::scene::parse(text.as_bytes()).expect("scene");
@@ -31,12 +31,12 @@ fn iteration_parts(c: &mut Criterion, group: &str, cases: &[(usize, usize)]) {
         let n = sys.n_unknowns();
         g.throughput(Throughput::Elements(n as u64));
         let id = format!("p{pairs}_m{m}_{n}");
-        let ev = sys.evaluate(&st, Order::Hessian);
+        let ev = sys.evaluate(&st, Derivatives::Hessian);
         let vals = sys.kkt_values(&ev, &st.multipliers, 0.0);
         let rhs = sys.rhs(&ev, &st.multipliers);
         g.bench_with_input(BenchmarkId::new("assembly", &id), &n, |b, _| {
             b.iter(|| {
-                let ev = sys.evaluate(&st, Order::Hessian);
+                let ev = sys.evaluate(&st, Derivatives::Hessian);
                 sys.kkt_values(&ev, &st.multipliers, 0.0)
             })
         });
@@ -48,7 +48,7 @@ fn iteration_parts(c: &mut Criterion, group: &str, cases: &[(usize, usize)]) {
         });
         g.bench_with_input(BenchmarkId::new("iteration", &id), &n, |b, _| {
             b.iter(|| {
-                let ev = sys.evaluate(&st, Order::Hessian);
+                let ev = sys.evaluate(&st, Derivatives::Hessian);
                 let v = sys.kkt_values(&ev, &st.multipliers, 0.0);
                 sys.fact.factor(&v).expect("factorization");
                 sys.fact.solve(&v, &sys.rhs(&ev, &st.multipliers))

@@ -2,8 +2,8 @@
 //! factorization + solve) for a single rod of 1e2 .. 1e5 edges.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use rodnet::evaluation::Derivatives;
 use rodnet::solver::System;
-use rodnet::system::Order;
 
 /// A naturally helical rod (one turn per 100 edges, so the geometry per edge is the
 /// same at every size), clamped at both ends, its top moved down.
@@ -31,7 +31,7 @@ fn newton_iteration(c: &mut Criterion) {
         g.throughput(Throughput::Elements(sys.n_unknowns() as u64));
         g.bench_with_input(BenchmarkId::from_parameter(edges), &edges, |b, _| {
             b.iter(|| {
-                let ev = sys.evaluate(&st, Order::Hessian);
+                let ev = sys.evaluate(&st, Derivatives::Hessian);
                 let vals = sys.kkt_values(&ev, &st.multipliers, 0.0);
                 sys.fact.factor(&vals).expect("factorization");
                 let rhs = sys.rhs(&ev, &st.multipliers);

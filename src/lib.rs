@@ -4,7 +4,7 @@
 //! - [`geometry`]: vectors for differentiated stencils, parallel transport, rotations, curves.
 //! - [`energy`]: material models (energy densities), the bending-twist stencil, exact derivatives.
 //! - [`structure`]: points, edges, bodies (supports, joints), constraints, DOF numbering, state.
-//! - [`system`]: assembly of energy, gradient and Hessian.
+//! - [`evaluation`]: the energy, gradient and Hessian of every stencil and term, and the constraints.
 //! - [`solver`]: sparse Newton-KKT with LDL^T and inertia; L-BFGS.
 //! - [`continuation`]: load stepping with predictors, step halving, saddle policy.
 //! - [`response`]: reactions, forces, strains of converged states.
@@ -25,6 +25,7 @@ pub mod cli;
 pub mod continuation;
 pub mod driver;
 pub mod energy;
+pub mod evaluation;
 pub mod exit;
 pub mod geometry;
 #[cfg(feature = "cli")]
@@ -34,7 +35,6 @@ pub mod results;
 pub mod scene;
 pub mod solver;
 pub mod structure;
-pub mod system;
 #[doc(hidden)]
 pub mod testing;
 pub mod vtk;

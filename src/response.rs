@@ -3,8 +3,8 @@
 //! M = sum_k dL/dw_k f_k on a body), the generalized force conjugate to the
 //! prescribed moves, the per-rod end force, and the strains along each rod.
 
+use crate::evaluation::Evaluation;
 use crate::structure::{State, Structure};
-use crate::system::Evaluation;
 use nalgebra::Vector3;
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -147,11 +147,11 @@ pub fn joint_reactions(
 }
 
 /// The gradient of each rod's own stencils on the full DOFs, from the stencils'
-/// local gradients of an evaluation (with `Order::Gradient` or higher).
+/// local gradients of an evaluation (with `Derivatives::Gradient` or higher).
 pub fn rod_gradients(
     s: &Structure,
-    ev: &crate::system::Evaluation,
-    layout: &crate::system::Layout,
+    ev: &crate::evaluation::Evaluation,
+    layout: &crate::evaluation::Layout,
 ) -> Vec<Vec<f64>> {
     let mut g = vec![vec![0.0; s.dofs.n_full()]; s.rods.len()];
     for (i, stc) in s.stencils.iter().enumerate() {

@@ -497,7 +497,7 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     let pb = rodnet::driver::problem(&sc).unwrap();
     let s = &pb.structure;
     let mut sys = rodnet::solver::System::new(s);
-    let ev = sys.evaluate(&pb.state, rodnet::system::Order::Hessian);
+    let ev = sys.evaluate(&pb.state, rodnet::evaluation::Derivatives::Hessian);
     let mult = pb.state.multipliers.clone();
     let lmin = sys.min_eigenvalue(&ev, &mult).unwrap();
     let mode = sys

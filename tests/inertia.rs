@@ -12,9 +12,9 @@
 
 mod common;
 use common::order;
+use rodnet::evaluation::{Derivatives, Evaluation};
 use rodnet::solver::System;
 use rodnet::structure::Constraint;
-use rodnet::system::{Evaluation, Order};
 use std::f64::consts::PI;
 
 /// Clamped at s = 0; at s = L clamped and free to slide along e1 only.
@@ -103,7 +103,7 @@ fn with_column<R>(
     let mut st = pb.state.clone();
     st.set_lambda(s, 1.0);
     let sys = System::new(s);
-    let ev = sys.evaluate(&st, Order::Hessian);
+    let ev = sys.evaluate(&st, Derivatives::Hessian);
     let mut col = Column {
         sys,
         ev,

@@ -158,7 +158,7 @@ fn an_asymmetric_state_is_solved_whole() {
     let (out, rep) = sys.solve(st, &opts.newton, rodnet::solver::newton::Mode::Equilibrium);
     assert!(rep.converged, "{:?}", rep.failure);
     assert_eq!(sys.cell.as_ref().unwrap().fact.numeric_count, 0);
-    let ev = sys.evaluate(&out, rodnet::system::Order::Gradient);
+    let ev = sys.evaluate(&out, rodnet::evaluation::Derivatives::Gradient);
     let r = sys.residual(&ev, &out.multipliers);
     // converged at the tolerance, or stopped at the round-off floor (the stopping rule)
     let rmax = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -177,7 +177,7 @@ fn an_asymmetric_state_is_solved_whole() {
 /// gradients (the rods' own gradients) and Hessians.
 #[test]
 fn the_expanded_evaluation_is_the_whole_structures() {
-    use rodnet::system::{evaluate, Layout, Order, Pools};
+    use rodnet::evaluation::{evaluate, Derivatives, Layout, Pools};
     for case in [1, 3] {
         let text = assembly(4, case, 2, "", "");
         let scene = rodnet::scene::parse(text.as_bytes()).unwrap();
@@ -187,16 +187,16 @@ fn the_expanded_evaluation_is_the_whole_structures() {
         let mut st = pb.state.clone();
         st.set_lambda(s, 0.4);
         let pools = Pools::default();
-        let full = evaluate(s, &Layout::new(s), &st, Order::Hessian, &pools);
+        let full = evaluate(s, &Layout::new(s), &st, Derivatives::Hessian, &pools);
         let cst = sc.to_cell(st.clone());
         let cell = evaluate(
             &sc.cell,
             &Layout::new(&sc.cell),
             &cst,
-            Order::Hessian,
+            Derivatives::Hessian,
             &pools,
         );
-        let ex = rodnet::system::symmetric::expand(s, sc, &cell, &st, &pools);
+        let ex = rodnet::evaluation::symmetric::expand(s, sc, &cell, &st, &pools);
         assert!((ex.energy - full.energy).abs() <= 1e-12 * full.energy.abs());
         let gmax = full.grad.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         for (i, (a, b)) in ex.grad.iter().zip(full.grad.iter()).enumerate() {

@@ -65,7 +65,7 @@ fn stress_free_helix_is_in_equilibrium_before_any_move() {
         let scene = rodnet::scene::parse(helix(edges).as_bytes()).unwrap();
         let pb = rodnet::driver::problem(&scene).unwrap();
         let sys = rodnet::solver::System::new(&pb.structure);
-        let ev = sys.evaluate(&pb.state, rodnet::system::Order::Gradient);
+        let ev = sys.evaluate(&pb.state, rodnet::evaluation::Derivatives::Gradient);
         let r = sys.residual(&ev, &pb.state.multipliers);
         let rn = r.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         assert!(rn <= 1e-12, "residual {rn:e} at {edges} edges");

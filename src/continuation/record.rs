@@ -3,10 +3,10 @@
 //! the force conjugate to the prescribed motion, end forces and joint reactions.
 
 use super::{ContinuationOptions, StepRecord};
+use crate::evaluation::{Derivatives, Evaluation};
 use crate::response;
 use crate::solver::System;
 use crate::structure::State;
-use crate::system::{Evaluation, Order};
 
 /// Post-processing of a converged state; `ev` is its evaluation with Hessians
 /// when the solver has it (else it is evaluated here).
@@ -17,7 +17,7 @@ pub fn record(
     ev: Option<Evaluation>,
 ) -> StepRecord {
     let s = sys.s;
-    let ev = ev.unwrap_or_else(|| sys.evaluate(st, Order::Hessian));
+    let ev = ev.unwrap_or_else(|| sys.evaluate(st, Derivatives::Hessian));
     let g = sys.lagrangian_gradient(&ev, &st.multipliers, 0.0);
     let reactions = response::reactions(s, st, &g);
     let force = response::move_force(s, &reactions);

@@ -2,9 +2,9 @@
 //! left along its lowest mode and re-converged by descent (see [`super`]).
 
 use super::ContinuationOptions;
+use crate::evaluation::Derivatives;
 use crate::solver::{Mode, System};
 use crate::structure::State;
-use crate::system::Order;
 
 /// Leave a saddle along its lowest mode and descend to a state of lower energy.
 pub(super) fn leave_saddle(
@@ -13,7 +13,7 @@ pub(super) fn leave_saddle(
     opts: &ContinuationOptions,
 ) -> Option<State> {
     let s = sys.s;
-    let ev = sys.evaluate(st, Order::Hessian);
+    let ev = sys.evaluate(st, Derivatives::Hessian);
     let lmin = sys.min_eigenvalue(&ev, &st.multipliers)?;
     let sigma = lmin - 1e-3 * lmin.abs().max(1e-6);
     let v = sys.lowest_mode(&ev, &st.multipliers, sigma)?;
@@ -27,7 +27,7 @@ pub(super) fn leave_saddle(
         1e-2
     };
     let energy = |x: &State| {
-        let e = sys.evaluate(x, Order::Energy);
+        let e = sys.evaluate(x, Derivatives::Energy);
         e.energy + e.load_potential
     };
     let plus = st.apply(s, &dq.iter().map(|v| v * scale).collect::<Vec<_>>());

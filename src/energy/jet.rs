@@ -27,8 +27,8 @@
 //! round-off) at a fraction of the cost: no 8 x 8 Hessian is carried through the
 //! arithmetic of the frames.
 
+use crate::energy::invariants::INVARIANTS;
 use crate::energy::scalar::{Dual1, Dual2};
-use crate::energy::stencil::INVARIANTS;
 use crate::geometry::vec3::V3;
 
 type Vec3 = [f64; 3];
@@ -275,7 +275,7 @@ impl FrameJet {
     }
 }
 
-/// The invariants u of `stencil::INVARIANTS` of the two frames and their
+/// The invariants u of `invariants::INVARIANTS` of the two frames and their
 /// gradients du_k/dv in the eight variables: dQ_ij/dv_k = ddA_i/dv_k . dB_j (k < 4),
 /// dA_i . ddB_j/dv_(k-4) (k >= 4). The values are summed in the order of
 /// `stencil::invariants`, so they equal its f64 evaluation bit for bit.

@@ -4,6 +4,7 @@
 //! is one, in [`distributed`]).
 
 pub mod distributed;
+pub mod invariants;
 pub mod jet;
 pub mod model;
 pub mod scalar;

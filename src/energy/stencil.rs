@@ -20,6 +20,7 @@
 //! discrete Case 3 state is screw-symmetric up to the chord-tangent tilt of the
 //! edge frames. Both measures are O(h^2) accurate.
 
+pub use crate::energy::invariants::{invariants, INVARIANTS};
 use crate::energy::jet;
 use crate::energy::model::Material;
 use crate::energy::scalar::{Dual1, Dual2, Scalar};
@@ -183,30 +184,6 @@ fn half_angle_ratio<T: Scalar>(c: T) -> T {
 /// rotations below pi per cell.
 pub fn strains<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3], l: f64) -> [T; 3] {
     strains_from_invariants(invariants(fa, fb), l)
-}
-
-/// The invariants of Q = A^T B the strains depend on, u_k = sum c Q_ij over the
-/// entries (i, j, c) of row k (0-based indices):
-/// u = (Q32 - Q23, Q13 - Q31, Q21 - Q12, tr Q) in 1-based ones.
-pub const INVARIANTS: [&[(usize, usize, f64)]; 4] = [
-    &[(2, 1, 1.0), (1, 2, -1.0)],
-    &[(0, 2, 1.0), (2, 0, -1.0)],
-    &[(1, 0, 1.0), (0, 1, -1.0)],
-    &[(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0)],
-];
-
-/// The invariants u of [`INVARIANTS`] of two frames.
-pub fn invariants<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3]) -> [T; 4] {
-    INVARIANTS.map(|terms| {
-        let q = |&(i, j, _): &(usize, usize, f64)| fa[i].dot(&fb[j]);
-        terms[1..].iter().fold(q(&terms[0]), |acc, t| {
-            if t.2 > 0.0 {
-                acc + q(t)
-            } else {
-                acc - q(t)
-            }
-        })
-    })
 }
 
 /// The strains from the invariants u of [`invariants`]:

@@ -14,7 +14,7 @@
 //! Terms are added to a built structure (`Structure::add_term`); a structure
 //! with terms is always solved whole (no symmetry cell: a term's symmetry is
 //! not known). The bend-twist stencils and the point dead loads are evaluated
-//! by their own fast paths (`system::evaluate`); a term is evaluated in the
+//! by their own fast paths (`evaluation::evaluate`); a term is evaluated in the
 //! order the terms were added, serially, so results do not depend on threads.
 
 /// What a term is, for the records: elastic energy (part of `energy`) or the

@@ -17,11 +17,11 @@ use super::plot::{Chart, Figure, Panel, Series, Style, BLUE_C, ORANGE};
 use crate::analytic::elastica::force_for_shortening;
 use crate::analytic::helix;
 use crate::driver;
+use crate::evaluation::Derivatives;
 use crate::exit::{EXIT_OK, EXIT_OTHER};
 use crate::results::Results;
 use crate::scene::workloads::{case_scene, elastica_scene, helix_rod_scene};
 use crate::solver::System;
-use crate::system::Order;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -66,10 +66,10 @@ fn newton_split(text: &str, reps: usize) -> Result<(usize, [f64; 3]), String> {
     let mut st = pb.state.clone();
     st.set_lambda(&pb.structure, 0.1);
     let mut sys = System::new(&pb.structure);
-    let mut vals = crate::system::Buffer::unpooled(vec![]);
+    let mut vals = crate::evaluation::Buffer::unpooled(vec![]);
     let mut rhs = vec![];
     let assembly = timed(reps, || {
-        let ev = sys.evaluate(&st, Order::Hessian);
+        let ev = sys.evaluate(&st, Derivatives::Hessian);
         vals = sys.kkt_values(&ev, &st.multipliers, 0.0);
         rhs = sys.rhs(&ev, &st.multipliers);
     });

@@ -10,8 +10,8 @@
 //! top). In Case 3 the free x, y translations are removed by fixing the mean x
 //! and y of the supported points (reaction zero by symmetry).
 
+use super::error::SceneError;
 use super::format::*;
-use super::load::SceneError;
 use crate::geometry::curves::Curve;
 use crate::structure::build::{
     build_network, JointKind as BuildJoint, JointSpec, Network, RodSpec, RotationBc, SupportSpec,
@@ -134,7 +134,7 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
             });
         }
     }
-    let (material, rest) = super::build::material(&scene.model);
+    let (material, rest) = super::material::material(&scene.model);
     build_network(&Network {
         rods,
         joints,

@@ -1,13 +1,12 @@
 //! From a checked scene to the discrete structure and its initial state.
 
+use super::error::SceneError;
 use super::format::*;
-use super::load::SceneError;
 use crate::energy::distributed::EdgeLoad;
-use crate::energy::model::Material;
 use crate::geometry::curves::Curve;
 use crate::structure::build::{
-    build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, Rest, RodSpec,
-    RotationBc, SupportSpec,
+    build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, RodSpec, RotationBc,
+    SupportSpec,
 };
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
@@ -15,31 +14,6 @@ use std::f64::consts::PI;
 
 fn v3(a: &[f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
-}
-
-/// The material model of a scene.
-pub fn material(m: &Model) -> (Material, Rest) {
-    match m {
-        Model::Kirchhoff(k) => (
-            Material::Kirchhoff {
-                b1: k.b1,
-                b2: k.b2,
-                b3: k.b3,
-            },
-            match k.rest {
-                RestDef::Initial => Rest::Initial,
-                RestDef::Straight => Rest::Straight,
-            },
-        ),
-        Model::Sadowsky(r) => (
-            Material::Sadowsky {
-                b: r.b,
-                zeta: r.zeta,
-                b2: r.b2,
-            },
-            Rest::Straight,
-        ),
-    }
 }
 
 /// The centre line of an explicit rod.
@@ -168,7 +142,7 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
             },
         })
         .collect();
-    let (material, rest) = material(&scene.model);
+    let (material, rest) = super::material::material(&scene.model);
     let at = if joints.is_empty() {
         "supports"
     } else {

@@ -2,41 +2,12 @@
 //! JSON path of the bad field (serde_path_to_error), then semantic checks.
 
 use super::format::Scene;
-use std::fmt;
 use std::path::Path;
 
 /// Largest scene file accepted.
 pub const MAX_SCENE_BYTES: u64 = 64 * 1024 * 1024;
 
-/// An invalid input: where (JSON path or line:column) and what.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SceneError {
-    /// JSON path of the bad field (e.g. `boundary.case`, `rods[1].shape`), or
-    /// `line L, column C` for a syntax error; empty for the whole document.
-    pub at: String,
-    pub message: String,
-}
-
-impl SceneError {
-    pub fn new(at: impl Into<String>, message: impl Into<String>) -> Self {
-        SceneError {
-            at: at.into(),
-            message: message.into(),
-        }
-    }
-}
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.at.is_empty() {
-            write!(f, "{}", self.message)
-        } else {
-            write!(f, "{}: {}", self.at, self.message)
-        }
-    }
-}
-
-impl std::error::Error for SceneError {}
+pub use super::error::SceneError;
 
 /// An invalid scene file: the file name and the error in it.
 #[derive(Debug, thiserror::Error)]

@@ -3,8 +3,10 @@
 
 pub mod assembly;
 pub mod build;
+pub mod error;
 pub mod format;
 pub mod load;
+pub mod material;
 pub mod validate;
 pub mod workloads;
 

@@ -3,8 +3,8 @@
 //! would stretch a rod between fixed ends, redundant supports, rigid motions)
 //! are made when the structure is built (`scene::build`).
 
+use super::error::SceneError;
 use super::format::*;
-use super::load::SceneError;
 use std::collections::HashSet;
 
 /// Largest number of edges of one rod (and of m, edges between joints).

@@ -11,7 +11,7 @@
 //! inverse iteration from a fixed start vector (no random numbers).
 
 use super::newton::System;
-use crate::system::Evaluation;
+use crate::evaluation::Evaluation;
 
 /// Eigenvalues within +-tau (in units of B/L per (unit length/L)^2 in the D metric) count as zero.
 pub const ZERO_TOLERANCE: f64 = 1e-6;

@@ -30,8 +30,8 @@
 
 use super::failure::SolverFailure;
 use super::newton::{NewtonOptions, NewtonReport, System};
+use crate::evaluation::{Derivatives, Evaluation};
 use crate::structure::State;
-use crate::system::{Evaluation, Order};
 use argmin::core::{CostFunction, Executor, Gradient};
 use argmin::solver::linesearch::HagerZhangLineSearch;
 use argmin::solver::quasinewton::LBFGS;
@@ -64,7 +64,7 @@ impl CostFunction for Inner<'_, '_> {
                 "non-finite L-BFGS iterate (the search direction broke down)",
             ));
         }
-        let ev = self.sys.evaluate(&self.state(z), Order::Energy);
+        let ev = self.sys.evaluate(&self.state(z), Derivatives::Energy);
         let mut v = ev.energy + ev.load_potential;
         for (c, &mu) in ev.constraints.iter().zip(self.mult) {
             v += mu * c.value + 0.5 * self.rho * c.value * c.value;
@@ -78,7 +78,7 @@ impl Gradient for Inner<'_, '_> {
     type Param = Vec<f64>;
     type Gradient = Vec<f64>;
     fn gradient(&self, z: &Vec<f64>) -> Result<Vec<f64>, argmin::core::Error> {
-        let ev = self.sys.evaluate(&self.state(z), Order::Gradient);
+        let ev = self.sys.evaluate(&self.state(z), Derivatives::Gradient);
         let eff: Vec<f64> = ev
             .constraints
             .iter()
@@ -108,12 +108,12 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
     let mut floor = 0.0;
     // first-order multipliers if they explain the forces better than the given ones
     {
-        let ev = sys.evaluate(&st, Order::Gradient);
+        let ev = sys.evaluate(&st, Derivatives::Gradient);
         adopt_better_multipliers(sys, &mut st, &ev);
     }
     for outer in 0..max_outer {
         let rho = if outer == 0 { 10.0 * sys.rho } else { sys.rho };
-        let ev = sys.evaluate(&st, Order::Hessian);
+        let ev = sys.evaluate(&st, Derivatives::Hessian);
         let r = sys.residual(&ev, &st.multipliers);
         let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         if sys.stop(&st, &ev, rn, opts.tolerance, floor, &mut rep) {
@@ -203,7 +203,7 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         };
         let y: Vec<f64> = z.iter().zip(&scale).map(|(a, s)| a * s).collect();
         let mut next = st.apply(sys.s, &sys.to_full(&y));
-        let evn = sys.evaluate(&next, Order::Energy);
+        let evn = sys.evaluate(&next, Derivatives::Energy);
         for (m, c) in next.multipliers.iter_mut().zip(&evn.constraints) {
             *m += rho * c.value;
         }

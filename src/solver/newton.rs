@@ -25,10 +25,10 @@
 use super::failure::SolverFailure;
 use super::kkt::{Factorization, Pattern};
 use super::scatter::Scatter;
+use crate::evaluation::{evaluate, Buffer, ByDof, Derivatives, Evaluation, Layout, Pool, Pools};
 use crate::structure::constraints::constraint_dofs;
 use crate::structure::symmetry::SymmetryCell;
 use crate::structure::{DofKind, State, Structure};
-use crate::system::{evaluate, Buffer, ByDof, Evaluation, Layout, Order, Pool, Pools};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -206,7 +206,7 @@ impl<'a> System<'a> {
         self.fact.symbolic_count + self.cell.as_ref().map_or(0, |c| c.fact.symbolic_count)
     }
 
-    pub fn evaluate(&self, st: &State, order: Order) -> Evaluation {
+    pub fn evaluate(&self, st: &State, order: Derivatives) -> Evaluation {
         evaluate(self.s, &self.layout, st, order, &self.pools)
     }
 
@@ -393,7 +393,7 @@ impl<'a> System<'a> {
     fn tangent_here(&mut self, st: &State, target: f64) -> Option<State> {
         let dl = target - st.lambda;
         let delta = 1e-4 * dl;
-        let ev0 = self.evaluate(st, Order::Hessian);
+        let ev0 = self.evaluate(st, Derivatives::Hessian);
         // at a singular state the tangent is not unique (it may be a mechanism,
         // e.g. the rigid tilt of a single stress-free helix in Case 3); at a
         // regular saddle it is, and it continues the branch (`on_saddle: stay`)
@@ -404,7 +404,7 @@ impl<'a> System<'a> {
         let rhs_at = |sys: &Self, l: f64| {
             let mut t = st.clone();
             t.set_lambda(sys.s, l);
-            sys.rhs(&sys.evaluate(&t, Order::Gradient), &t.multipliers)
+            sys.rhs(&sys.evaluate(&t, Derivatives::Gradient), &t.multipliers)
         };
         let (r1, r0) = (
             rhs_at(self, st.lambda + delta),
@@ -426,13 +426,13 @@ impl<'a> System<'a> {
 
     /// The merit of Newton's equilibrium mode at a state: the 2-norm of the scaled residual.
     pub fn residual_norm(&self, st: &State) -> f64 {
-        let ev = self.evaluate(st, Order::Gradient);
+        let ev = self.evaluate(st, Derivatives::Gradient);
         norm2(&self.residual(&ev, &st.multipliers))
     }
 
     /// Augmented Lagrangian merit Pi + mu.c + rho/2 |c|^2.
     fn augmented(&self, st: &State) -> f64 {
-        let ev = self.evaluate(st, Order::Energy);
+        let ev = self.evaluate(st, Derivatives::Energy);
         let mut v = ev.energy + ev.load_potential;
         for (c, &mu) in ev.constraints.iter().zip(&st.multipliers) {
             v += mu * c.value + 0.5 * self.rho * c.value * c.value;
@@ -526,13 +526,13 @@ impl<'a> System<'a> {
         match mode {
             Mode::Equilibrium => {
                 let order = if alpha == 1.0 {
-                    Order::Hessian
+                    Derivatives::Hessian
                 } else {
-                    Order::Gradient
+                    Derivatives::Gradient
                 };
                 let e = self.evaluate(&t, order);
                 let merit = norm2(&self.residual(&e, &t.multipliers));
-                let evt = (order == Order::Hessian).then_some(e);
+                let evt = (order == Derivatives::Hessian).then_some(e);
                 (t, merit, evt)
             }
             Mode::Descent => {
@@ -546,16 +546,15 @@ impl<'a> System<'a> {
     /// Equilibrium iterations from a symmetric state run on the symmetry cell (the
     /// same iterates, restricted to the symmetric subspace, at a fraction of the
     /// cost); the report's evaluation is then the whole structure's, expanded
-    /// from the cell's by symmetry (`system::symmetric`).
+    /// from the cell's by symmetry (`evaluation::symmetric`).
     pub fn solve(&mut self, st: State, opts: &NewtonOptions, mode: Mode) -> (State, NewtonReport) {
         if mode == Mode::Equilibrium {
             if let Some((cell, sc)) = self.cell_at(&st) {
                 let (out, mut rep) = cell.solve_here(sc.to_cell(st), opts, mode);
                 let out = sc.from_cell(out);
-                rep.evaluation = rep
-                    .evaluation
-                    .take()
-                    .map(|ev| crate::system::symmetric::expand(self.s, sc, &ev, &out, &self.pools));
+                rep.evaluation = rep.evaluation.take().map(|ev| {
+                    crate::evaluation::symmetric::expand(self.s, sc, &ev, &out, &self.pools)
+                });
                 return (out, rep);
             }
         }
@@ -582,7 +581,7 @@ impl<'a> System<'a> {
         loop {
             let ev = pending
                 .take()
-                .unwrap_or_else(|| self.evaluate(&st, Order::Hessian));
+                .unwrap_or_else(|| self.evaluate(&st, Derivatives::Hessian));
             let r = self.residual(&ev, &st.multipliers);
             let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             if self.stop(&st, &ev, rn, opts.tolerance, 0.0, &mut rep) {
@@ -895,13 +894,13 @@ mod tests {
     /// (Hess L) and the Jacobian block (dc_j/dy_u) against finite differences.
     fn check_assembled_derivatives(s: &Structure, st: &State) {
         let sys = System::new(s);
-        let ev = sys.evaluate(st, Order::Hessian);
+        let ev = sys.evaluate(st, Derivatives::Hessian);
         let n = sys.n_unknowns();
         let mut rng = SplitMix64(5);
         let mu: Vec<f64> = (0..s.constraints.len())
             .map(|_| rng.uniform(-1.0, 1.0))
             .collect();
-        let moved = |dy: &[f64]| sys.evaluate(&st.apply(s, &sys.to_full(dy)), Order::Energy);
+        let moved = |dy: &[f64]| sys.evaluate(&st.apply(s, &sys.to_full(dy)), Derivatives::Energy);
         let lagrangian = |dy: &[f64]| {
             let e = moved(dy);
             e.energy
@@ -975,7 +974,7 @@ mod tests {
     fn constraint_derivatives_match_finite_differences() {
         let (s, st) = sample();
         let sys = System::new(&s);
-        let ev = sys.evaluate(&st, Order::Hessian);
+        let ev = sys.evaluate(&st, Derivatives::Hessian);
         for (j, c) in ev.constraints.iter().enumerate() {
             let k = c.dofs.len();
             for p in 0..k {

@@ -13,8 +13,8 @@
 //! the number of threads.
 
 use super::kkt::Pattern;
+use crate::evaluation::{Buffer, Evaluation, Layout, Pool};
 use crate::structure::Structure;
-use crate::system::{Buffer, Evaluation, Layout, Pool};
 use rayon::prelude::*;
 
 /// One contribution of a stencil's local Hessian: vals[slot] += coef * h[kl].
@@ -334,8 +334,8 @@ impl Scatter {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::evaluation::Derivatives;
     use crate::structure::constraints::constraint_dofs;
-    use crate::system::Order;
 
     /// The split into slot ranges changes nothing, bit for bit.
     #[test]
@@ -350,7 +350,7 @@ mod tests {
             .iter_mut()
             .enumerate()
             .for_each(|(j, m)| *m = 0.1 * j as f64);
-        let ev = sys.evaluate(&st, Order::Hessian);
+        let ev = sys.evaluate(&st, Derivatives::Hessian);
         let cons: Vec<Vec<usize>> = s
             .constraints
             .iter()

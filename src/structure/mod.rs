@@ -46,7 +46,7 @@ pub struct Body {
 
 /// Which frame a stencil side uses.
 #[derive(Clone, Debug)]
-pub enum Side {
+pub enum FrameSource {
     Edge(usize),
     /// A body; `attach` is the rod's frame relative to the body frame
     /// (rod frame = body frame * attach); `pinned`: the pin angle acts on it.
@@ -60,8 +60,8 @@ pub enum Side {
 /// A bending-twist sample between two consecutive frames of one rod.
 #[derive(Clone, Debug)]
 pub struct Stencil {
-    pub a: Side,
-    pub b: Side,
+    pub a: FrameSource,
+    pub b: FrameSource,
     /// Voronoi length of the sample.
     pub length: f64,
     /// Rest strains (kappa1, kappa2, Omega).

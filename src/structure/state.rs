@@ -7,7 +7,7 @@
 //! those of the energy as a function of the unknowns. Body frames are rotated by
 //! the exponential map of their rotation increments.
 
-use super::{Side, Structure};
+use super::{FrameSource, Structure};
 use crate::energy::stencil::{FrameData, StencilInput};
 use crate::geometry::curves::transport_f64;
 use crate::geometry::rotation::{exp_map, orthonormalize};
@@ -27,9 +27,9 @@ pub struct State {
 
 impl State {
     /// The frame source of one stencil side.
-    pub fn frame_data(&self, s: &Structure, side: &Side) -> FrameData {
+    pub fn frame_data(&self, s: &Structure, side: &FrameSource) -> FrameData {
         match side {
-            Side::Edge(e) => {
+            FrameSource::Edge(e) => {
                 let ed = &s.edges[*e];
                 FrameData::Edge {
                     e: self.x[ed.head] - self.x[ed.tail],
@@ -38,7 +38,7 @@ impl State {
                     u_ref: self.u_ref[*e],
                 }
             }
-            Side::Body {
+            FrameSource::Body {
                 body,
                 attach,
                 pinned,

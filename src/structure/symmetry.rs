@@ -26,7 +26,7 @@
 //! that of the full Hessian, which sees modes that break the symmetry.
 
 use super::dofs::DofMap;
-use super::{Constraint, Side, State, Structure};
+use super::{Constraint, FrameSource, State, Structure};
 use nalgebra::{Matrix3, Vector3};
 
 /// Positions agree to this times the reference length; angles, frames and rest
@@ -201,14 +201,14 @@ impl Symmetry {
                 }
                 for (sa, sb) in [(&a.a, &b.a), (&a.b, &b.b)] {
                     match (sa, sb) {
-                        (Side::Edge(x), Side::Edge(y)) if edge[*x] == *y => {}
+                        (FrameSource::Edge(x), FrameSource::Edge(y)) if edge[*x] == *y => {}
                         (
-                            Side::Body {
+                            FrameSource::Body {
                                 body: x,
                                 attach: ax,
                                 pinned: px,
                             },
-                            Side::Body {
+                            FrameSource::Body {
                                 body: y,
                                 attach: ay,
                                 pinned: py,

@@ -8,7 +8,7 @@
 
 use super::nodes::Mesh;
 use super::{BuildError, JointKind, Network, RotationBc};
-use crate::structure::{Body, JointInfo, Side, SupportInfo};
+use crate::structure::{Body, FrameSource, JointInfo, SupportInfo};
 use nalgebra::{Matrix3, Vector3};
 
 /// The bodies and where the rods meet them.
@@ -17,7 +17,7 @@ pub(super) struct Bodies {
     /// Initial frame of each body.
     pub frames: Vec<Matrix3<f64>>,
     /// Per rod, per node: the body side the rod meets there.
-    pub attach_at: Vec<Vec<Option<Side>>>,
+    pub attach_at: Vec<Vec<Option<FrameSource>>>,
     pub joints: Vec<JointInfo>,
 }
 
@@ -37,7 +37,7 @@ pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildEr
     let mut body_frames: Vec<Matrix3<f64>> = Vec::new();
     // per rod, per node: the body side the rod meets there
     let mut joint_info: Vec<JointInfo> = Vec::new();
-    let mut attach_at: Vec<Vec<Option<Side>>> = out_rods
+    let mut attach_at: Vec<Vec<Option<FrameSource>>> = out_rods
         .iter()
         .map(|r| vec![None; r.points.len()])
         .collect();
@@ -53,7 +53,7 @@ pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildEr
             rotate: Vector3::zeros(),
         });
         body_frames.push(fa);
-        attach_at[ra][ka] = Some(Side::Body {
+        attach_at[ra][ka] = Some(FrameSource::Body {
             body: b,
             attach: Matrix3::identity(),
             pinned: false,
@@ -77,7 +77,7 @@ pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildEr
                         )));
                     }
                 }
-                attach_at[rb][kb] = Some(Side::Body {
+                attach_at[rb][kb] = Some(FrameSource::Body {
                     body: b,
                     attach: fa.transpose() * fb,
                     pinned: j.kind == JointKind::Pin,
@@ -92,7 +92,7 @@ pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildEr
                     rotate: Vector3::zeros(),
                 });
                 body_frames.push(fb);
-                attach_at[rb][kb] = Some(Side::Body {
+                attach_at[rb][kb] = Some(FrameSource::Body {
                     body: b2,
                     attach: Matrix3::identity(),
                     pinned: false,
@@ -142,7 +142,7 @@ pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> 
         };
         let body = match &attach_at[sp.rod][k_end] {
             // an end that is also a joint: the condition acts on the joint's body
-            Some(Side::Body { body, pinned, .. }) => {
+            Some(FrameSource::Body { body, pinned, .. }) => {
                 let b = *body;
                 for k in 0..3 {
                     bodies[b].rotation_free[k] &= allowed[k];
@@ -164,7 +164,7 @@ pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> 
                     rotate: sp.rotate,
                 });
                 body_frames.push(node_frame(sp.rod, k_end));
-                attach_at[sp.rod][k_end] = Some(Side::Body {
+                attach_at[sp.rod][k_end] = Some(FrameSource::Body {
                     body: b,
                     attach: Matrix3::identity(),
                     pinned: false,

@@ -5,10 +5,10 @@
 //! straddled by a stencil (dropping the end half-cells is first order).
 
 use super::nodes::Mesh;
-use crate::structure::{Side, Stencil};
+use crate::structure::{FrameSource, Stencil};
 
 /// The stencils of every rod, with zero rest strains (set later for `rest: initial`).
-pub(super) fn stencils(mesh: &Mesh, attach_at: &[Vec<Option<Side>>]) -> Vec<Stencil> {
+pub(super) fn stencils(mesh: &Mesh, attach_at: &[Vec<Option<FrameSource>>]) -> Vec<Stencil> {
     let (out_rods, edges) = (&mesh.rods, &mesh.edges);
     let mut stencils = Vec::new();
     for (r, rod) in out_rods.iter().enumerate() {
@@ -19,7 +19,7 @@ pub(super) fn stencils(mesh: &Mesh, attach_at: &[Vec<Option<Side>>]) -> Vec<Sten
                 Some(side) => {
                     if k > 0 {
                         stencils.push(Stencil {
-                            a: Side::Edge(rod.edges[k - 1]),
+                            a: FrameSource::Edge(rod.edges[k - 1]),
                             b: side.clone(),
                             length: 0.5 * l(k - 1),
                             rest: [0.0; 3],
@@ -30,7 +30,7 @@ pub(super) fn stencils(mesh: &Mesh, attach_at: &[Vec<Option<Side>>]) -> Vec<Sten
                     if k < ne {
                         stencils.push(Stencil {
                             a: side.clone(),
-                            b: Side::Edge(rod.edges[k]),
+                            b: FrameSource::Edge(rod.edges[k]),
                             length: 0.5 * l(k),
                             rest: [0.0; 3],
                             rod: r,
@@ -39,8 +39,8 @@ pub(super) fn stencils(mesh: &Mesh, attach_at: &[Vec<Option<Side>>]) -> Vec<Sten
                     }
                 }
                 None if k > 0 && k < ne => stencils.push(Stencil {
-                    a: Side::Edge(rod.edges[k - 1]),
-                    b: Side::Edge(rod.edges[k]),
+                    a: FrameSource::Edge(rod.edges[k - 1]),
+                    b: FrameSource::Edge(rod.edges[k]),
                     length: 0.5 * (l(k - 1) + l(k)),
                     rest: [0.0; 3],
                     rod: r,

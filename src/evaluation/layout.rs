@@ -2,7 +2,7 @@
 //! local variables (two sides of (e, theta) or (w, beta)) map onto them:
 //! e = x_head - x_tail for an edge side, the body's own variables otherwise.
 
-use crate::structure::{Side, Structure};
+use crate::structure::{FrameSource, Structure};
 
 #[derive(Clone, Debug)]
 pub struct StencilMap {
@@ -93,7 +93,7 @@ impl Layout {
                 };
                 for (side, off) in [(&st.a, 0usize), (&st.b, 4usize)] {
                     match side {
-                        Side::Edge(e) => {
+                        FrameSource::Edge(e) => {
                             let ed = &s.edges[*e];
                             for k in 0..3 {
                                 add(off + k, d.pos(ed.head, k), 1.0, &mut map);
@@ -101,7 +101,7 @@ impl Layout {
                             }
                             add(off + 3, d.theta(*e), 1.0, &mut map);
                         }
-                        Side::Body { body, .. } => {
+                        FrameSource::Body { body, .. } => {
                             for k in 0..4 {
                                 add(off + k, d.body(*body, k), 1.0, &mut map);
                             }

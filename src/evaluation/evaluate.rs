@@ -7,11 +7,11 @@ use super::layout::Layout;
 use super::pool::{Buffer, Pool};
 use crate::energy::jet::FrameJet;
 use crate::energy::term::TermKind;
-use crate::structure::{constraints, Side, State, Structure};
+use crate::structure::{constraints, FrameSource, State, Structure};
 use rayon::prelude::*;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Order {
+pub enum Derivatives {
     Energy,
     Gradient,
     Hessian,
@@ -25,17 +25,17 @@ pub struct Evaluation {
     pub load_potential: f64,
     /// Gradient of energy + load potential on the full DOFs.
     pub grad: Buffer<f64>,
-    /// Per stencil (with `Order::Hessian`): the Hessian of its energy in its eight
+    /// Per stencil (with `Derivatives::Hessian`): the Hessian of its energy in its eight
     /// local variables, row-major; `layout.stencils[i].terms` maps them to DOFs.
     pub hessians: Buffer<[f64; 64]>,
-    /// Per stencil (with `Order::Gradient` or `Order::Hessian`): the gradient of
+    /// Per stencil (with `Derivatives::Gradient` or `Derivatives::Hessian`): the gradient of
     /// its energy in its eight local variables (the rods' own gradients are sums of them).
     pub stencil_grads: Buffer<[f64; 8]>,
     /// Constraint values, gradients (and Hessians).
     pub constraints: Vec<constraints::ConstraintEval>,
     /// Per energy term of the structure (`Structure::terms`): its gradient in
-    /// its local variables (with `Order::Gradient` or higher) and its Hessian,
-    /// n x n row-major (with `Order::Hessian`); empty otherwise.
+    /// its local variables (with `Derivatives::Gradient` or higher) and its Hessian,
+    /// n x n row-major (with `Derivatives::Hessian`); empty otherwise.
     pub term_grads: Vec<Vec<f64>>,
     pub term_hessians: Vec<Vec<f64>>,
 }
@@ -49,36 +49,36 @@ const PARALLEL_STENCILS: usize = 2048;
 /// values do not depend on the blocking (a shared jet is the same computation).
 const BLOCK: usize = 256;
 
-/// The energies of the stencils in `range`; with `Order::Gradient` or higher
-/// their gradients in the local variables go to `gs`, with `Order::Hessian` their
+/// The energies of the stencils in `range`; with `Derivatives::Gradient` or higher
+/// their gradients in the local variables go to `gs`, with `Derivatives::Hessian` their
 /// local Hessians to `hs` (one per stencil of the range).
 fn block(
     s: &Structure,
     st: &State,
     range: std::ops::Range<usize>,
-    order: Order,
+    order: Derivatives,
     (gs, hs): (&mut [[f64; 8]], &mut [[f64; 64]]),
 ) -> Vec<f64> {
     let mut out = Vec::with_capacity(range.len());
-    let second = order == Order::Hessian;
+    let second = order == Derivatives::Hessian;
     // jet buffers; `ja` holds the jet of edge `held` when the last B side was an edge
     let (mut ja, mut jb) = (FrameJet::zero(), FrameJet::zero());
     let mut held: Option<usize> = None;
     for (n, i) in range.enumerate() {
         let inp = st.stencil_input(s, i);
         let sten = &s.stencils[i];
-        if !matches!((&sten.a, held), (Side::Edge(e), Some(h)) if *e == h) {
+        if !matches!((&sten.a, held), (FrameSource::Edge(e), Some(h)) if *e == h) {
             inp.a.jet_into(&mut ja, second);
         }
         inp.b.jet_into(&mut jb, second);
         match order {
-            Order::Energy => out.push(inp.energy_from_jets(&ja, &jb)),
-            Order::Gradient => {
+            Derivatives::Energy => out.push(inp.energy_from_jets(&ja, &jb)),
+            Derivatives::Gradient => {
                 let r = inp.gradient_from_jets(&ja, &jb);
                 gs[n] = r.g;
                 out.push(r.v);
             }
-            Order::Hessian => {
+            Derivatives::Hessian => {
                 let r = inp.hessian_from_jets(&ja, &jb);
                 for k in 0..8 {
                     hs[n][8 * k..8 * k + 8].copy_from_slice(&r.h[k]);
@@ -88,7 +88,7 @@ fn block(
             }
         }
         held = match sten.b {
-            Side::Edge(e) => {
+            FrameSource::Edge(e) => {
                 std::mem::swap(&mut ja, &mut jb);
                 Some(e)
             }
@@ -111,16 +111,16 @@ pub fn evaluate(
     s: &Structure,
     layout: &Layout,
     st: &State,
-    order: Order,
+    order: Derivatives,
     pools: &Pools,
 ) -> Evaluation {
     let n_st = s.stencils.len();
-    let mut hessians = if order == Order::Hessian {
+    let mut hessians = if order == Derivatives::Hessian {
         pools.hessians.take(n_st, [0.0; 64], false)
     } else {
         Buffer::unpooled(vec![])
     };
-    let mut stencil_grads = if order == Order::Energy {
+    let mut stencil_grads = if order == Derivatives::Energy {
         Buffer::unpooled(vec![])
     } else {
         pools.gradients.take(n_st, [0.0; 8], false)
@@ -128,12 +128,12 @@ pub fn evaluate(
     let range = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n_st);
     let n_blocks = n_st.div_ceil(BLOCK);
     // each block's slices of the local gradients and Hessians (empty when none are wanted)
-    let grad_chunks: Vec<&mut [[f64; 8]]> = if order == Order::Energy {
+    let grad_chunks: Vec<&mut [[f64; 8]]> = if order == Derivatives::Energy {
         (0..n_blocks).map(|_| &mut [][..]).collect()
     } else {
         stencil_grads.chunks_mut(BLOCK).collect()
     };
-    let hess_chunks: Vec<&mut [[f64; 64]]> = if order == Order::Hessian {
+    let hess_chunks: Vec<&mut [[f64; 64]]> = if order == Derivatives::Hessian {
         hessians.chunks_mut(BLOCK).collect()
     } else {
         (0..n_blocks).map(|_| &mut [][..]).collect()
@@ -155,7 +155,7 @@ pub fn evaluate(
     };
     let mut energy = blocks.iter().flatten().sum::<f64>();
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
-    if order != Order::Energy {
+    if order != Derivatives::Energy {
         // per DOF, its terms in stencil order: the same sums in parallel as in series
         layout
             .gather
@@ -194,7 +194,7 @@ pub fn evaluate(
 fn add_terms(
     s: &Structure,
     st: &State,
-    order: Order,
+    order: Derivatives,
     energy: &mut f64,
     load_potential: &mut f64,
     grad: &mut [f64],
@@ -205,13 +205,20 @@ fn add_terms(
         let dofs = t.dofs();
         let n = dofs.len();
         let q: Vec<f64> = dofs.iter().map(|&d| st.q(s, d)).collect();
-        let mut g = vec![0.0; if order == Order::Energy { 0 } else { n }];
-        let mut h = vec![0.0; if order == Order::Hessian { n * n } else { 0 }];
+        let mut g = vec![0.0; if order == Derivatives::Energy { 0 } else { n }];
+        let mut h = vec![
+            0.0;
+            if order == Derivatives::Hessian {
+                n * n
+            } else {
+                0
+            }
+        ];
         let v = t.evaluate(
             &q,
             st.lambda,
-            (order != Order::Energy).then_some(&mut g[..]),
-            (order == Order::Hessian).then_some(&mut h[..]),
+            (order != Derivatives::Energy).then_some(&mut g[..]),
+            (order == Derivatives::Hessian).then_some(&mut h[..]),
         );
         match t.kind() {
             TermKind::Elastic => *energy += v,

@@ -16,7 +16,7 @@
 use super::evaluate::{constraint_evaluations, Evaluation, Pools};
 use super::pool::{Buffer, Pool};
 use crate::structure::symmetry::SymmetryCell;
-use crate::structure::{Side, State, Structure};
+use crate::structure::{FrameSource, State, Structure};
 use nalgebra::Vector3;
 
 /// The evaluation of `s` at the symmetric state `st` from its cell's evaluation
@@ -76,7 +76,7 @@ pub fn expand(
         let mut perm: [usize; 8] = std::array::from_fn(|a| a);
         let mut sign = [1.0; 8];
         for (side, off) in [(&st_.a, 0), (&st_.b, 4)] {
-            if matches!(side, Side::Edge(_)) {
+            if matches!(side, FrameSource::Edge(_)) {
                 for a in 0..3 {
                     let c = (0..3)
                         .find(|&c| turns[j][(a, c)] != 0.0)

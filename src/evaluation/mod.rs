@@ -8,6 +8,6 @@ pub mod layout;
 pub mod pool;
 pub mod symmetric;
 
-pub use evaluate::{evaluate, Evaluation, Order, Pools};
+pub use evaluate::{evaluate, Derivatives, Evaluation, Pools};
 pub use layout::{ByDof, Layout};
 pub use pool::{Buffer, Pool};
