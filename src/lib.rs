@@ -4,6 +4,7 @@
 //! - [`geometry`]: vectors for differentiated stencils, parallel transport, rotations, curves.
 //! - [`energy`]: material models (energy densities), the bending-twist stencil, exact derivatives.
 //! - [`structure`]: points, edges, bodies (supports, joints), constraints, DOF numbering, state.
+//! - [`loads`]: loads as energy terms on a built structure (the distributed dead load).
 //! - [`evaluation`]: the energy, gradient and Hessian of every stencil and term, and the constraints.
 //! - [`solver`]: sparse Newton-KKT with LDL^T and inertia; L-BFGS.
 //! - [`continuation`]: load stepping with predictors, step halving, saddle policy.
@@ -28,6 +29,7 @@ pub mod energy;
 pub mod evaluation;
 pub mod exit;
 pub mod geometry;
+pub mod loads;
 #[cfg(feature = "cli")]
 pub mod report;
 pub mod response;

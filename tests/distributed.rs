@@ -1,5 +1,5 @@
 //! The uniform distributed dead load (`loads[].distributed`), the first energy
-//! term added as a plug-in (`energy::term::EnergyTerm`, `energy::distributed`):
+//! term added as a plug-in (`energy::term::EnergyTerm`, `loads::distributed`):
 //! a cantilever against beam theory, and its bad input.
 
 mod common;

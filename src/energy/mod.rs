@@ -1,9 +1,8 @@
 //! Elastic energies: the material models (energy densities in the paper's
 //! curvatures), the discrete bending-twist stencil between two frames, and
 //! energy terms as plug-ins ([`term::EnergyTerm`]; the distributed dead load
-//! is one, in [`distributed`]).
+//! of `loads` is one).
 
-pub mod distributed;
 pub mod invariants;
 pub mod jet;
 pub mod model;

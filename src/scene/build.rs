@@ -2,7 +2,7 @@
 
 use super::error::SceneError;
 use super::format::*;
-use crate::energy::distributed::EdgeLoad;
+use crate::loads::distributed::EdgeLoad;
 use crate::geometry::curves::Curve;
 use crate::structure::build::{
     build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, RodSpec, RotationBc,

@@ -7,7 +7,7 @@
 //!
 //! linear in the positions: gradient -lambda (l/2) (q, q), Hessian zero.
 
-use super::term::{EnergyTerm, TermKind};
+use crate::energy::term::{EnergyTerm, TermKind};
 use crate::structure::Structure;
 use nalgebra::Vector3;
 
