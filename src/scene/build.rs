@@ -2,8 +2,8 @@
 
 use super::error::SceneError;
 use super::format::*;
-use crate::loads::distributed::EdgeLoad;
 use crate::geometry::curves::Curve;
+use crate::loads::distributed::EdgeLoad;
 use crate::structure::build::{
     build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, RodSpec, RotationBc,
     SupportSpec,
