@@ -13,16 +13,21 @@ use std::path::{Path, PathBuf};
     version,
     about = "Static equilibria of elastic rod networks (Discrete Elastic Rods)"
 )]
+/// The parsed command line of `rodnet`.
 pub struct Cli {
+    /// The subcommand to run.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// The subcommands of `rodnet` (each variant's doc is its `--help` text).
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Solve a scene and write DIR/results.json.
     Run {
+        /// The scene file (JSON).
         scene: PathBuf,
+        /// Output directory DIR (created; results.json, states/ with --states).
         #[arg(long)]
         out: PathBuf,
         /// Worker threads for assembly (default: all cores).
@@ -40,6 +45,7 @@ pub enum Command {
     },
     /// Reproduce the paper's figures from the shipped scenes.
     Reproduce {
+        /// Output directory of REPORT.md, the figures and each scene's results.
         #[arg(long, default_value = "report")]
         out: PathBuf,
         /// Coarse meshes and few steps.
@@ -48,13 +54,18 @@ pub enum Command {
     },
     /// Speed against error.
     Bench {
+        /// The Markdown file to write (its plot is written beside it).
         #[arg(long, default_value = "BENCHMARKS.md")]
         out: PathBuf,
+        /// One repetition and smaller sizes.
         #[arg(long)]
         quick: bool,
     },
     /// Parse and check a scene without solving it.
-    Validate { scene: PathBuf },
+    Validate {
+        /// The scene file (JSON).
+        scene: PathBuf,
+    },
     /// Print the JSON Schema of the scene format.
     Schema,
 }
@@ -69,6 +80,7 @@ pub struct Progress {
 }
 
 impl Progress {
+    /// Progress over `steps` grid steps of lambda (none when `quiet`).
     pub fn new(steps: usize, quiet: bool) -> Self {
         if quiet {
             return Progress {
@@ -97,6 +109,8 @@ impl Progress {
         }
     }
 
+    /// Report an accepted step: its grid index k (lambda = k/steps, rounded down
+    /// for halved steps), lambda, height when defined and scaled residual.
     pub fn step(&self, so: &StepOut) {
         let k = (so.lambda * self.steps as f64 + 1e-9).floor() as u64;
         let h = so
@@ -112,6 +126,7 @@ impl Progress {
         }
     }
 
+    /// Clear the bar at the end of the run (plain lines stay).
     pub fn finish(&self) {
         if let Some(b) = &self.bar {
             b.finish_and_clear();
@@ -193,6 +208,7 @@ pub fn run_scene(
     }
 }
 
+/// Run a parsed command line; returns the exit code ([`crate::exit`]).
 pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
         Command::Run {

@@ -17,15 +17,25 @@ pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// A scene made discrete: structure, initial state, and what lambda drives.
 pub struct Problem {
+    /// The discrete network (points, edges, bodies, stencils, constraints, DOF map).
     pub structure: Structure,
+    /// The initial state at lambda = 0, as built from the scene's geometry (rods built curved
+    /// but naturally straight are not in equilibrium there: the continuation first
+    /// equilibrates it).
     pub state: State,
+    /// How lambda maps to a height (an assembly) or not (explicit rods).
     pub drive: Drive,
 }
 
+/// Why a solve returned no results.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
+    /// The scene's structure could not be built (`rodnet run` exits with 2): the message
+    /// names the JSON path.
     #[error("{0}")]
     Invalid(SceneError),
+    /// results.json or a state file could not be written (exit 1); the steps written before
+    /// stay in the file.
     #[error("{0}")]
     Io(#[from] std::io::Error),
 }

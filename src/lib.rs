@@ -19,6 +19,7 @@
 // Index loops over small fixed-size stencils and sparse patterns read more
 // clearly than iterator chains in this numerical code.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod analytic;
 #[cfg(feature = "cli")]

@@ -7,11 +7,19 @@ use crate::evaluation::Evaluation;
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
 
+/// The force and moment one support exerts on its rod at a converged state
+/// (results.json `steps[].reactions[]`), in global components.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Reaction {
+    /// The name of the supported rod.
     pub rod: String,
+    /// Which end of the rod is supported: "start" (s = 0) or "end" (s = L).
     pub end: &'static str,
+    /// R_k = dL/dx_k on each prescribed coordinate of the support point (L the
+    /// Lagrangian Pi + mu.c), 0 on a free one; units of force (B per length^2).
     pub force: [f64; 3],
+    /// M = sum_k dL/dw_k f_k over the prescribed rotation components of the
+    /// support's body (f_k its axes); zero without a body; units of B per length.
     pub moment: [f64; 3],
 }
 

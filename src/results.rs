@@ -9,36 +9,73 @@ use crate::structure::{State, Structure};
 use serde::Serialize;
 use std::path::Path;
 
+/// The content of results.json: the run's status, the scene, the scales of the forces,
+/// every accepted step and the final state.
 #[derive(Clone, Debug, Serialize)]
 pub struct Results {
+    /// `complete` when lambda reached 1, else `incomplete` (a failure, an interruption, or a
+    /// run still in progress).
     pub status: &'static str,
+    /// Why the continuation stopped before lambda = 1: null when complete, `in progress`
+    /// while running, `interrupted` after SIGINT/SIGTERM, or why the last step failed.
     pub failure: Option<String>,
+    /// The scene as read, with its defaults filled in.
     pub scene: Scene,
+    /// R: the number of rods (after an assembly's `only`), the divisor of `force_hat`.
     pub rod_count: usize,
+    /// L: the reference length, the longest rod's length (every rod's in an assembly).
     pub length: f64,
+    /// B1 (Kirchhoff) or B (Sadowsky): the stiffness `force_hat` is scaled by.
     pub reference_stiffness: f64,
+    /// One record per accepted step, in increasing lambda (the initial state at lambda = 0 is
+    /// not a step).
     pub steps: Vec<StepOut>,
+    /// `final`: every rod's configuration, strains and moments and the joint reactions at the
+    /// last accepted step (the initial state, without reactions, before the first step).
     #[serde(rename = "final")]
     pub final_state: FinalOut,
     /// Solver statistics of the run (symbolic and numeric factorizations, wall time).
     pub statistics: Statistics,
 }
 
+/// Counts and times of the solve, for benchmarking; the factorization counts are set when
+/// the run ends (0 in the files written during the run).
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Statistics {
+    /// Symbolic analyses of the KKT sparsity pattern (one per pattern: the whole structure's
+    /// and its symmetry cell's, when the pattern never changes).
     pub symbolic_factorizations: usize,
+    /// Numeric LDL^T factorizations of the KKT matrix, the symmetry cell's included.
     pub numeric_factorizations: usize,
+    /// Unknowns of the whole structure: its degrees of freedom not prescribed by supports
+    /// (positions, twist angles, joint and end body rotations); multipliers not counted.
     pub unknowns: usize,
+    /// Constraints, one multiplier each: the inextensibility of every edge, and in Case 3 the
+    /// fixed mean x and y of the end points.
     pub constraints: usize,
+    /// Wall time of the solve so far, in seconds (building the structure excluded).
     pub seconds: f64,
 }
 
+/// One accepted continuation step, an entry of results.json's `steps`: the load
+/// parameter, the force, the energy, the solver's convergence and the state's stability.
 #[derive(Clone, Debug, Serialize)]
 pub struct StepOut {
+    /// The continuation parameter, in (0, 1]: every prescribed motion and load is lambda
+    /// times its value.
     pub lambda: f64,
+    /// Assemblies: the prescribed height h = h0 + lambda (h1 - h0); null for explicit rods.
     pub height: Option<f64>,
+    /// Assemblies: the axial strain h/h0 - 1; null for explicit rods.
     pub strain: Option<f64>,
+    /// Assemblies: F = dE/dh, the e3 reaction summed over the top ends (negative in
+    /// compression of a stress-free assembly). Explicit rods: the sum over supports with a
+    /// `move` of (reaction force . move)/max|move|, the force conjugate to the distance moved,
+    /// positive when the structure resists (moments and dead loads excluded); null when
+    /// nothing moves.
     pub force: Option<f64>,
+    /// F^ = L^2 force/(R B), R = `rod_count`, B = `reference_stiffness`: the force per rod in
+    /// units of B/L^2 (the paper's F^); null with `force`.
     pub force_hat: Option<f64>,
     /// `--richardson`: F_2m + (F_2m - F_m)/3 from this mesh and the doubled one.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -46,32 +83,58 @@ pub struct StepOut {
     /// `--richardson`: estimated error of `force`, |force_extrapolated - force|.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force_error_estimate: Option<f64>,
+    /// Stored elastic energy of the whole structure (the dead loads' potential excluded).
     pub energy: f64,
+    /// Iterations of the solve that converged (Newton, a descent under `on_saddle: leave`, or
+    /// L-BFGS iterations), plus one when a saddle was left; failed attempts not counted.
     pub iterations: usize,
+    /// Largest component of the scaled residual at the converged state: the Lagrangian's
+    /// gradient on the unknowns, forces in units of B/L^2 and moments in B/L, and the
+    /// constraint values divided by L (compare `solver.tolerance`).
     pub residual: f64,
     /// Estimated round-off floor of the scaled residual when Newton stopped on it (else null).
     pub residual_floor: Option<f64>,
+    /// Largest relative error of an edge length, max |(|e| - l)/l| (inextensibility).
     pub constraint_violation: f64,
+    /// Eigenvalues of the reduced Hessian of the Lagrangian, Z^T (Hess E + sum_i mu_i
+    /// Hess c_i) Z, below -tau (Z spanning the null space of the constraint Jacobian; tau =
+    /// 1e-6 in the scaled units of `solver::inertia`, widened by the residual): 0 means stable.
     pub negative_eigenvalues: usize,
+    /// Eigenvalues of the reduced Hessian within +-tau: zero modes, e.g. the free turning of
+    /// a buckled rod's bending plane when B1 = B2.
     pub zero_eigenvalues: usize,
+    /// With `solver.min_eigenvalue`: the smallest eigenvalue of the reduced Hessian, in the
+    /// units of tau (absent when not requested or not found).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_eigenvalue: Option<f64>,
+    /// Per supported point (a point shared by linked ends reports once): the force and moment
+    /// the support exerts on the rod, in world axes.
     pub reactions: Vec<Reaction>,
     /// Per rod: the internal force in its last cell.
     pub end_force: Vec<NamedVector>,
+    /// Present only when `on_saddle: leave` left a saddle at this step: its count of negative
+    /// eigenvalues and its energy; the step's other fields describe the state it ended in.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub left_saddle: Option<LeftSaddle>,
     /// Sadowsky scenes: kappa1 and Omega (times L) at the joints of rod R0 (Fig. 12).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joint_curvatures: Option<JointCurvatures>,
+    /// Wall time of the step's last attempt (the one that converged, its record and leaving a
+    /// saddle) in seconds; earlier failed attempts are not included.
     pub seconds: f64,
 }
 
+/// `steps[].joint_curvatures` of Sadowsky scenes: the strains at the joints of one rod,
+/// scaled by L (the data of Fig. 12).
 #[derive(Clone, Debug, Serialize)]
 pub struct JointCurvatures {
+    /// Name of the rod: R0 if there is one, else the first rod.
     pub rod: String,
+    /// Arc length of each of the rod's joints, in increasing order.
     pub s: Vec<f64>,
+    /// L kappa1 at each joint: the mean of the two half-cell samples on either side.
     pub kappa1_hat: Vec<f64>,
+    /// L Omega at each joint: the mean of the two half-cell samples on either side.
     pub omega_hat: Vec<f64>,
 }
 
@@ -91,32 +154,55 @@ fn joint_curvatures(s: &Structure, st: &State) -> Option<JointCurvatures> {
     })
 }
 
+/// A vector of one rod, by its name: an entry of `steps[].end_force`.
 #[derive(Clone, Debug, Serialize)]
 pub struct NamedVector {
+    /// Name of the rod.
     pub rod: String,
+    /// The force the rest of the structure (support, joint, load) applies to the rod at its
+    /// end point, world axes: d(E_r + mu.c_r)/dx there from the rod's own stencils and
+    /// inextensibility constraints (the internal force of its last cell).
     pub force: [f64; 3],
 }
 
+/// results.json's `final`: the last accepted state.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct FinalOut {
+    /// Every rod: its nodes, strains and internal moments.
     pub rods: Vec<RodOut>,
+    /// Per joint: `{"rods": [a, b], "s": [s_a, s_b], "force_on": {a: [..], b: [..]},
+    /// "moment_on": {a: [..], b: [..]}}`, the force and moment the joint exerts on each of
+    /// its rods in world axes (opposite on the two); empty before the first step.
     pub joints: Vec<serde_json::Value>,
 }
 
+/// One rod of `final.rods`: the nodes' positions and the strains and moments at the
+/// samples.
 #[derive(Clone, Debug, Serialize)]
 pub struct RodOut {
+    /// Name of the rod.
     pub name: String,
+    /// Arc length of each node, from 0 at the start to L at the end (the rods are
+    /// inextensible, so the same in every state).
     pub s: Vec<f64>,
+    /// Position of each node in world coordinates, in the order of `s`.
     pub positions: Vec<[f64; 3]>,
+    /// Arc lengths of the strain samples, one per interior node (two at a joint: left, right).
     pub s_curv: Vec<f64>,
+    /// kappa1 = d2'.d3 at each sample (curvature about d1, 1/length).
     pub kappa1: Vec<f64>,
+    /// kappa2 = d3'.d1 at each sample (curvature about d2, 1/length).
     pub kappa2: Vec<f64>,
+    /// Omega = d1'.d2 at each sample (twist about d3, 1/length).
     pub omega: Vec<f64>,
     /// Internal moments M_i = dW/dkappa_i at the samples, in the material frame
     /// (M1 about d1, M2 about d2, M3 the twisting moment).
     pub m1: Vec<f64>,
+    /// M2 = dW/dkappa2 at each sample: the bending moment about d2.
     pub m2: Vec<f64>,
+    /// M3 = dW/dOmega at each sample: the twisting moment about d3.
     pub m3: Vec<f64>,
+    /// The rod's end force as in `steps[].end_force` (zeros before the first step).
     pub end_force: [f64; 3],
 }
 
@@ -140,8 +226,15 @@ impl Results {
 /// How the continuation parameter maps to a height (assemblies) or not (explicit rods).
 #[derive(Clone, Copy, Debug)]
 pub enum Drive {
+    /// Explicit rods: lambda scales the supports' moves and rotations and the loads; no height.
     Rods,
-    Height { h0: f64, h1: f64 },
+    /// An assembly: the height goes linearly from `h0` at lambda = 0 to `h1` at lambda = 1.
+    Height {
+        /// h0: the initial height (`assembly.height`).
+        h0: f64,
+        /// h1: the final height (`to_height`, or h0 (1 + `to_strain`)).
+        h1: f64,
+    },
 }
 
 /// One step's output record.
@@ -306,6 +399,8 @@ pub struct ResultsFile {
 const EMPTY_STEPS: &str = "\n  \"steps\": [],";
 
 impl ResultsFile {
+    /// A writer of results.json at `path` (the file, not its directory); nothing is written
+    /// before the first [`write`](Self::write).
     pub fn new(path: std::path::PathBuf) -> Self {
         ResultsFile {
             path,
@@ -314,6 +409,9 @@ impl ResultsFile {
         }
     }
 
+    /// Rewrite the file atomically from `results`, serializing only the steps not written yet.
+    /// Steps already written must not have changed, and none may be removed (an error).
+    /// `results.steps` is taken out and put back during the call.
     pub fn write(&mut self, results: &mut Results) -> std::io::Result<()> {
         for step in &results.steps[self.written.min(results.steps.len())..] {
             let text = serde_json::to_string_pretty(step).map_err(std::io::Error::other)?;

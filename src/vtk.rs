@@ -8,6 +8,10 @@ use crate::structure::{State, Structure};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// The VTK PolyData document (.vtp, ASCII XML) of state `st` of `s`: one polyline per rod
+/// through its nodes (world coordinates), with the point data `kappa1`, `kappa2`, `omega`
+/// (the mean of the strain samples at the node; an end node without one takes its
+/// neighbour's) and `rod` (the rod's index in the structure).
 pub fn polydata(s: &Structure, st: &State) -> String {
     let mut pts = String::new();
     let mut conn = String::new();

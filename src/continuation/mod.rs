@@ -44,15 +44,29 @@ use crate::solver::{Mode, NewtonOptions, SolverFailure, System};
 use crate::structure::State;
 use std::time::Instant;
 
+/// What a converged step with negative eigenvalues of the reduced Hessian (a
+/// saddle of the energy on the constraint manifold) does (scene `solver.on_saddle`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OnSaddle {
+    /// Keep the saddle: the step is recorded as converged, with its
+    /// `negative_eigenvalues`, and the branch is followed on.
     Stay,
+    /// Leave the saddle along its lowest mode (scaled to a largest displacement
+    /// of 1e-2 L, sign of lower energy), re-converge at the same lambda by
+    /// descent, and restart the predictor there; also retry by descent a step
+    /// that Newton cannot follow.
     Leave,
 }
 
+/// The starting guess of each step's solve (scene `solver.predictor`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Predictor {
+    /// Extrapolation on the branch: the quadratic through the last three
+    /// converged states, the secant through two, or the tangent of the path
+    /// (K dz/dlambda = d rhs/dlambda) on the first step and after a jump.
     Secant,
+    /// Start each step from the last converged state (with only the straight-rod
+    /// seed on the first step); the prescribed values are still set to the target.
     None,
 }
 
@@ -65,12 +79,21 @@ pub enum Method {
     Lbfgs,
 }
 
+/// The options of a continuation run from lambda = 0 to 1.
 #[derive(Clone, Debug)]
 pub struct ContinuationOptions {
+    /// Number of equal increments of lambda (the grid k/steps every run lands on).
     pub steps: usize,
+    /// Tolerance on the scaled residual (max norm), iteration limit and chord
+    /// steps of each solve (L-BFGS uses the tolerance and the limit too).
     pub newton: NewtonOptions,
+    /// What a converged saddle does: stay on it, or leave it by descent.
     pub on_saddle: OnSaddle,
+    /// The starting guess of each step: extrapolation or the last state.
     pub predictor: Predictor,
+    /// Also compute the smallest eigenvalue of the reduced Hessian at every step
+    /// (bisection on the inertia, extra factorizations) into
+    /// [`StepRecord::min_eigenvalue`].
     pub min_eigenvalue: bool,
     /// Halvings allowed before giving up.
     pub max_halvings: u32,
@@ -78,31 +101,69 @@ pub struct ContinuationOptions {
     pub method: Method,
 }
 
+/// The saddle a step left under `on_saddle: leave` (results.json
+/// `steps[].left_saddle`): the converged state before the descent.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct LeftSaddle {
+    /// Eigenvalues of the reduced Hessian of the Lagrangian below -tau at the
+    /// saddle (its number of unstable modes).
     pub negative_eigenvalues: usize,
+    /// Elastic energy at the saddle (without the loads' potential), in the
+    /// scene's units (B per unit length).
     pub energy: f64,
 }
 
+/// What a converged step records ([`record`]); results.json's `steps[]` is made
+/// from it.
 #[derive(Clone, Debug)]
 pub struct StepRecord {
+    /// The load parameter of the step, in (0, 1]; the prescribed moves and the
+    /// loads are lambda times their full values.
     pub lambda: f64,
+    /// Elastic energy: the sum of l W(kappa1, kappa2, Omega) over the stencils plus
+    /// the energy terms' elastic part, without the dead loads' potential.
     pub energy: f64,
+    /// Solver iterations of the step's last attempt (Newton or L-BFGS), plus one
+    /// when a saddle was left.
     pub iterations: usize,
+    /// Max norm of the scaled residual at the recorded state: forces times
+    /// L^2/B, moments times L/B, constraint values over L (L the longest rod,
+    /// B = B1); dimensionless.
     pub residual: f64,
+    /// The scaled residual after each iteration of the step's last attempt (and
+    /// the recorded state's after leaving a saddle).
     pub residual_history: Vec<f64>,
     /// The residual's round-off floor, when Newton stopped on it above the tolerance.
     pub residual_floor: Option<f64>,
+    /// Largest relative edge-length error max |(|e| - l)/l| over all edges.
     pub constraint_violation: f64,
+    /// Eigenvalues of the reduced Hessian of the Lagrangian Z^T (Hess Pi +
+    /// sum mu Hess c) Z below -tau in the metric D (from the KKT inertia,
+    /// Sylvester), tau = 1e-6 B/L widened by |r|_1; 0 for a stable state.
     pub negative_eigenvalues: usize,
+    /// Eigenvalues of the same reduced Hessian within +-tau (neutral modes, e.g.
+    /// a rigid motion left free or a symmetry of the energy).
     pub zero_eigenvalues: usize,
+    /// The smallest eigenvalue of the reduced Hessian in the metric D (units
+    /// B/L), when [`ContinuationOptions::min_eigenvalue`] asks for it and the
+    /// bisection finds it.
     pub min_eigenvalue: Option<f64>,
+    /// Force and moment each support exerts on its rod, R = dL/dx_p on the
+    /// prescribed coordinates (global frame).
     pub reactions: Vec<Reaction>,
+    /// The generalized force conjugate to the prescribed moves,
+    /// sum (R . move)/max |move| = dE/d(lambda max |move|): positive when the
+    /// structure resists the moves; None when nothing moves. (For assemblies
+    /// results.json's `force` is instead F = dE/dh, the top ends' e3 reactions.)
     pub force: Option<f64>,
+    /// Per rod, the force its own terms put on its last point,
+    /// d(E_r + mu.c_r)/dx_p (global frame): its internal force in the last cell.
     pub end_forces: Vec<[f64; 3]>,
     /// Per joint, per rod: force and moment the joint exerts on the rod.
     pub joint_reactions: Vec<[[f64; 6]; 2]>,
+    /// The saddle this step left (`on_saddle: leave`), None otherwise.
     pub left_saddle: Option<LeftSaddle>,
+    /// Wall-clock time of the step, all attempts and the record included, in seconds.
     pub seconds: f64,
 }
 
@@ -144,10 +205,17 @@ impl std::fmt::Display for Failure {
 
 impl std::error::Error for Failure {}
 
+/// The result of [`run`]: the accepted steps and where the run ended.
 pub struct Outcome {
+    /// The record of every accepted step, in order of lambda.
     pub steps: Vec<StepRecord>,
+    /// The last accepted state (if no step converged, the initial state,
+    /// equilibrated at lambda = 0 when Newton could).
     pub state: State,
+    /// Why the run stopped before lambda = 1; None if it reached 1.
     pub failure: Option<Failure>,
+    /// Symbolic analyses of the KKT pattern over the run (the whole structure's
+    /// and the symmetry cell's, one each when the pattern never changed).
     pub symbolic_factorizations: usize,
 }
 

@@ -48,8 +48,13 @@ fn axpy(y: &mut Vec3, a: f64, x: &Vec3) {
 /// A frame with first and second derivatives in its side's four variables:
 /// d[i] = d_i, g[i][k] = d d_i / dv_k, h[i][k][l] = d2 d_i / dv_k dv_l.
 pub struct FrameJet {
+    /// The directors d1, d2, d3 of the frame (global components; d3 the tangent).
     pub d: [Vec3; 3],
+    /// g[i][k] = d d_i / dv_k, the first derivatives in the side's four variables:
+    /// (e_x, e_y, e_z, theta) for an edge ([`FrameJet::edge_into`]), (w1, w2, w3,
+    /// pin angle beta) for a body ([`FrameJet::body_into`]).
     pub g: [[Vec3; 4]; 3],
+    /// h[i][k][l] = d2 d_i / dv_k dv_l, symmetric in k, l.
     pub h: [[[Vec3; 4]; 4]; 3],
 }
 

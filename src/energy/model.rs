@@ -18,10 +18,35 @@
 
 use crate::energy::scalar::Scalar;
 
+/// The material of every rod of a structure: which density W(kappa1, kappa2,
+/// Omega) per unit length a cell's energy l W is made of (module doc).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Material {
-    Kirchhoff { b1: f64, b2: f64, b3: f64 },
-    Sadowsky { b: f64, zeta: f64, b2: f64 },
+    /// Kirchhoff rod, W = 1/2 [B1 (k1 - k1s)^2 + B2 (k2 - k2s)^2 + B3 (O - Os)^2]
+    /// (paper Eq. 19-20), with the rest strains of each cell.
+    Kirchhoff {
+        /// Bending stiffness B1 about d1, conjugate to kappa1 = d2'.d3
+        /// (force x length^2).
+        b1: f64,
+        /// Bending stiffness B2 about d2, conjugate to kappa2 = d3'.d1.
+        b2: f64,
+        /// Twisting stiffness B3, conjugate to Omega = d1'.d2 (K3 = B3/B1).
+        b3: f64,
+    },
+    /// Sadowsky ribbon (paper Sect. 3.4, Eq. 59-61), naturally straight:
+    /// W = 2 B O^2 if |k1| < |O|, else B/2 (k1^2 + O^2)^2/k1^2, plus
+    /// zeta (k1^2 + O^2) + B2/2 k2^2.
+    Sadowsky {
+        /// The ribbon's bending stiffness B (force x length^2), which also
+        /// normalizes its force, F^ = L^2 F/B per ribbon.
+        b: f64,
+        /// Regularization zeta (k1^2 + O^2) of the ribbon density (same units as
+        /// B); 0 leaves the degenerate branch with flat directions.
+        zeta: f64,
+        /// Stiffness B2 of the in-plane bending kappa2 of the narrow ribbon
+        /// (large: effectively rigid).
+        b2: f64,
+    },
 }
 
 impl Material {

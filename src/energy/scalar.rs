@@ -30,10 +30,15 @@ pub trait Scalar:
     + Mul<f64, Output = Self>
     + Div<f64, Output = Self>
 {
+    /// A constant: value v, zero gradient and Hessian.
     fn cst(v: f64) -> Self;
+    /// The value, without derivatives (e.g. to choose a branch of the density).
     fn val(&self) -> f64;
+    /// Square root, with derivative 1/(2 sqrt a) (undefined at a = 0).
     fn sqrt(self) -> Self;
+    /// Sine, with derivatives cos a and -sin a.
     fn sin(self) -> Self;
+    /// Cosine, with derivatives -sin a and -cos a.
     fn cos(self) -> Self;
     /// atan2(self, x)
     fn atan2(self, x: Self) -> Self;
@@ -69,15 +74,20 @@ impl Scalar for f64 {
 /// Value and gradient with respect to N variables.
 #[derive(Clone, Copy, Debug)]
 pub struct Dual1<const N: usize> {
+    /// The value f.
     pub v: f64,
+    /// The gradient, g[i] = df/dv_i.
     pub g: [f64; N],
 }
 
 /// Value, gradient and (symmetric, full) Hessian with respect to N variables.
 #[derive(Clone, Copy, Debug)]
 pub struct Dual2<const N: usize> {
+    /// The value f.
     pub v: f64,
+    /// The gradient, g[i] = df/dv_i.
     pub g: [f64; N],
+    /// The Hessian, h[i][j] = d2f/dv_i dv_j, stored in full (both triangles).
     pub h: [[f64; N]; N],
 }
 

@@ -33,17 +33,28 @@ use nalgebra::{Matrix3, Vector3};
 pub enum FrameData {
     /// Edge: variables (e_x, e_y, e_z, theta); reference frame (t_ref, u_ref).
     Edge {
+        /// The edge vector x_head - x_tail (global components); d3 = e/|e|.
         e: Vector3<f64>,
+        /// The material angle (radians): d1 = a1 cos theta + (t x a1) sin theta,
+        /// a1 = u_ref transported from t_ref to t = e/|e|.
         theta: f64,
+        /// The reference tangent (unit), transported from the last state.
         t_ref: Vector3<f64>,
+        /// The reference director (unit, perpendicular to `t_ref`) that theta is
+        /// measured from.
         u_ref: Vector3<f64>,
     },
     /// Rigid body: variables (w1, w2, w3, beta), w in the body basis `basis`
     /// (columns), evaluated at w = 0, beta = 0; `frame` is the rod's frame on the
     /// body at w = 0, beta = 0 (columns d1, d2, d3).
     Body {
+        /// The body's axes b_1, b_2, b_3 (columns, global components), the axes of
+        /// the rotation vector w.
         basis: Matrix3<f64>,
+        /// The rod's frame on the body (columns d1, d2, d3) at w = 0, beta = 0.
         frame: Matrix3<f64>,
+        /// Whether the rod turns about the body's b_2 by the pin angle beta (the
+        /// fourth variable); if not, the fourth variable is absent (zero derivatives).
         pinned: bool,
     },
 }
@@ -197,10 +208,17 @@ pub fn strains_from_invariants<T: Scalar>(u: [T; 4], l: f64) -> [T; 3] {
 /// One stencil: the two frame sources, Voronoi length, rest strains.
 #[derive(Clone, Debug)]
 pub struct StencilInput<'a> {
+    /// Frame A, before the stencil along the rod (variables v_1..v_4).
     pub a: FrameData,
+    /// Frame B, after it (variables v_5..v_8).
     pub b: FrameData,
+    /// Voronoi length l of the cell: half of each adjacent edge, half an edge for
+    /// a half cell at a body; the strains are w/l and the energy l W.
     pub l: f64,
+    /// Rest strains (kappa1s, kappa2s, Omega_s) of the cell, per length (zero for
+    /// Sadowsky ribbons).
     pub rest: [f64; 3],
+    /// The density W of the cell's energy.
     pub material: &'a Material,
 }
 

@@ -10,13 +10,20 @@ use crate::energy::term::TermKind;
 use crate::structure::{constraints, FrameSource, State, Structure};
 use rayon::prelude::*;
 
+/// What an evaluation computes; each level includes the ones before it, and the constraints are
+/// always evaluated with their gradients.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Derivatives {
+    /// The energies only: elastic energy, the loads' potential and the terms' values.
     Energy,
+    /// Also the gradient on the full DOFs and each stencil's and term's local gradient.
     Gradient,
+    /// Also each stencil's 8 x 8 Hessian in its local variables and each term's local Hessian.
     Hessian,
 }
 
+/// The total potential Pi (elastic energy plus the loads' potential), its derivatives to the order
+/// asked, and the constraints, at one state.
 #[derive(Clone, Debug)]
 pub struct Evaluation {
     /// Elastic energy (without the loads' potential).
@@ -37,6 +44,8 @@ pub struct Evaluation {
     /// its local variables (with `Derivatives::Gradient` or higher) and its Hessian,
     /// n x n row-major (with `Derivatives::Hessian`); empty otherwise.
     pub term_grads: Vec<Vec<f64>>,
+    /// Per energy term: its Hessian in its local variables, n x n row-major (with
+    /// `Derivatives::Hessian`); empty otherwise.
     pub term_hessians: Vec<Vec<f64>>,
 }
 
@@ -101,8 +110,11 @@ fn block(
 /// Reused storage of evaluations: the stencils' Hessians and the gradients.
 #[derive(Debug, Default)]
 pub struct Pools {
+    /// Stencils' 8 x 8 local Hessians, one `[f64; 64]` per stencil.
     pub hessians: Pool<[f64; 64]>,
+    /// Stencils' local gradients, one `[f64; 8]` per stencil.
     pub gradients: Pool<[f64; 8]>,
+    /// Vectors on the full DOFs (the gradient).
     pub vectors: Pool<f64>,
 }
 

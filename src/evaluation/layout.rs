@@ -4,6 +4,9 @@
 
 use crate::structure::{FrameSource, Structure};
 
+/// How one stencil's eight local variables depend on the full DOFs: side A gives 0..4, side B 4..8,
+/// each (e, theta) for an edge (e = x_head - x_tail) or (w1, w2, w3, beta) for a body; local
+/// variable = sum of coef * DOF, coef = +-1.
 #[derive(Clone, Debug)]
 pub struct StencilMap {
     /// Full DOFs of the stencil (no repeats).
@@ -12,8 +15,11 @@ pub struct StencilMap {
     pub terms: Vec<(usize, usize, f64)>,
 }
 
+/// The DOF maps of all stencils of a structure: the chain rule from their local gradients and
+/// Hessians to the full DOFs.
 #[derive(Clone, Debug)]
 pub struct Layout {
+    /// The map of each stencil of `Structure::stencils`, in order.
     pub stencils: Vec<StencilMap>,
     /// The same maps transposed: per full DOF, the (stencil, local variable,
     /// coefficient +-1) terms of the stencils' gradients on it, in stencil order.
@@ -71,6 +77,8 @@ impl<T: Copy + Default + Send + Sync> ByDof<T> {
 }
 
 impl Layout {
+    /// The layout of `s`: for an edge side, e_k = x_head,k - x_tail,k (coefficients +1, -1) and
+    /// theta; for a body side, its four variables.
     pub fn new(s: &Structure) -> Self {
         let d = &s.dofs;
         let stencils: Vec<StencilMap> = s

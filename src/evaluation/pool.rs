@@ -24,6 +24,7 @@ impl<T> Default for Pool<T> {
 }
 
 impl<T: Copy> Pool<T> {
+    /// An empty pool (the same as `Default`).
     pub fn new() -> Self {
         Self::default()
     }

@@ -5,29 +5,43 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+/// The centre line of a rod in its initial state, with the director d2 along it
+/// (d3 the tangent, d1 = d2 x d3).
 #[derive(Clone, Debug)]
 pub enum Curve {
     /// Circular helix about e3: radius a, b = pitch/(2 pi), c = sqrt(a^2+b^2),
     /// gamma(s) = [a cos(s/c + phase), chi a sin(s/c + phase), b s/c] with chi = +1
     /// (right-handed) or -1 (left-handed), s in [0, length].
     Helix {
+        /// Radius a of the helix (length).
         a: f64,
+        /// b = pitch/(2 pi), the rise per radian of the polar angle (length).
         b: f64,
+        /// Polar angle of the point s = 0, radians.
         phase: f64,
+        /// Handedness: +1 right-handed (Omega = +b/c^2), -1 left-handed (-b/c^2).
         chi: f64,
+        /// Arc length L of the rod; c = L/(2 pi n) for n turns.
         length: f64,
+        /// Offset added to every point: the axis passes through `base`, s = 0 at
+        /// height base.z.
         base: Vector3<f64>,
     },
     /// Straight segment from `from` to `to`; d2 is e3 made normal to the axis
     /// (e2 when the axis is along e3).
     Straight {
+        /// The start point, s = 0.
         from: Vector3<f64>,
+        /// The end point, s = |to - from|.
         to: Vector3<f64>,
     },
     /// Polyline through the points with, per edge, a d2 (projected normal to the edge)
     /// or, when absent, the twist-free (parallel transported) frame of the first edge.
     Polyline {
+        /// The nodes, in order of arc length (they are the rod's nodes as given).
         points: Vec<Vector3<f64>>,
+        /// Per edge (one fewer than the points), an approximate d2, made normal to
+        /// the edge; None for the parallel-transported frame.
         d2: Option<Vec<Vector3<f64>>>,
     },
 }
@@ -49,6 +63,7 @@ pub fn frame_from(t: &Vector3<f64>, d2: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 impl Curve {
+    /// Arc length of the curve (for a polyline, the sum of its edge lengths).
     pub fn length(&self) -> f64 {
         match self {
             Curve::Helix { length, .. } => *length,

@@ -139,6 +139,9 @@ fn cantilever_section(reps: usize) -> Result<String, String> {
     Ok(md)
 }
 
+/// `rodnet bench`: run the measurements of the module doc, write them to `out`
+/// (BENCHMARKS.md, with its plot beside it) and print them; `quick` takes one
+/// repetition and smaller sizes. Returns the exit code: 0, or 1 on any error.
 pub fn bench(out: &Path, quick: bool) -> i32 {
     match write_bench(out, quick) {
         Ok(md) => {

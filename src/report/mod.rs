@@ -105,6 +105,12 @@ fn needs_richardson(name: &str, scene: &Scene) -> bool {
         )
 }
 
+/// `rodnet reproduce`: solve every scene of [`scene_dir`] into `out/NAME/` (with a
+/// solve on the doubled mesh where a figure needs a Richardson estimate), draw
+/// the figures and write `out/REPORT.md` (summary of measured errors, figures,
+/// per-scene table). `quick_mode` solves [`quick`] copies instead. Returns the
+/// exit code: 0, 2 for a scene that does not load, 3 for an incomplete run or
+/// figure, 1 for I/O and solver errors.
 pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
     let t0 = std::time::Instant::now();
     let dir = scene_dir();

@@ -9,11 +9,16 @@ use std::path::Path;
 
 /// The paper's case colours: Case 1 orange, Case 2 green, Case 3 blue, Case 4 red.
 pub const ORANGE: RGBColor = RGBColor(230, 130, 20);
+/// Case 2's colour (green).
 pub const GREEN_C: RGBColor = RGBColor(40, 160, 60);
+/// Case 3's colour (blue).
 pub const BLUE_C: RGBColor = RGBColor(30, 90, 200);
+/// Case 4's colour (red).
 pub const RED_C: RGBColor = RGBColor(210, 40, 40);
+/// The colour of the joint dots in 3D views.
 pub const JOINT: RGBColor = RGBColor(20, 170, 70);
 
+/// The colour of boundary case 1-4 (see [`ORANGE`]); any other case is red.
 pub fn case_colour(case: u32) -> RGBColor {
     match case {
         1 => ORANGE,
@@ -23,24 +28,34 @@ pub fn case_colour(case: u32) -> RGBColor {
     }
 }
 
+/// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Style {
+    /// A solid line through the points, in order.
     Line,
+    /// A dashed line through the points (the closed forms).
     Dashed,
+    /// A cross at each point, unconnected.
     Markers,
     /// Vertical stems from y = 0 with a dot at the value.
     Stems,
 }
 
+/// One data series of a chart.
 #[derive(Clone, Debug)]
 pub struct Series {
+    /// The legend entry; empty for none (insets draw no legend).
     pub label: String,
+    /// The (x, y) points in chart coordinates, in drawing order.
     pub points: Vec<(f64, f64)>,
+    /// Line, marker or stem colour.
     pub colour: RGBColor,
+    /// How the points are drawn.
     pub style: Style,
 }
 
 impl Series {
+    /// A series from its label, points, colour and style.
     pub fn new(label: &str, points: Vec<(f64, f64)>, colour: RGBColor, style: Style) -> Self {
         Series {
             label: label.into(),
@@ -58,14 +73,23 @@ pub struct Heat {
     pub values: Vec<Vec<f64>>,
 }
 
+/// A 2D chart: series over optional colour map, with insets.
 #[derive(Clone, Debug, Default)]
 pub struct Chart {
+    /// The caption above the chart.
     pub title: String,
+    /// The label of the horizontal axis.
     pub x_label: String,
+    /// The label of the vertical axis.
     pub y_label: String,
+    /// The data series, drawn in order over the colour map.
     pub series: Vec<Series>,
+    /// The horizontal range (min, max); None for the finite data's range plus 5%.
     pub x_range: Option<(f64, f64)>,
+    /// The vertical range (min, max); None for the finite data's range plus 5%
+    /// (widened to include 0 when a series is drawn as stems).
     pub y_range: Option<(f64, f64)>,
+    /// A scalar field drawn as a colour map under the series (Fig. 12's landscape).
     pub heat: Option<Heat>,
     /// Insets: a chart in the fraction (x0, y0, x1, y1) of the panel (0,0 top left).
     pub insets: Vec<(Chart, [f64; 4])>,
@@ -75,23 +99,33 @@ pub struct Chart {
 /// near, farther ones paler (depth cue); joints as dots.
 #[derive(Clone, Debug, Default)]
 pub struct View3d {
+    /// The caption at the top left of the panel.
     pub title: String,
+    /// Each rod's centre line (node positions, global coordinates) and its colour.
     pub rods: Vec<(Vec<[f64; 3]>, RGBColor)>,
+    /// The joint positions, drawn as dots in [`JOINT`].
     pub joints: Vec<[f64; 3]>,
     /// Extra points that set the scale (not drawn): views drawn to the same scale.
     pub frame: Vec<[f64; 3]>,
 }
 
+/// One panel of a figure.
 #[derive(Clone, Debug)]
 pub enum Panel {
+    /// A 2D chart.
     Chart(Chart),
+    /// A 3D view of rods.
     View(View3d),
 }
 
+/// A figure: panels on an even grid, saved as PNG and SVG.
 #[derive(Clone, Debug)]
 pub struct Figure {
+    /// The panels, row by row.
     pub panels: Vec<Panel>,
+    /// Panels per row (at least 1 is used); rows follow from the panel count.
     pub cols: usize,
+    /// Width and height of the whole figure in pixels.
     pub size: (u32, u32),
 }
 
@@ -101,6 +135,8 @@ fn e<T: std::fmt::Debug>(x: T) -> String {
     format!("{x:?}")
 }
 
+/// Register the embedded DejaVu Sans as "sans-serif" (once per process; called
+/// by [`Figure::save`]).
 pub fn register_fonts() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {

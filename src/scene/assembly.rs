@@ -67,6 +67,12 @@ pub fn helices(a: &Assembly) -> Vec<(String, Curve)> {
     out
 }
 
+/// The discrete structure of the assembly `a` of a validated `scene` (it panics without a
+/// `boundary`) and its initial state: the rods kept by `only`, 2 p n m edges each
+/// (m = `mesh.edges_between_joints`), pin joints at the crossings, the pair ends tied by
+/// `end_link`, and at both ends of every rod the supports of `boundary`, the top ends'
+/// e3 coordinate moved by lambda (h1 - h0). An ill-posed structure is reported at
+/// `assembly`.
 pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), SceneError> {
     let all = helices(a);
     let keep: Vec<usize> = (0..all.len())

@@ -8,10 +8,13 @@ pub struct SceneError {
     /// JSON path of the bad field (e.g. `boundary.case`, `rods[1].shape`), or
     /// `line L, column C` for a syntax error; empty for the whole document.
     pub at: String,
+    /// What is wrong, in words for the user (e.g. `expected 1..4, got 7`).
     pub message: String,
 }
 
 impl SceneError {
+    /// An error at `at` (a JSON path, `line L, column C`, or empty for the whole document)
+    /// saying `message`.
     pub fn new(at: impl Into<String>, message: impl Into<String>) -> Self {
         SceneError {
             at: at.into(),

@@ -5,6 +5,10 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+/// A scene: the rods (the paper's `assembly` or explicit `rods`), their material (`model`),
+/// how they are held and loaded, the mesh, and how the solve proceeds. Units are the user's
+/// (the paper's normalization L = 1, B1 = 1 is the usual choice). Unknown keys are rejected;
+/// results.json echoes the scene with its defaults filled in.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
@@ -26,17 +30,28 @@ pub struct Scene {
     /// Dead loads at explicit rods' ends, applied as lambda times the force.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub loads: Vec<LoadDef>,
+    /// Material of every rod: `{"kind": "kirchhoff", ...}` or `{"kind": "sadowsky", ...}`.
     pub model: Model,
     /// End conditions of an assembly.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub boundary: Option<Boundary>,
+    /// Resolution: `edges` per explicit rod or `edges_between_joints` for an assembly (required).
     pub mesh: Mesh,
+    /// How lambda goes from 0 to 1 (default: 10 steps) and an assembly's final height.
     #[serde(default)]
     pub continuation: Continuation,
+    /// Settings of the equilibrium solver (every key has a default).
     #[serde(default)]
     pub solver: SolverDef,
 }
 
+/// The paper's tube (Sect. 2.1, Eq. 1): p right-handed rods R_i (theta1 = 2 pi i/p) and p
+/// left-handed rods L_i (theta2 = -2 pi i/p), i = 0..p-1, each a helix about e3 of length L
+/// and n turns from z = 0 to z = h0 (radius sqrt(L^2 - h0^2)/(2 pi n)), with directors d3
+/// tangent and d2 = -e_r. A pin joint sits at every crossing s = k L/(2 p n) (R_i meets
+/// L_(i+k mod p), at the same s on both rods). The ends are held by `boundary` and the top
+/// ends moved along e3 by `continuation`; needs `mesh.edges_between_joints`, and rejects
+/// `supports`, `loads` and `joints`.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Assembly {
@@ -56,44 +71,68 @@ pub struct Assembly {
     pub only: Option<Vec<String>>,
 }
 
+/// How the two rods R_i and L_i of a pair are tied at their common ends (s = 0 and s = L);
+/// linking them needs 2n to be an integer.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum EndLink {
+    /// A pin joint, as at every crossing: relative rotation only about the shared d2 axis
+    /// (the default).
     #[default]
     Pin,
+    /// A ball joint: the ends share their point and may turn freely relative to each other.
     Ball,
+    /// Not linked: every rod end is supported on its own.
     None,
 }
 
+/// An explicit rod: its name and its initial centre line with its material frame (d3
+/// tangent, d2 as the shape defines it, d1 = d2 x d3).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RodDef {
+    /// Name of the rod, non-empty and unique; `joints`, `supports` and `loads` refer to the rod
+    /// by it, and results.json reports by it.
     pub name: String,
+    /// Initial centre line: `{"helix": {...}}`, `{"straight": {...}}` or
+    /// `{"polyline": [[x, y, z], ...]}`.
     pub shape: Shape,
     /// Polyline only: one d2 vector per edge (projected normal to the edge).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub d2: Option<Vec<[f64; 3]>>,
 }
 
+/// The initial centre line of an explicit rod, with its d2 director.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(rename_all = "lowercase", deny_unknown_fields)]
 pub enum Shape {
+    /// A circular helix about an axis parallel to e3, with d2 = -e_r (pointing to the axis);
+    /// meshed with `mesh.edges` equal edges.
     Helix(HelixDef),
+    /// A straight segment, with d2 = e3 made normal to it (e2 when it lies along e3); meshed
+    /// with `mesh.edges` equal edges.
     Straight(StraightDef),
     /// Points of the centre line; the mesh keeps them as nodes.
     Polyline(Vec<[f64; 3]>),
 }
 
+/// A helix of radius r, rise p per turn and n turns: at arc length s, the point
+/// base + (r cos phi, +-r sin phi, p (phi - phase)/(2 pi)) with phi = phase + s/c and
+/// c = sqrt(r^2 + (p/(2 pi))^2), + for right-handed and - for left-handed; the rod's length
+/// is 2 pi n c.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HelixDef {
+    /// r: distance of the centre line from the helix axis (> 0).
     pub radius: f64,
     /// Rise per turn (the paper's p0 = 2 pi b0).
     pub pitch: f64,
+    /// n: number of turns (> 0, need not be an integer).
     pub turns: f64,
     /// Angle of the start point about e3, radians.
     #[serde(default)]
     pub phase: f64,
+    /// `right` (default): counterclockwise about e3 as s grows; `left`: clockwise.
     #[serde(default)]
     pub handedness: Handedness,
     /// Position of the axis' foot (default the origin).
@@ -101,59 +140,85 @@ pub struct HelixDef {
     pub base: Option<[f64; 3]>,
 }
 
+/// The sense in which a helix turns about e3 as its arc length grows.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Handedness {
+    /// Counterclockwise (right-handed when the pitch is positive); the default.
     #[default]
     Right,
+    /// Clockwise (left-handed when the pitch is positive).
     Left,
 }
 
+/// A straight rod between two distinct points; its length is their distance.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StraightDef {
+    /// Start point (s = 0), in world coordinates.
     pub from: [f64; 3],
+    /// End point (s = L), in world coordinates.
     pub to: [f64; 3],
 }
 
+/// A joint between two explicit rods: they share one node and a rigid body there (exact,
+/// no penalty), the mesh placing a node at `s` on each. The first rod takes the body's
+/// frame; the second is attached at its initial orientation relative to it.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct JointDef {
+    /// Names of the two (different) rods joined.
     pub rods: [String; 2],
     /// Arc length of the joint on each rod.
     pub s: [f64; 2],
+    /// Relative rotation allowed: `pin` (default), `ball` or `weld`.
     #[serde(default)]
     pub kind: JointKind,
 }
 
+/// The relative rotation a joint allows between its two rods.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum JointKind {
+    /// Only about the shared d2 axis (the paper's joints); the rods' d2 directors must be
+    /// parallel at the joint. The default.
     #[default]
     Pin,
+    /// Any: each rod meets its own rigid body at the shared point.
     Ball,
+    /// None: the rods keep their initial relative orientation.
     Weld,
 }
 
+/// One end of a rod.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq, Hash)]
 #[serde(rename_all = "lowercase")]
 pub enum End {
+    /// The end at s = 0 (the rod's first node).
     Start,
+    /// The end at s = L (the rod's last node).
     End,
 }
 
+/// A world coordinate axis.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
+    /// The x component (along e1).
     X,
+    /// The y component (along e2).
     Y,
+    /// The z component (along e3).
     Z,
 }
 
+/// All translation components at once (and an assembly's `boundary.xy`: x and y).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum TranslationName {
+    /// Held in every component.
     Fixed,
+    /// Not held.
     Free,
 }
 
@@ -164,7 +229,9 @@ pub enum TranslationName {
     expecting = "\"fixed\", \"free\" or a list of fixed components such as [\"x\", \"y\"]"
 )]
 pub enum Translation {
+    /// `fixed` (x, y and z held) or `free` (none).
     Named(TranslationName),
+    /// The held components, e.g. ["x", "y"]; the others are free.
     Components(Vec<Axis>),
 }
 
@@ -179,6 +246,7 @@ impl Translation {
     }
 }
 
+/// Which rotations of a rod's end frame a support (or an assembly's `boundary`) allows.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum RotationDef {
@@ -186,15 +254,25 @@ pub enum RotationDef {
     Clamped,
     /// Only rotation about the end's d2 director (the paper's radial rotations).
     AboutD2,
+    /// Any rotation: the end frame is not held (a support's `rotate` then has no effect).
     Free,
 }
 
+/// A support at one end of an explicit rod: the translations and rotations it holds and
+/// their prescribed motion, applied as lambda times `move` and `rotate`. At most one
+/// support per rod end; the force and moment it exerts on the rod are reported in
+/// `steps[].reactions`.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SupportDef {
+    /// Name of the supported rod.
     pub rod: String,
+    /// The supported end: `start` (s = 0) or `end` (s = L).
     pub end: End,
+    /// World components of the end point that are held, at the initial position plus lambda
+    /// times `move` (`move` has no effect on the free ones): `fixed`, `free` or a list.
     pub translation: Translation,
+    /// Rotations of the end frame allowed: `clamped`, `about_d2` or `free`.
     pub rotation: RotationDef,
     /// Prescribed displacement of the end at lambda = 1.
     #[serde(default, rename = "move", skip_serializing_if = "Option::is_none")]
@@ -204,9 +282,12 @@ pub struct SupportDef {
     pub rotate: Option<[f64; 3]>,
 }
 
+/// A dead load on an explicit rod (fixed in world axes), applied as lambda times its value:
+/// either a force at a rod end (`end` and `force`) or a distributed load (`distributed`).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LoadDef {
+    /// Name of the loaded rod.
     pub rod: String,
     /// With `force`: the rod end the force acts at.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -220,6 +301,9 @@ pub struct LoadDef {
     pub distributed: Option<[f64; 3]>,
 }
 
+/// The material of every rod, chosen by `kind`. The elastic energy is the integral along
+/// the rods of a density W of the paper's strains kappa1 = d2'.d3, kappa2 = d3'.d1 and
+/// Omega = d1'.d2 (k1, k2, O below; k1s, k2s, Os their rest values).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum Model {
@@ -234,9 +318,14 @@ fn default_ribbon_b2() -> f64 {
     1e2
 }
 
+/// A Sadowsky ribbon, its width along d1 and its normal along d2: bending kappa1 and
+/// twist Omega through Sadowsky's energy (B/2 k1^2 in pure bending, 2 B O^2 in pure
+/// twist), the stiff in-plane bending kappa2 through B2. Always naturally straight.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SadowskyDef {
+    /// B: the ribbon's bending stiffness (energy times length, as B1); results.json's
+    /// `reference_stiffness`.
     #[serde(rename = "B")]
     pub b: f64,
     /// Regularization zeta >= 0 (paper: 0.2 B); 0 is Sadowsky's exact energy.
@@ -255,19 +344,27 @@ fn straight() -> RestDef {
     RestDef::Straight
 }
 
+/// A Kirchhoff rod: W = 1/2 [B1 (k1 - k1s)^2 + B2 (k2 - k2s)^2 + B3 (O - Os)^2] per unit
+/// length, the rest strains given by `rest`.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct KirchhoffDef {
+    /// B1: bending stiffness for kappa1 = d2'.d3 (rotation about d1), in energy times length
+    /// (e.g. N m^2); results.json's `reference_stiffness`, by which `force_hat` is scaled.
     #[serde(rename = "B1")]
     pub b1: f64,
+    /// B2: bending stiffness for kappa2 = d3'.d1 (rotation about d2), in the units of B1.
     #[serde(rename = "B2")]
     pub b2: f64,
+    /// B3: twisting stiffness for Omega = d1'.d2 (rotation about d3), in the units of B1.
     #[serde(rename = "B3")]
     pub b3: f64,
+    /// Rest strains: `initial` (default) or `straight`.
     #[serde(default)]
     pub rest: RestDef,
 }
 
+/// The rest (stress-free) strains of a Kirchhoff rod.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum RestDef {
@@ -278,19 +375,32 @@ pub enum RestDef {
     Straight,
 }
 
+/// End conditions of an assembly, at both ends of every rod: one of the paper's cases
+/// (Sect. 2.5) or `xy` and `rotation` given directly. The e3 coordinate of every end is
+/// always prescribed: 0 at the bottom, the current height at the top.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(untagged)]
 pub enum Boundary {
+    /// `{"case": k}`: 1 xy fixed, clamped; 2 xy fixed, rotation only about e_r; 3 xy free,
+    /// rotation only about e_r; 4 xy fixed, rotation free.
     Case {
         /// Paper Sect. 2.5: 1..4.
         case: u32,
     },
+    /// `{"xy": ..., "rotation": ...}`: the two conditions given directly.
     Explicit {
+        /// `fixed` or `free` x and y of every end (when free, the mean x and y of the ends are
+        /// fixed instead, removing the rigid translation; its reactions are zero).
         xy: TranslationName,
+        /// Rotations allowed at every end: `clamped`, `about_d2` (about e_r, as d2 = -e_r) or
+        /// `free`.
         rotation: RotationDef,
     },
 }
 
+/// Resolution of the discretization: `edges` for explicit rods, `edges_between_joints` for
+/// an assembly (the other key is rejected). At most 1,000,000 edges per rod; a mesh whose
+/// initial cells turn by more than 2.5 rad is rejected as too coarse.
 #[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Mesh {
@@ -302,6 +412,10 @@ pub struct Mesh {
     pub edges_between_joints: Option<usize>,
 }
 
+/// The continuation: a parameter lambda goes from 0 to 1 in `steps` equal increments;
+/// every `move`, `rotate` and load is lambda times its value, and an assembly's height goes
+/// from h0 to its final height (`to_height` or `to_strain`: exactly one of them with an
+/// assembly, neither with explicit rods).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Continuation {
@@ -330,22 +444,33 @@ impl Default for Continuation {
     }
 }
 
+/// The solver of each step's equilibrium.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodDef {
+    /// Sparse Newton on the KKT system (exact Hessian, line search); the default.
     #[default]
     Newton,
+    /// L-BFGS on the augmented Lagrangian (method of multipliers); a step's `iterations` then
+    /// counts L-BFGS iterations.
     Lbfgs,
 }
 
+/// What to do with a converged equilibrium that is unstable (a saddle: negative
+/// eigenvalues of the reduced Hessian).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum OnSaddleDef {
+    /// Follow the equilibrium that continues the previous step whatever its stability, and
+    /// report its eigenvalue counts; the default.
     #[default]
     Stay,
+    /// Leave it along its lowest mode (a fixed rule, no random numbers) and re-converge at
+    /// the same lambda; the saddle is recorded in the step's `left_saddle`.
     Leave,
 }
 
+/// The starting guess of each continuation step.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum PredictorDef {
@@ -357,6 +482,7 @@ pub enum PredictorDef {
     None,
 }
 
+/// Whether Newton may solve on one cell of a rotational symmetry of the structure.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum SymmetryDef {
@@ -370,23 +496,31 @@ pub enum SymmetryDef {
     Ignore,
 }
 
+/// Settings of the equilibrium solver; every key is optional.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SolverDef {
+    /// `newton` (default) or `lbfgs`.
     #[serde(default)]
     pub method: MethodDef,
     /// On the scaled residual (forces in B/L^2, moments in B/L, constraints in L).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// Iterations allowed per attempt at a step (default 50, at least 1): Newton iterations,
+    /// or for L-BFGS 200 times this many per multiplier update. A failed attempt is retried
+    /// with half the increment.
     #[serde(default = "default_max_iterations")]
     pub max_iterations: usize,
+    /// `stay` (default) or `leave`: what to do with an unstable converged state.
     #[serde(default)]
     pub on_saddle: OnSaddleDef,
+    /// `secant` (default) or `none`: the starting guess of each step.
     #[serde(default)]
     pub predictor: PredictorDef,
     /// Also compute the smallest eigenvalue of the reduced Hessian at every step.
     #[serde(default)]
     pub min_eigenvalue: bool,
+    /// `use` (default) or `ignore` a quarter- or half-turn symmetry about e3.
     #[serde(default)]
     pub symmetry: SymmetryDef,
 }

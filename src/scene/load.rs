@@ -13,7 +13,9 @@ pub use super::error::SceneError;
 #[derive(Debug, thiserror::Error)]
 #[error("{file}: {error}")]
 pub struct InputError {
+    /// The scene file's path as given, which the message starts with.
     pub file: String,
+    /// What is wrong in the file, and where.
     pub error: SceneError,
     /// The file could not be read (exit 1) rather than being invalid (exit 2).
     pub io: bool,

@@ -42,6 +42,10 @@ fn finite3(at: &str, v: &[f64; 3]) -> R {
     Ok(())
 }
 
+/// The semantic checks of a parsed scene: finite and positive numbers, ranges, names that
+/// exist, keys that do not go together with an assembly or with explicit rods. Returns the
+/// first error found, at its JSON path. [`parse`](super::load::parse) runs it after the
+/// types are read; checks that need the mesh are made when the structure is built.
 pub fn validate(s: &Scene) -> R {
     match &s.model {
         Model::Kirchhoff(k) => {

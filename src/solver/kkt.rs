@@ -29,9 +29,14 @@ use faer::{Conj, MatMut, Par, Side};
 
 /// Upper-triangular CSC pattern of the KKT matrix, with slot lookup.
 pub struct Pattern {
+    /// Order of the KKT matrix: `n_primal` unknowns, then one row per constraint (its multiplier).
     pub dim: usize,
+    /// Number of unknowns: rows 0..n_primal are the K block, the rest the multipliers.
     pub n_primal: usize,
+    /// Start of each column's entries in `row_idx` (dim + 1 values, CSC).
     pub col_ptr: Vec<usize>,
+    /// Row of each stored entry, increasing within a column, row <= column (upper triangle, every
+    /// diagonal entry present); a slot is an index into it.
     pub row_idx: Vec<usize>,
 }
 
@@ -99,7 +104,11 @@ const SUPERNODAL_THRESHOLD: SupernodalThreshold = SupernodalThreshold(10.0 / 40.
 #[derive(Debug)]
 pub struct Singular;
 
+/// The sparse LDL^T of KKT matrices of one pattern: the ordering and symbolic analysis once
+/// (`new`), a numeric factorization into preallocated storage per `factor`, solves with iterative
+/// refinement, and the inertia through `negative_pivots`.
 pub struct Factorization {
+    /// The pattern whose slots the values given to `factor` and `solve` follow.
     pub pattern: Pattern,
     symbolic: SymbolicCholesky<usize>,
     /// The matrix as the factorization reads it: rows and columns already in the
@@ -154,6 +163,9 @@ fn permuted(p: &Pattern, inv: &[usize], side: Side) -> (SymbolicSparseColMat<usi
 }
 
 impl Factorization {
+    /// Analyse `pattern` once: the elimination order (AMD on the unknowns, each multiplier right
+    /// after the last unknown it touches), the symbolic factorization (supernodal above 10 flops
+    /// per factor nonzero), and the numeric storage.
     pub fn new(pattern: Pattern) -> Self {
         let perm = kkt_ordering(&pattern);
         let mut inv = vec![0usize; perm.len()];

@@ -30,15 +30,26 @@ use crate::structure::constraints::constraint_dofs;
 use crate::structure::symmetry::SymmetryCell;
 use crate::structure::{DofKind, State, Structure};
 
+/// The globalization of Newton's iterations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
+    /// Converge to the nearby equilibrium whatever its stability: merit the 2-norm of the scaled
+    /// residual, shifts sigma D only when the factorization fails.
     Equilibrium,
+    /// Go downhill towards a minimum (to leave a saddle): K shifted by sigma D until the reduced
+    /// Hessian is positive definite (negative pivots = number of constraints), merit the augmented
+    /// Lagrangian Pi + mu.c + rho/2 |c|^2.
     Descent,
 }
 
+/// When Newton stops, and whether it may take chord steps.
 #[derive(Clone, Debug)]
 pub struct NewtonOptions {
+    /// Converged when the max norm of the scaled residual (forces times L^2/B, moments times L/B,
+    /// constraint values over L: dimensionless) is at most this.
     pub tolerance: f64,
+    /// The most iterations (ten times as many in descent mode) before failing with
+    /// `SolverFailure::IterationLimit`.
     pub max_iterations: usize,
     /// Chord steps: while Newton contracts the residual fast (by
     /// [`CHORD_CONTRACTION`] or more in the last iteration), the next step reuses the
@@ -53,13 +64,16 @@ pub struct NewtonOptions {
 /// contraction predicts a good chord step (Shamanskii's modified Newton).
 pub const CHORD_CONTRACTION: f64 = 1e-2;
 
+/// What one Newton solve did: iterations, residual history, floor, outcome.
 #[derive(Clone, Debug, Default)]
 pub struct NewtonReport {
+    /// Iterations taken (chord steps included; the residual history has one more entry, the start).
     pub iterations: usize,
     /// Scaled residual (max norm) of every iterate, the last one converged.
     pub residuals: Vec<f64>,
     /// Estimated round-off floor of the scaled residual at the last iterate (see [`System::residual_floor`]).
     pub floor: f64,
+    /// Whether the last iterate met the tolerance, or stagnated below the round-off floor `floor`.
     pub converged: bool,
     /// Why the solver stopped, when it did not converge.
     pub failure: Option<SolverFailure>,
@@ -70,8 +84,11 @@ pub struct NewtonReport {
 
 /// The system of one structure: layout, KKT pattern with slot maps, factorization.
 pub struct System<'a> {
+    /// The structure (the whole structure, or the symmetry cell's for `cell`).
     pub s: &'a Structure,
+    /// Where each stencil's eight local variables go in the full DOFs.
     pub layout: Layout,
+    /// The LDL^T of the KKT matrix on its pattern: the unknowns, then one row per constraint.
     pub fact: Factorization,
     /// Where the stencils' and constraints' terms go in the KKT values.
     scatter: Scatter,
@@ -80,7 +97,13 @@ pub struct System<'a> {
     kkt_pool: Pool<f64>,
     /// Residual scale and metric of each unknown.
     pub scale: Vec<f64>,
+    /// The metric D on each unknown, B w/L^3 for a position and B w/L for an angle (w =
+    /// `DofMap::weight`, a length per L): the shifts sigma D and the reduced Hessian's eigenvalues
+    /// are in it.
     pub metric: Vec<f64>,
+    /// The penalty of the rho A^T A term of K, the material's largest second derivative over the
+    /// cube of the shortest rest length: K is positive definite where the reduced Hessian is, the
+    /// step unchanged.
     pub rho: f64,
     /// The system of the structure's symmetry cell: Newton's equilibrium
     /// iterations run there while the state is symmetric (`structure::symmetry`).
@@ -94,6 +117,10 @@ pub struct System<'a> {
 const PARALLEL_CONSTRAINTS: usize = 2048;
 
 impl<'a> System<'a> {
+    /// The system of `s`: its layout, the KKT pattern (the unknowns of each stencil, term and
+    /// constraint coupled, a constraint's column after the unknowns), analysed once, the scatter
+    /// maps, the residual scale (L^2/B per position, L/B per angle), the metric, rho, and its
+    /// symmetry cell's own system if it has one.
     pub fn new(s: &'a Structure) -> Self {
         let layout = Layout::new(s);
         let d = &s.dofs;
@@ -192,6 +219,7 @@ impl<'a> System<'a> {
         }
     }
 
+    /// Number of unknowns of this system (a cell system's: the representatives).
     pub fn n_unknowns(&self) -> usize {
         self.s.dofs.n_unknowns()
     }
@@ -206,6 +234,8 @@ impl<'a> System<'a> {
         self.fact.symbolic_count + self.cell.as_ref().map_or(0, |c| c.fact.symbolic_count)
     }
 
+    /// The evaluation of this system's structure at `st` to the order `order`, in the system's
+    /// pooled storage.
     pub fn evaluate(&self, st: &State, order: Derivatives) -> Evaluation {
         evaluate(self.s, &self.layout, st, order, &self.pools)
     }
@@ -682,6 +712,7 @@ impl<'a> System<'a> {
     }
 }
 
+/// The Euclidean norm |v|_2 (the merit of equilibrium mode, of the scaled residual).
 pub fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }

@@ -91,6 +91,10 @@ const PARALLEL_STENCILS: usize = 2048;
 /// Slot ranges of a parallel scatter (fixed: the result does not depend on it).
 const PARTS: usize = 16;
 
+/// The slot maps from an evaluation to the KKT values: for each stencil, energy term and
+/// constraint, the slot of each entry of its local Hessian (and a constraint's Jacobian) with its
+/// chain-rule coefficient to the unknowns (a symmetry cell's images included), and the fixed slot
+/// ranges of a parallel scatter.
 pub struct Scatter {
     nnz: usize,
     stencil_terms: Vec<Vec<HessianTerm>>,

@@ -8,13 +8,22 @@
 use nalgebra::Vector3;
 use smallvec::SmallVec;
 
+/// A holonomic constraint c(q) = 0 on the full DOFs, with one Lagrange multiplier in the KKT
+/// system.
 #[derive(Clone, Debug)]
 pub enum Constraint {
+    /// Inextensibility of an edge: c = (|e|^2 - l^2)/(2 l), e = x_head - x_tail, l its rest length
+    /// (a length: |e| - l to first order; its multiplier is the edge's tension).
     Inextensible {
+        /// The edge (index in `Structure::edges`).
         edge: usize,
     },
+    /// A linear constraint c = sum_k a_k q_k - target, without Hessian: Case 3's fixed mean of the
+    /// supported points' coordinate along an axis that no support fixes.
     Linear {
+        /// (full DOF q_k, coefficient a_k) pairs: for the mean of n coordinates a_k = 1/n.
         terms: Vec<(usize, f64)>,
+        /// The value sum_k a_k q_k is held at (the initial mean).
         target: f64,
     },
 }
@@ -23,8 +32,13 @@ pub enum Constraint {
 /// storage for the six DOFs of an edge: evaluating the constraints allocates nothing.
 #[derive(Clone, Debug)]
 pub struct ConstraintEval {
+    /// The value c(q), a length (for inextensibility |e| - l to first order).
     pub value: f64,
+    /// The full DOFs c depends on: (x_tail, x_head), 3 + 3 components, for inextensibility; the
+    /// terms' DOFs for a linear constraint.
     pub dofs: SmallVec<[usize; 6]>,
+    /// dc/dq on `dofs`: (-e/l, e/l) for inextensibility, the coefficients a_k for a linear
+    /// constraint.
     pub grad: SmallVec<[f64; 6]>,
     /// 1/l of an inextensibility constraint, whose Hessian on (x_tail, x_head) is
     /// (1/l) [[I, -I], [-I, I]] ([`ConstraintEval::hessian`]); None: linear, no Hessian.
@@ -73,6 +87,9 @@ pub fn constraint_dofs(c: &Constraint, s: &super::Structure) -> Vec<usize> {
     }
 }
 
+/// Value, gradient and Hessian of constraint `c` of `s`: inextensibility from the positions `x`, a
+/// linear constraint from the full DOF values `q(dof)` (e.g. `State::q`). Allocates nothing for an
+/// edge.
 pub fn evaluate(
     c: &Constraint,
     s: &super::Structure,

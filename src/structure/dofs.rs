@@ -3,14 +3,24 @@
 /// What a full degree of freedom is (sets its residual scale and its metric weight).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DofKind {
+    /// A coordinate of a point's position (residual scale L^2/B: a force).
     Position,
+    /// An angle: an edge's theta, a body's rotation component or its pin angle (residual scale L/B:
+    /// a moment).
     Angle,
 }
 
+/// The numbering of the full DOFs and of the solver's unknowns. Full DOFs: 3 per point (world
+/// coordinates, `pos`), then 1 per edge (theta, `theta`), then 4 per body (`body`: the rotation
+/// vector in the body's own axes d1, d2, d3 and the pin angle about its d2). Unknowns are the free
+/// ones (in a symmetry cell, the free representatives).
 #[derive(Clone, Debug)]
 pub struct DofMap {
+    /// Number of points (3 DOFs each, first).
     pub n_points: usize,
+    /// Number of edges (1 DOF each, after the points').
     pub n_edges: usize,
+    /// Number of bodies (4 DOFs each, last).
     pub n_bodies: usize,
     /// Unknown index of each full DOF, if free.
     pub unknown: Vec<Option<usize>>,
@@ -26,21 +36,27 @@ pub struct DofMap {
 }
 
 impl DofMap {
+    /// Number of full DOFs: 3 n_points + n_edges + 4 n_bodies.
     pub fn n_full(&self) -> usize {
         3 * self.n_points + self.n_edges + 4 * self.n_bodies
     }
+    /// Full DOF of coordinate k (world axis e_(k+1)) of point p: 3 p + k.
     #[inline]
     pub fn pos(&self, p: usize, k: usize) -> usize {
         3 * p + k
     }
+    /// Full DOF of the material angle of edge e: 3 n_points + e.
     #[inline]
     pub fn theta(&self, e: usize) -> usize {
         3 * self.n_points + e
     }
+    /// Full DOF k of body b, 3 n_points + n_edges + 4 b + k: k = 0, 1, 2 the rotation increment
+    /// about the body's own d1, d2, d3, k = 3 the pin angle about its d2.
     #[inline]
     pub fn body(&self, b: usize, k: usize) -> usize {
         3 * self.n_points + self.n_edges + 4 * b + k
     }
+    /// Whether a full DOF is a position coordinate or an angle (the body's rotations included).
     pub fn kind(&self, dof: usize) -> DofKind {
         if dof < 3 * self.n_points {
             DofKind::Position
@@ -48,6 +64,7 @@ impl DofMap {
             DofKind::Angle
         }
     }
+    /// Number of unknowns (the free full DOFs; in a symmetry cell the representatives').
     pub fn n_unknowns(&self) -> usize {
         self.free.len()
     }

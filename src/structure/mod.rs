@@ -26,15 +26,24 @@ pub use state::State;
 /// One edge of a rod, from point `tail` to point `head`, of rest length `rest_length`.
 #[derive(Clone, Debug)]
 pub struct Edge {
+    /// Point index of the edge's first end, the one of smaller arc length: the edge vector is e =
+    /// x_head - x_tail and its tangent d3 = e/|e|.
     pub tail: usize,
+    /// Point index of the edge's second end (the next node along the rod).
     pub head: usize,
+    /// Rest length l: the chord |e| of the initial mesh, which the edge's inextensibility
+    /// constraint (|e|^2 - l^2)/(2 l) = 0 keeps.
     pub rest_length: f64,
+    /// Index in `Structure::rods` of the rod the edge belongs to.
     pub rod: usize,
 }
 
 /// A rigid frame attached to a point: a rod end's support frame or a joint.
 #[derive(Clone, Debug)]
 pub struct Body {
+    /// The point the body sits at (a rod end's node or a joint's shared point). A body has no
+    /// translation of its own: it moves with this point, and its 4 DOFs are a rotation vector in
+    /// its own axes (d1, d2, d3) and the pin angle about its d2.
     pub point: usize,
     /// Which of the rotation components (about the body's own d1, d2, d3) are free.
     pub rotation_free: [bool; 3],
@@ -47,12 +56,21 @@ pub struct Body {
 /// Which frame a stencil side uses.
 #[derive(Clone, Debug)]
 pub enum FrameSource {
+    /// The material frame of an edge (index in `Structure::edges`): d3 its tangent, d1 its
+    /// reference d1 turned by theta about d3, d2 = d3 x d1.
     Edge(usize),
     /// A body; `attach` is the rod's frame relative to the body frame
     /// (rod frame = body frame * attach); `pinned`: the pin angle acts on it.
     Body {
+        /// The body (index in `Structure::bodies`); its frame F has the columns (d1, d2, d3) in
+        /// world axes.
         body: usize,
+        /// The rod's frame in the body's axes: identity for the first rod of a joint and for a
+        /// support's body, the initial relative rotation F_a^T F_b for the second rod of a pin or
+        /// weld.
         attach: Matrix3<f64>,
+        /// Whether the body's pin angle beta turns this side about the body's d2, rod frame = F
+        /// R(d2, beta) attach (the second rod of a pin joint); otherwise rod frame = F attach.
         pinned: bool,
     },
 }
@@ -60,12 +78,18 @@ pub enum FrameSource {
 /// A bending-twist sample between two consecutive frames of one rod.
 #[derive(Clone, Debug)]
 pub struct Stencil {
+    /// The frame on the side of smaller arc length (side A: local variables 0..4 in
+    /// `evaluation::Layout`).
     pub a: FrameSource,
+    /// The frame on the side of larger arc length (side B: local variables 4..8). The strains are
+    /// the rotation vector of Q = A^T B over `length`: (kappa1, kappa2, Omega) with kappa1 =
+    /// d2'.d3, kappa2 = d3'.d1, Omega = d1'.d2.
     pub b: FrameSource,
     /// Voronoi length of the sample.
     pub length: f64,
     /// Rest strains (kappa1, kappa2, Omega).
     pub rest: [f64; 3],
+    /// Index in `Structure::rods` of the rod the sample lies on.
     pub rod: usize,
     /// Arc length of the sample on its rod.
     pub s: f64,
@@ -74,36 +98,58 @@ pub struct Stencil {
 /// One rod: its points (nodes in order), edges, arc lengths, end bodies.
 #[derive(Clone, Debug)]
 pub struct Rod {
+    /// The rod's name in the scene (used in messages and results).
     pub name: String,
+    /// Point index of each of its nodes, in order of arc length (a joint's point is shared with the
+    /// other rod).
     pub points: Vec<usize>,
+    /// Edge index of each of its edges, in order of arc length: edge k runs from `points[k]` to
+    /// `points[k + 1]`.
     pub edges: Vec<usize>,
+    /// Arc length of each node on the rod's curve, from 0 to `length`.
     pub s_nodes: Vec<f64>,
+    /// Arc length of the rod's curve (for a curved rod slightly more than the sum of its edges'
+    /// chords).
     pub length: f64,
+    /// The body at its start (s = 0) whose rotation a support constrains (possibly a joint's body),
+    /// if any.
     pub start_body: Option<usize>,
+    /// The body at its end (s = `length`) whose rotation a support constrains (possibly a joint's
+    /// body), if any.
     pub end_body: Option<usize>,
 }
 
 /// A prescribed coordinate: value(lambda) = base + lambda * delta.
 #[derive(Clone, Debug)]
 pub struct Prescribed {
+    /// The full DOF: a position coordinate, 3 p + k (see `DofMap::pos`).
     pub dof: usize,
+    /// Its value at lambda = 0 (the initial coordinate).
     pub base: f64,
+    /// Its displacement at lambda = 1 (the support's `moves` component).
     pub delta: f64,
 }
 
 /// A dead force at a point, applied as lambda times `force`.
 #[derive(Clone, Debug)]
 pub struct Load {
+    /// The point the force acts at (a rod end's point).
     pub point: usize,
+    /// The force at lambda = 1, in world axes and units of force: its potential is -lambda force.x.
     pub force: Vector3<f64>,
 }
 
 /// A support whose reaction is reported (`reactions` of results.json).
 #[derive(Clone, Debug)]
 pub struct SupportInfo {
+    /// The supported rod (the first support's, when several rods share the point).
     pub rod: usize,
+    /// Which end of the rod: false its start (s = 0), true its end (s = L).
     pub at_end: bool,
+    /// The supported point, where the reaction force acts.
     pub point: usize,
+    /// The body whose rotation the support constrains (where its reaction moment acts), or None for
+    /// a support without a rotation condition.
     pub body: Option<usize>,
     /// The prescribed move at lambda = 1 (zero if none).
     pub moves: Vector3<f64>,
@@ -113,29 +159,55 @@ pub struct SupportInfo {
 /// the body each rod meets (the same body for pin and weld, two for ball).
 #[derive(Clone, Debug)]
 pub struct JointInfo {
+    /// The two rods, in the scene's order (the first gives the joint's body its frame).
     pub rods: [usize; 2],
+    /// Arc length of the joint on each of the two rods.
     pub s: [f64; 2],
+    /// The point the two rods share there (no relative translation).
     pub point: usize,
+    /// The body each rod meets: the same one for pin and weld, the second rod's own body for a
+    /// ball.
     pub bodies: [usize; 2],
 }
 
+/// A built rod network: points, edges, bodies, stencils, constraints, prescribed coordinates,
+/// loads, its DOF map and its scales. With a [`State`] it defines the total potential Pi =
+/// sum_stencils l W(kappa1, kappa2, Omega) - lambda sum_loads F.x (plus `terms`) and the
+/// constraints c(q) = 0 whose KKT conditions Newton solves.
 #[derive(Clone, Debug)]
 pub struct Structure {
+    /// Number of points (nodes; a joint's shared node counted once): 3 position DOFs each.
     pub n_points: usize,
+    /// The edges of all rods, rod by rod in order of arc length: 1 DOF each, the material angle
+    /// theta.
     pub edges: Vec<Edge>,
+    /// The rigid bodies of joints and of supports that constrain a rotation: 4 DOFs each (rotation
+    /// vector in the body's own axes, pin angle about its d2).
     pub bodies: Vec<Body>,
+    /// The rods, in the scene's order.
     pub rods: Vec<Rod>,
+    /// The bend-twist stencils, rod by rod in order of arc length (full cells between edges, half
+    /// cells at bodies): energy l W(kappa1, kappa2, Omega) each.
     pub stencils: Vec<Stencil>,
+    /// The holonomic constraints c(q) = 0, one Lagrange multiplier each (`State::multipliers`, same
+    /// order): the inextensibility of every edge with a free end point, then the linear ones.
     pub constraints: Vec<Constraint>,
+    /// The prescribed position coordinates (not unknowns), value base + lambda delta.
     pub prescribed: Vec<Prescribed>,
+    /// The dead point loads, applied as lambda times their force.
     pub loads: Vec<Load>,
+    /// The supports whose reactions are reported, one per supported point.
     pub supports: Vec<SupportInfo>,
     /// Joints between rods, for their reactions.
     pub joints: Vec<JointInfo>,
+    /// The material of every rod: its energy density W and stiffnesses.
     pub material: Material,
+    /// Numbering of the full DOFs (3 per point, 1 per edge, 4 per body) and of the unknowns.
     pub dofs: DofMap,
     /// L: the longest rod; forces are scaled by B/L^2, moments by B/L.
     pub reference_length: f64,
+    /// B: the material's reference stiffness (B1 for a Kirchhoff rod, B for a Sadowsky ribbon).
+    /// With L it makes the residual dimensionless: forces times L^2/B, moments times L/B.
     pub reference_stiffness: f64,
     /// A cyclic symmetry of the structure and its initial state, with the cell
     /// Newton solves on while the state stays symmetric (`symmetry`).

@@ -13,15 +13,35 @@ use crate::geometry::curves::transport_f64;
 use crate::geometry::rotation::{exp_map, orthonormalize};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
+/// The configuration of a [`Structure`] at one value of the continuation parameter: point
+/// positions, edge frames (a reference carried by parallel transport plus the material angle), body
+/// frames and pin angles, and the constraints' multipliers. Indexed like the structure's points,
+/// edges, bodies and constraints.
 #[derive(Clone, Debug)]
 pub struct State {
+    /// The continuation parameter, 0 to 1: prescribed coordinates are base + lambda delta, loads
+    /// lambda F, body rotations lambda times their `rotate`.
     pub lambda: f64,
+    /// Position of each point, in world axes.
     pub x: Vec<Vector3<f64>>,
+    /// Material angle of each edge about its tangent: the material d1 is the reference `u_ref`
+    /// turned by theta, d1 = u cos theta + (t x u) sin theta, d3 = t and d2 = d3 x d1.
     pub theta: Vec<f64>,
+    /// Unit tangent of each edge at which its reference was last transported (d3 of the reference
+    /// frame: the current tangent after `transport_references`).
     pub t_ref: Vec<Vector3<f64>>,
+    /// Reference d1 of each edge, a unit vector normal to `t_ref`, carried from tangent to tangent
+    /// by parallel transport in time.
     pub u_ref: Vec<Vector3<f64>>,
+    /// Frame F of each body in world axes, columns (d1, d2, d3); the body's rotation unknowns are
+    /// increments about these axes (`apply` turns F by exp(w) with w = F dw).
     pub body_frames: Vec<Matrix3<f64>>,
+    /// Pin angle beta of each body (accumulated; 0 initially): a pinned side's frame is F R(d2,
+    /// beta) attach.
     pub pin_angles: Vec<f64>,
+    /// Lagrange multiplier mu_j of each constraint (order of `Structure::constraints`): grad Pi +
+    /// A^T mu = 0 at equilibrium. For an inextensibility constraint (dc/dx_head = e/l) mu is the
+    /// edge's axial force, positive in tension.
     pub multipliers: Vec<f64>,
 }
 
@@ -60,6 +80,8 @@ impl State {
         }
     }
 
+    /// The input of stencil i's energy: the frame data of its two sides (`frame_data`), its Voronoi
+    /// length, rest strains and the material.
     pub fn stencil_input<'a>(&self, s: &'a Structure, i: usize) -> StencilInput<'a> {
         let st = &s.stencils[i];
         StencilInput {

@@ -36,16 +36,23 @@ const TOLERANCE: f64 = 1e-9;
 /// A cyclic symmetry of order `order` (the images of every element under g).
 #[derive(Clone, Debug)]
 pub struct Symmetry {
+    /// k = 4 (the quarter turn g = R(e3, pi/2)) or 2 (the half turn); g^k is the identity.
     pub order: usize,
+    /// The image g(p) of every point p: x_g(p) = R x_p.
     pub point: Vec<usize>,
+    /// The image of every edge: tail and head onto the image's, equal rest length and theta,
+    /// reference frame turned by R.
     pub edge: Vec<usize>,
+    /// The image of every body: frame turned by R, equal attachments, pin angle and free variables.
     pub body: Vec<usize>,
+    /// The image of every stencil: sides onto the image's sides, equal length and rest strains.
     pub stencil: Vec<usize>,
 }
 
 /// The symmetry, its cell structure, and how the cell's constraints sit in the full list.
 #[derive(Clone, Debug)]
 pub struct SymmetryCell {
+    /// The symmetry g of the whole structure.
     pub symmetry: Symmetry,
     /// The structure of the representative stencils, constraints and loads, whose
     /// DOF map has the representatives as unknowns and the others as images.
@@ -57,8 +64,11 @@ pub struct SymmetryCell {
     pub cell_constraints: Vec<usize>,
     /// (representative, power) of every point, edge, body and stencil of the structure.
     pub point_orbit: Vec<(usize, usize)>,
+    /// (representative, power) of every edge: edge = g^power(representative).
     pub edge_orbit: Vec<(usize, usize)>,
+    /// (representative, power) of every body: body = g^power(representative).
     pub body_orbit: Vec<(usize, usize)>,
+    /// (representative, power) of every stencil: stencil = g^power(representative).
     pub stencil_orbit: Vec<(usize, usize)>,
     /// Per stencil of the structure that represents its orbit: its index in the cell.
     pub cell_stencil: Vec<Option<usize>>,

@@ -19,7 +19,10 @@ use std::path::Path;
 
 /// One solved scene.
 pub struct Run {
+    /// The scene as solved (after `--quick` coarsening).
     pub scene: Scene,
+    /// Its results (the contents of results.json, Richardson columns included
+    /// when the figure needs them).
     pub results: Results,
     /// The initial configuration (rods and joints), for the 3D views.
     pub initial: FinalOut,
@@ -27,10 +30,18 @@ pub struct Run {
 
 /// What REPORT.md says about one figure.
 pub struct FigureOut {
+    /// The paper's figure number, "2" to "12".
     pub number: String,
+    /// The caption under the figure: what is drawn, against which closed form,
+    /// the mesh and step count and the solve time.
     pub caption: String,
+    /// The image's file name relative to the report directory (`figN.png`).
     pub file: String,
+    /// The names (file stems in scenes/) of the scenes the figure is drawn from.
     pub scenes: Vec<String>,
+    /// The measured error as text: max |F^ - F^exact| / max |F^exact| against a
+    /// closed form, or the Richardson estimate; "- (...)" where nothing is
+    /// compared.
     pub error: String,
 }
 

@@ -36,47 +36,82 @@ use crate::energy::model::Material;
 use crate::geometry::curves::Curve;
 use nalgebra::Vector3;
 
+/// The rotation condition of a supported rod end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RotationBc {
+    /// The end frame is fixed (turned only by the support's prescribed `rotate`): a body with no
+    /// free rotation.
     Clamped,
+    /// The end frame may turn about its own d2 only: a body whose second rotation component is its
+    /// one free rotation.
     AboutD2,
+    /// No rotation condition: no body (unless a joint puts one there), the end edge's frame is
+    /// free.
     Free,
 }
 
+/// Where the stencils' rest strains (kappa1, kappa2, Omega) come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rest {
+    /// From the initial mesh: the initial state (lambda = 0) is stress-free.
     Initial,
+    /// Zero: naturally straight, untwisted rods (stressed when built as helices: the continuation
+    /// first brings them to equilibrium at lambda = 0).
     Straight,
 }
 
+/// A rod to build: its centre line with directors, and its number of edges.
 #[derive(Clone, Debug)]
 pub struct RodSpec {
+    /// The rod's name (messages, results).
     pub name: String,
+    /// The centre line and its directors at lambda = 0 (d3 the tangent, d2, d1 = d2 x d3): a helix,
+    /// a straight segment or a polyline.
     pub curve: Curve,
+    /// N: the number of edges, shared out among the pieces between joints in proportion to their
+    /// length (at least one each), nodes at equal arc length in each piece; ignored for a polyline,
+    /// which keeps its points.
     pub n_edges: usize,
 }
 
+/// A support at one end of a rod: fixed translation components, a rotation condition, and
+/// prescribed moves and rotation at lambda = 1.
 #[derive(Clone, Debug)]
 pub struct SupportSpec {
+    /// The supported rod (index in `Network::rods`).
     pub rod: usize,
+    /// Which end: false the start (s = 0), true the end (s = L).
     pub at_end: bool,
     /// Fixed translation components.
     pub fixed: [bool; 3],
+    /// The rotation condition of the end (a body for `Clamped` and `AboutD2`, or a condition on the
+    /// joint's body already there).
     pub rotation: RotationBc,
+    /// Displacement at lambda = 1 of the fixed components, in world axes (a component not `fixed`
+    /// is ignored): coordinate = initial + lambda moves.
     pub moves: Vector3<f64>,
+    /// Rotation vector of the end frame at lambda = 1, in world axes: the body frame becomes
+    /// exp(lambda rotate) F0. Acts only where there is a body.
     pub rotate: Vector3<f64>,
 }
 
+/// A dead point force at one end of a rod.
 #[derive(Clone, Debug)]
 pub struct LoadSpec {
+    /// The loaded rod (index in `Network::rods`).
     pub rod: usize,
+    /// Which end: false the start (s = 0), true the end (s = L).
     pub at_end: bool,
+    /// The force at lambda = 1, in world axes and units of force, applied as lambda times it
+    /// (potential -lambda F.x).
     pub force: Vector3<f64>,
 }
 
 /// An error in the set-up that makes the problem ill-posed.
 #[derive(Debug, thiserror::Error)]
 pub enum BuildError {
+    /// The set-up is ill-posed; the message says why and where (a free rigid motion, a joint
+    /// between points that do not coincide, a pin whose d2 directors are not parallel, ...).
     #[error("{0}")]
     IllPosed(String),
 }
@@ -84,26 +119,41 @@ pub enum BuildError {
 /// A joint between two rods at arc lengths `s`.
 #[derive(Clone, Debug)]
 pub struct JointSpec {
+    /// The two rods (indices in `Network::rods`); the first gives the joint's body its frame.
     pub rods: [usize; 2],
+    /// The joint's arc length on each rod (their nodes there must coincide).
     pub s: [f64; 2],
+    /// How the joint ties the two rods.
     pub kind: JointKind,
 }
 
+/// How a joint ties two rods. Every kind merges their nodes into one point (no relative
+/// translation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {
+    /// A hinge about the common d2 (the two rods' d2 must be parallel there): the second rod turns
+    /// relative to the body by its pin angle.
     Pin,
+    /// No relative rotation is constrained: each rod meets a body of its own at the shared point.
     Ball,
+    /// Rigid: both rods meet the same body, at their initial relative rotation.
     Weld,
 }
 
 /// Everything a structure is built from.
 #[derive(Clone, Debug)]
 pub struct Network {
+    /// The rods, meshed one by one, then merged at the joints.
     pub rods: Vec<RodSpec>,
+    /// The joints between rods.
     pub joints: Vec<JointSpec>,
+    /// The supports at rod ends.
     pub supports: Vec<SupportSpec>,
+    /// The dead point loads at rod ends.
     pub loads: Vec<LoadSpec>,
+    /// The material of every rod: energy density W and stiffnesses.
     pub material: Material,
+    /// Where the rest strains come from.
     pub rest: Rest,
     /// Remove the rigid translations along axes that no support fixes, by fixing
     /// the mean of the supported points' coordinate there (Case 3 of the paper).
