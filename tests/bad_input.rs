@@ -107,6 +107,7 @@ fn malformed_assemblies_are_rejected_with_their_path() {
         ("ribbon-infinite-zeta", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"zeta\": 1e999}"), "line 2"),
         ("ribbon-rest-initial", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"rest\": \"initial\"}"), "model.rest"),
         ("ribbon-unknown-key", ASSEMBLY.replace(RIBBON_FROM, "{\"kind\": \"sadowsky\", \"B\": 1.0, \"B3\": 1.0}"), "model"),
+        ("boundary-unknown-key", ASSEMBLY.replace("\"case\": 3}", "\"case\": 3, \"typo\": 1}"), "boundary"),
         ("loads-in-assembly", ASSEMBLY.replace("\"boundary\"", "\"loads\": [{\"rod\": \"R0\", \"end\": \"end\", \"force\": [0, 0, 1]}], \"boundary\""), "loads"),
     ];
     assert_rejected(&cases);

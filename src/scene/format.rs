@@ -379,7 +379,7 @@ pub enum RestDef {
 /// (Sect. 2.5) or `xy` and `rotation` given directly. The e3 coordinate of every end is
 /// always prescribed: 0 at the bottom, the current height at the top.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
-#[serde(untagged)]
+#[serde(untagged, deny_unknown_fields)]
 pub enum Boundary {
     /// `{"case": k}`: 1 xy fixed, clamped; 2 xy fixed, rotation only about e_r; 3 xy free,
     /// rotation only about e_r; 4 xy fixed, rotation free.
