@@ -23,16 +23,8 @@ impl EdgeLoad {
     /// The load q (per unit length) on edge `e` of `s`.
     pub fn new(s: &Structure, e: usize, q: Vector3<f64>) -> Self {
         let ed = &s.edges[e];
-        let d = &s.dofs;
         EdgeLoad {
-            dofs: [
-                d.pos(ed.tail, 0),
-                d.pos(ed.tail, 1),
-                d.pos(ed.tail, 2),
-                d.pos(ed.head, 0),
-                d.pos(ed.head, 1),
-                d.pos(ed.head, 2),
-            ],
+            dofs: s.dofs.edge_positions(ed.tail, ed.head),
             half: q * (0.5 * ed.rest_length),
         }
     }

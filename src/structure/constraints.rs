@@ -78,10 +78,7 @@ pub fn constraint_dofs(c: &Constraint, s: &super::Structure) -> Vec<usize> {
     match c {
         Constraint::Inextensible { edge } => {
             let e = &s.edges[*edge];
-            (0..3)
-                .map(|k| s.dofs.pos(e.tail, k))
-                .chain((0..3).map(|k| s.dofs.pos(e.head, k)))
-                .collect()
+            s.dofs.edge_positions(e.tail, e.head).to_vec()
         }
         Constraint::Linear { terms, .. } => terms.iter().map(|t| t.0).collect(),
     }
@@ -110,15 +107,7 @@ pub fn evaluate(
                 e[1] / l,
                 e[2] / l,
             ]);
-            let d = &s.dofs;
-            let dofs = SmallVec::from_buf([
-                d.pos(ed.tail, 0),
-                d.pos(ed.tail, 1),
-                d.pos(ed.tail, 2),
-                d.pos(ed.head, 0),
-                d.pos(ed.head, 1),
-                d.pos(ed.head, 2),
-            ]);
+            let dofs = SmallVec::from_buf(s.dofs.edge_positions(ed.tail, ed.head));
             ConstraintEval {
                 value,
                 dofs,

@@ -45,6 +45,19 @@ impl DofMap {
     pub fn pos(&self, p: usize, k: usize) -> usize {
         3 * p + k
     }
+    /// The six position DOFs of an edge from `tail` to `head`: the tail's
+    /// x, y, z, then the head's (the order of an edge's gradients).
+    #[inline]
+    pub fn edge_positions(&self, tail: usize, head: usize) -> [usize; 6] {
+        [
+            self.pos(tail, 0),
+            self.pos(tail, 1),
+            self.pos(tail, 2),
+            self.pos(head, 0),
+            self.pos(head, 1),
+            self.pos(head, 2),
+        ]
+    }
     /// Full DOF of the material angle of edge e: 3 n_points + e.
     #[inline]
     pub fn theta(&self, e: usize) -> usize {
