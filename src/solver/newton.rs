@@ -887,6 +887,50 @@ mod tests {
         check_assembled_derivatives(&s, &st);
     }
 
+    /// A plug-in constraint: point p on the sphere |x_p - a| = r, c = (|x_p - a|^2 - r^2)/(2 r).
+    #[derive(Debug)]
+    struct OnSphere {
+        dofs: [usize; 3],
+        a: [f64; 3],
+        r: f64,
+    }
+
+    impl crate::structure::constraints::ConstraintTerm for OnSphere {
+        fn dofs(&self) -> &[usize] {
+            &self.dofs
+        }
+        fn evaluate(&self, q: &[f64], grad: &mut [f64], hess: Option<&mut [f64]>) -> f64 {
+            let d: Vec<f64> = (0..3).map(|k| q[k] - self.a[k]).collect();
+            for k in 0..3 {
+                grad[k] = d[k] / self.r;
+            }
+            if let Some(h) = hess {
+                for k in 0..3 {
+                    h[4 * k] = 1.0 / self.r;
+                }
+            }
+            (d.iter().map(|v| v * v).sum::<f64>() - self.r * self.r) / (2.0 * self.r)
+        }
+    }
+
+    /// The assembled derivatives with a plug-in constraint added
+    /// (`Structure::add_constraint`): its Jacobian row and its multiplier times
+    /// its Hessian reach the KKT matrix.
+    #[test]
+    fn assembled_derivatives_with_a_plugin_constraint_match_finite_differences() {
+        let (mut s, mut st) = sample();
+        let p = 3;
+        let dofs = [s.dofs.pos(p, 0), s.dofs.pos(p, 1), s.dofs.pos(p, 2)];
+        let c = OnSphere {
+            dofs,
+            a: [0.1, -0.2, 0.3],
+            r: 0.4,
+        };
+        s.add_constraint(std::sync::Arc::new(c), &mut st);
+        assert_eq!(st.multipliers.len(), s.constraints.len());
+        check_assembled_derivatives(&s, &st);
+    }
+
     /// The same on the symmetry cell of the paper's assembly (4 pairs, quarter
     /// turns), at a symmetric state moved far from the initial one: the cell's
     /// gradient (representatives plus the images' chain rule) and its KKT block

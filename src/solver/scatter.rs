@@ -288,7 +288,7 @@ impl Scatter {
                 for t in &self.hessian[j as usize][a as usize..b as usize] {
                     let (p, q) = (t.p as usize, t.q as usize);
                     let mut x = rho * c.grad[p] * c.grad[q];
-                    if c.inverse_length.is_some() {
+                    if c.has_hessian() {
                         x += mult[j as usize] * c.hessian(p, q);
                     }
                     out[at(t.slot as usize)] += f64::from(t.coef) * x;

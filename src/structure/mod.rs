@@ -225,4 +225,13 @@ impl Structure {
         self.symmetry = None;
         self.terms.push(term);
     }
+
+    /// Add a plug-in constraint ([`constraints::ConstraintTerm`]) and its
+    /// multiplier (0) to `state`, a state of this structure. As with terms, the
+    /// structure is then solved whole (no symmetry cell).
+    pub fn add_constraint(&mut self, c: Arc<dyn constraints::ConstraintTerm>, state: &mut State) {
+        self.symmetry = None;
+        self.constraints.push(Constraint::Custom(c));
+        state.multipliers.push(0.0);
+    }
 }

@@ -445,6 +445,8 @@ impl SymmetryCell {
                         return None;
                     }
                 }
+                // a structure with plug-in constraints has no cell (`Structure::add_constraint`)
+                Constraint::Custom(_) => return None,
             }
         }
         // every constraint of an orbit takes the representative's multiplier
@@ -453,7 +455,7 @@ impl SymmetryCell {
             .iter()
             .map(|c| match c {
                 Constraint::Inextensible { edge } => cell_of_edge[edge_orbit[*edge].0],
-                Constraint::Linear { .. } => None,
+                Constraint::Linear { .. } | Constraint::Custom(_) => None,
             })
             .collect();
         let rep_points: Vec<bool> = point_orbit.iter().map(|o| o.1 == 0).collect();
