@@ -91,10 +91,9 @@ impl FrameJet {
     ///   D2R w [dt1, dt2] = ((t x dt1).w (t x dt2) + (t x dt2).w (t x dt1))/2,
     /// and dt/de_j = (e_j - t t_j)/l,
     /// d2t/de_j de_k = -(e_j t_k + e_k t_j + delta_jk t - 3 t t_j t_k)/l^2.
-    /// None when the reference is not at the edge (then the caller differentiates
-    /// the general formula).
-    /// Written into `out` (every entry the order reads); false, and `out` untouched,
-    /// when the reference is not at the edge.
+    /// Written into `out` (every entry the order reads); returns false, with `out`
+    /// untouched, when the reference is not at the edge (the caller then
+    /// differentiates the general formula).
     pub fn edge_into(
         out: &mut FrameJet,
         e: &[f64; 3],

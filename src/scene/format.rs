@@ -129,7 +129,8 @@ pub struct HelixDef {
     pub pitch: f64,
     /// n: number of turns (> 0, need not be an integer).
     pub turns: f64,
-    /// Angle of the start point about e3, radians.
+    /// phase, radians: the start point is at angle phase about e3 for a right-handed
+    /// helix and at -phase for a left-handed one (the point formula above).
     #[serde(default)]
     pub phase: f64,
     /// `right` (default): counterclockwise about e3 as s grows; `left`: clockwise.

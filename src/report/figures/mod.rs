@@ -197,7 +197,9 @@ fn save(fig: Figure, out: &Path, stem: &str) -> Result<String, String> {
     Ok(format!("{stem}.png"))
 }
 
-/// Every figure whose scenes solved; a figure whose scenes are missing is skipped.
+/// Every figure, in order: Ok with the figure where its scenes solved, Err with the
+/// reason where one of its scenes is missing or failed (`reproduce` lists it as
+/// not drawn).
 pub fn all(runs: &Runs, out: &Path) -> Vec<Result<FigureOut, String>> {
     let builders: [(&str, Builder); 11] = [
         ("2", shapes::fig2),
