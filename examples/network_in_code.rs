@@ -9,10 +9,10 @@
 //!    force and moment on each rod, and the apex height.
 
 use nalgebra::Vector3;
-use rodnet::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
+use rodnet::continuation::{self, ContinuationOptions};
 use rodnet::energy::model::Material;
 use rodnet::geometry::curves::Curve;
-use rodnet::solver::NewtonOptions;
+use rodnet::scene::format::{OnSaddleDef, SolverDef};
 use rodnet::structure::build::{
     build_network, JointKind, JointSpec, LoadSpec, Network, Rest, RodSpec, RotationBc, SupportSpec,
 };
@@ -40,20 +40,13 @@ fn clamp(rod: usize, at_end: bool, moves: [f64; 3]) -> SupportSpec {
     }
 }
 
+/// The scene format's solver defaults, leaving saddles for a stable state.
 fn options(steps: usize) -> ContinuationOptions {
-    ContinuationOptions {
-        steps,
-        newton: NewtonOptions {
-            tolerance: 1e-10,
-            max_iterations: 50,
-            reuse_factorization: true,
-        },
-        on_saddle: OnSaddle::Leave,
-        predictor: Predictor::Secant,
-        min_eigenvalue: false,
-        max_halvings: 10,
-        method: Method::Newton,
-    }
+    let leave = SolverDef {
+        on_saddle: OnSaddleDef::Leave,
+        ..Default::default()
+    };
+    rodnet::driver::solver_options(&leave, steps)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

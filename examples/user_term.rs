@@ -12,11 +12,10 @@
 //! relative at 128, 256, 512 edges (order 2: the springs are lumped at the nodes).
 
 use nalgebra::Vector3;
-use rodnet::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
+use rodnet::continuation;
 use rodnet::energy::model::Material;
 use rodnet::energy::term::{EnergyTerm, TermKind};
 use rodnet::geometry::curves::Curve;
-use rodnet::solver::NewtonOptions;
 use rodnet::structure::build::{
     build_network, LoadSpec, Network, Rest, RodSpec, RotationBc, SupportSpec,
 };
@@ -112,19 +111,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         s.add_term(Arc::new(term));
     }
     let mut sys = System::new(&s);
-    let opts = ContinuationOptions {
-        steps: 1,
-        newton: NewtonOptions {
-            tolerance: 1e-10,
-            max_iterations: 50,
-            reuse_factorization: true,
-        },
-        on_saddle: OnSaddle::Stay,
-        predictor: Predictor::Secant,
-        min_eigenvalue: false,
-        max_halvings: 10,
-        method: Method::Newton,
-    };
+    let opts = rodnet::driver::solver_options(&Default::default(), 1);
     let out = continuation::run(&mut sys, st, &opts, |_, _, _| true);
     if let Some(f) = &out.failure {
         return Err(f.to_string().into());

@@ -3,7 +3,7 @@
 
 use crate::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
 use crate::results::{self, Drive, Results, Statistics, StepOut};
-use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SymmetryDef};
+use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SolverDef, SymmetryDef};
 use crate::scene::{Scene, SceneError};
 use crate::solver::{NewtonOptions, System};
 use crate::structure::{State, Structure};
@@ -59,9 +59,16 @@ pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
 
 /// Continuation options from the scene's `continuation` and `solver` blocks.
 pub fn options(scene: &Scene) -> ContinuationOptions {
-    let sv = &scene.solver;
+    solver_options(&scene.solver, scene.continuation.steps)
+}
+
+/// Continuation options of `steps` equal steps with the settings of a scene's
+/// `solver` block: for structures built in code, `SolverDef::default()` (the
+/// scene format's defaults) with the fields to change, e.g.
+/// `SolverDef { on_saddle: OnSaddleDef::Leave, ..Default::default() }`.
+pub fn solver_options(sv: &SolverDef, steps: usize) -> ContinuationOptions {
     ContinuationOptions {
-        steps: scene.continuation.steps,
+        steps,
         newton: NewtonOptions {
             tolerance: sv.tolerance,
             max_iterations: sv.max_iterations,

@@ -2,11 +2,10 @@
 //! `Structure::add_constraint`): a propped cantilever whose prop is a plug-in.
 
 use nalgebra::Vector3;
-use rodnet::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
+use rodnet::continuation;
 use rodnet::energy::model::Material;
 use rodnet::geometry::curves::Curve;
 use rodnet::loads::distributed::EdgeLoad;
-use rodnet::solver::NewtonOptions;
 use rodnet::structure::build::{build_network, Network, Rest, RodSpec, RotationBc, SupportSpec};
 use rodnet::structure::constraints::ConstraintTerm;
 use rodnet::System;
@@ -71,19 +70,7 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
         &mut st,
     );
     let mut sys = System::new(&s);
-    let opts = ContinuationOptions {
-        steps: 2,
-        newton: NewtonOptions {
-            tolerance: 1e-10,
-            max_iterations: 50,
-            reuse_factorization: true,
-        },
-        on_saddle: OnSaddle::Stay,
-        predictor: Predictor::Secant,
-        min_eigenvalue: false,
-        max_halvings: 10,
-        method: Method::Newton,
-    };
+    let opts = rodnet::driver::solver_options(&Default::default(), 2);
     let out = continuation::run(&mut sys, st, &opts, |_, _, _| true);
     assert!(out.failure.is_none(), "{:?}", out.failure);
     let last = out.steps.last().unwrap();
