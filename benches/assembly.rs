@@ -8,8 +8,8 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rodnet::evaluation::Derivatives;
+use rodnet::evaluation::System;
 use rodnet::scene::workloads::{case_scene, elastica_scene};
-use rodnet::solver::System;
 
 fn problem(text: &str) -> rodnet::driver::Problem {
     let scene = rodnet::scene::parse(text.as_bytes()).expect("scene");

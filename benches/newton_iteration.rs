@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rodnet::evaluation::Derivatives;
-use rodnet::solver::System;
+use rodnet::evaluation::System;
 
 /// A naturally helical rod (one turn per 100 edges, so the geometry per edge is the
 /// same at every size), clamped at both ends, its top moved down.

@@ -2,10 +2,11 @@
 //! write results.json after every accepted step.
 
 use crate::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
+use crate::evaluation::System;
 use crate::results::{self, Drive, Results, Statistics, StepOut};
 use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SolverDef, SymmetryDef};
 use crate::scene::{Scene, SceneError};
-use crate::solver::{NewtonOptions, System};
+use crate::solver::NewtonOptions;
 use crate::structure::{State, Structure};
 use std::ops::ControlFlow;
 use std::path::Path;

@@ -46,7 +46,8 @@ pub mod vtk;
 // build a structure, run the continuation and Newton yourself.
 pub use continuation::{ContinuationOptions, Failure, Outcome};
 pub use driver::{problem, solve, solve_problem, Problem, RunError};
+pub use evaluation::System;
 pub use results::Results;
 pub use scene::{load, parse, Scene, SceneError};
-pub use solver::{SolverFailure, System};
+pub use solver::{EquilibriumProblem, SolverFailure};
 pub use structure::{State, Structure};

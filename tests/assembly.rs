@@ -230,7 +230,7 @@ fn case3_centring_constraints_carry_no_reaction() {
     // and writes zero multipliers for them
     let scene = rodnet::scene::parse(whole(&scene(&c, 4)).as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
-    let mut sys = rodnet::solver::System::new(&pb.structure);
+    let mut sys = rodnet::evaluation::System::new(&pb.structure);
     let opts = rodnet::driver::options(&scene);
     let out = rodnet::continuation::run(&mut sys, pb.state, &opts, |_, _, _| true);
     assert!(out.failure.is_none());
@@ -496,7 +496,7 @@ fn fig3_single_helix_drifts_assembly_stays_on_axis() {
     let sc = rodnet::scene::parse(text.as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&sc).unwrap();
     let s = &pb.structure;
-    let mut sys = rodnet::solver::System::new(s);
+    let mut sys = rodnet::evaluation::System::new(s);
     let ev = sys.evaluate(&pb.state, rodnet::evaluation::Derivatives::Hessian);
     let mult = pb.state.multipliers.clone();
     let lmin = sys.min_eigenvalue(&ev, &mult).unwrap();

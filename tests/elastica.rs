@@ -74,7 +74,7 @@ fn newton_converges_quadratically_in_few_iterations() {
         rodnet::scene::parse(elastica(64, 0.1, 10, r#"{"predictor": "none"}"#).as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
     let run = |reuse: bool| {
-        let mut sys = rodnet::solver::System::new(&pb.structure);
+        let mut sys = rodnet::evaluation::System::new(&pb.structure);
         let mut opts = rodnet::driver::options(&scene);
         opts.steps = 10;
         opts.newton.reuse_factorization = reuse;

@@ -12,8 +12,8 @@
 
 mod common;
 use common::order;
+use rodnet::evaluation::System;
 use rodnet::evaluation::{Derivatives, Evaluation};
-use rodnet::solver::System;
 use rodnet::structure::Constraint;
 use std::f64::consts::PI;
 

@@ -154,7 +154,7 @@ fn an_asymmetric_state_is_solved_whole() {
     st.x[p][0] += 1e-4;
     assert!(!sc.symmetry.holds_at(s, &st));
     let opts = rodnet::driver::options(&scene);
-    let mut sys = rodnet::solver::System::new(s);
+    let mut sys = rodnet::evaluation::System::new(s);
     let (out, rep) = sys.solve(st, &opts.newton, rodnet::solver::newton::Mode::Equilibrium);
     assert!(rep.converged, "{:?}", rep.failure);
     assert_eq!(sys.cell.as_ref().unwrap().fact.numeric_count, 0);

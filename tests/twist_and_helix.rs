@@ -64,7 +64,7 @@ fn stress_free_helix_is_in_equilibrium_before_any_move() {
     for edges in [64, 1024] {
         let scene = rodnet::scene::parse(helix(edges).as_bytes()).unwrap();
         let pb = rodnet::driver::problem(&scene).unwrap();
-        let sys = rodnet::solver::System::new(&pb.structure);
+        let sys = rodnet::evaluation::System::new(&pb.structure);
         let ev = sys.evaluate(&pb.state, rodnet::evaluation::Derivatives::Gradient);
         let r = sys.residual(&ev, &pb.state.multipliers);
         let rn = r.iter().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -124,7 +124,7 @@ fn explicit_joints_transmit_what_their_kind_allows() {
         // the joint body's frame in the same (deterministic) solve
         let sc = rodnet::scene::parse(text.as_bytes()).unwrap();
         let pb = rodnet::driver::problem(&sc).unwrap();
-        let mut sys = rodnet::solver::System::new(&pb.structure);
+        let mut sys = rodnet::evaluation::System::new(&pb.structure);
         let out = rodnet::continuation::run(
             &mut sys,
             pb.state,

@@ -39,8 +39,9 @@ mod steps;
 
 pub use record::record;
 
+use crate::evaluation::System;
 use crate::response::Reaction;
-use crate::solver::{Mode, NewtonOptions, SolverFailure, System};
+use crate::solver::{Mode, NewtonOptions, SolverFailure};
 use crate::structure::State;
 use std::time::Instant;
 
@@ -263,7 +264,7 @@ pub fn run(
             .then(|| trial.clone());
         let (mut sol, mut rep) = match opts.method {
             Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
-            Method::Lbfgs => crate::solver::lbfgs::solve(sys, trial, &opts.newton),
+            Method::Lbfgs => sys.solve_lbfgs(trial, &opts.newton),
         };
         let mut descended = false;
         if let (false, Some(start)) = (rep.converged, descent_start) {

@@ -4,8 +4,8 @@
 //! under shortening (see the module doc of [`super`]).
 
 use super::Predictor;
+use crate::evaluation::System;
 use crate::geometry::rotation::log_map;
-use crate::solver::System;
 use crate::structure::{State, Structure};
 
 /// The predicted state for the step from `st` to `target`, given the last two

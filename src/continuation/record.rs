@@ -3,9 +3,9 @@
 //! the force conjugate to the prescribed motion, end forces and joint reactions.
 
 use super::{ContinuationOptions, StepRecord};
+use crate::evaluation::System;
 use crate::evaluation::{Derivatives, Evaluation};
 use crate::response;
-use crate::solver::System;
 use crate::structure::State;
 
 /// Post-processing of a converged state; `ev` is its evaluation with Hessians

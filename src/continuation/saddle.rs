@@ -3,7 +3,8 @@
 
 use super::ContinuationOptions;
 use crate::evaluation::Derivatives;
-use crate::solver::{Mode, System};
+use crate::evaluation::System;
+use crate::solver::Mode;
 use crate::structure::State;
 
 /// Leave a saddle along its lowest mode and descend to a state of lower energy.

@@ -10,17 +10,7 @@ use crate::energy::term::TermKind;
 use crate::structure::{constraints, FrameSource, State, Structure};
 use rayon::prelude::*;
 
-/// What an evaluation computes; each level includes the ones before it, and the constraints are
-/// always evaluated with their gradients.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Derivatives {
-    /// The energies only: elastic energy, the loads' potential and the terms' values.
-    Energy,
-    /// Also the gradient on the full DOFs and each stencil's and term's local gradient.
-    Gradient,
-    /// Also each stencil's 8 x 8 Hessian in its local variables and each term's local Hessian.
-    Hessian,
-}
+pub use crate::solver::Derivatives;
 
 /// The total potential Pi (elastic energy plus the loads' potential), its derivatives to the order
 /// asked, and the constraints, at one state.

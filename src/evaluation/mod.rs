@@ -6,8 +6,11 @@
 pub mod evaluate;
 pub mod layout;
 pub mod pool;
+pub mod scatter;
 pub mod symmetric;
+pub mod system;
 
 pub use evaluate::{evaluate, Derivatives, Evaluation, Pools};
 pub use layout::{ByDof, Layout};
 pub use pool::{Buffer, Pool};
+pub use system::System;

@@ -6,129 +6,152 @@
 //! count_below(sigma) = (negative pivots of the KKT matrix with K - sigma D) - m
 //! is the number of eigenvalues below sigma. With tau = [`ZERO_TOLERANCE`]:
 //! negative_eigenvalues = count_below(-tau), zero_eigenvalues = count_below(tau) - count_below(-tau).
-//! For a converged step tau is widened by the residual (see [`System::zero_band`]).
+//! For a converged step tau is widened by the residual (see [`zero_band`]).
 //! The smallest eigenvalue is found by bisection on count_below, and its mode by
 //! inverse iteration from a fixed start vector (no random numbers).
 
-use super::newton::System;
-use crate::evaluation::Evaluation;
+use super::problem::EquilibriumProblem;
 
 /// Eigenvalues within +-tau (in units of B/L per (unit length/L)^2 in the D metric) count as zero.
 pub const ZERO_TOLERANCE: f64 = 1e-6;
 
-impl System<'_> {
-    /// Number of reduced-Hessian eigenvalues below sigma, or None if the shifted matrix is singular.
-    pub fn count_below(&mut self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Option<usize> {
-        let vals = self.kkt_values(ev, mult, sigma);
-        self.fact.factor(&vals).ok()?;
-        Some(
-            self.fact
-                .negative_pivots()
-                .saturating_sub(self.s.constraints.len()),
-        )
-    }
+/// Number of reduced-Hessian eigenvalues below sigma, or None if the shifted matrix is singular.
+pub fn count_below<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    sigma: f64,
+) -> Option<usize> {
+    let rho = p.penalty();
+    let vals = p.kkt_values(ev, mult, sigma, rho);
+    p.factorization().factor(&vals).ok()?;
+    Some(
+        p.factorization()
+            .negative_pivots()
+            .saturating_sub(p.n_constraints()),
+    )
+}
 
-    /// (negative_eigenvalues, zero_eigenvalues) with the zero band +-tau.
-    pub fn inertia(&mut self, ev: &Evaluation, mult: &[f64]) -> (usize, usize) {
-        self.inertia_within(ev, mult, ZERO_TOLERANCE)
-    }
+/// (negative_eigenvalues, zero_eigenvalues) with the zero band +-tau.
+pub fn inertia<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+) -> (usize, usize) {
+    inertia_within(p, ev, mult, ZERO_TOLERANCE)
+}
 
-    /// The zero band of a state with scaled residual r: tau + |r|_1. At a state
-    /// that is not an exact equilibrium, the Hessian along an exact symmetry of
-    /// the energy (e.g. turning a buckled rod with B1 = B2 about its end-to-end
-    /// axis) is not zero but -g.y'' (from d^2/dt^2 E(R(t) y) = 0), of the order of
-    /// the residual summed over the degrees of freedom: such an eigenvalue cannot
-    /// be told from zero. For Newton's states (|r|_1 ~ 1e-9) this is tau.
-    pub fn zero_band(&self, residual: &[f64]) -> f64 {
-        ZERO_TOLERANCE + residual.iter().map(|v| v.abs()).sum::<f64>()
-    }
+/// The zero band of a state with scaled residual r: tau + |r|_1. At a state
+/// that is not an exact equilibrium, the Hessian along an exact symmetry of
+/// the energy (e.g. turning a buckled rod with B1 = B2 about its end-to-end
+/// axis) is not zero but -g.y'' (from d^2/dt^2 E(R(t) y) = 0), of the order of
+/// the residual summed over the degrees of freedom: such an eigenvalue cannot
+/// be told from zero. For Newton's states (|r|_1 ~ 1e-9) this is tau.
+pub fn zero_band(residual: &[f64]) -> f64 {
+    ZERO_TOLERANCE + residual.iter().map(|v| v.abs()).sum::<f64>()
+}
 
-    /// (negative_eigenvalues, zero_eigenvalues) with the zero band +-tau.
-    /// One factorization when no eigenvalue lies below +tau (the usual stable state), two otherwise.
-    pub fn inertia_within(&mut self, ev: &Evaluation, mult: &[f64], tau: f64) -> (usize, usize) {
-        let below = self.count_below(ev, mult, tau);
-        if below == Some(0) {
-            return (0, 0);
-        }
-        let neg = self.count_below(ev, mult, -tau);
-        match (neg, below) {
-            (Some(n), Some(b)) => (n, b.saturating_sub(n)),
-            (Some(n), None) => (n, 1),
-            (None, Some(b)) => (b.saturating_sub(1), 1),
-            (None, None) => (0, 1),
-        }
+/// (negative_eigenvalues, zero_eigenvalues) with the zero band +-tau.
+/// One factorization when no eigenvalue lies below +tau (the usual stable state), two otherwise.
+pub fn inertia_within<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    tau: f64,
+) -> (usize, usize) {
+    let below = count_below(p, ev, mult, tau);
+    if below == Some(0) {
+        return (0, 0);
     }
-
-    /// The smallest eigenvalue of the reduced Hessian (bisection to relative 1e-7).
-    pub fn min_eigenvalue(&mut self, ev: &Evaluation, mult: &[f64]) -> Option<f64> {
-        let count = |s: &mut Self, x: f64| -> usize {
-            s.count_below(ev, mult, x)
-                .or_else(|| s.count_below(ev, mult, x * (1.0 + 1e-9) + 1e-14))
-                .unwrap_or(0)
-        };
-        let (mut lo, mut hi);
-        if count(self, 0.0) > 0 {
-            hi = 0.0;
-            lo = -1.0;
-            while count(self, lo) > 0 {
-                lo *= 4.0;
-                if lo < -1e30 {
-                    return None;
-                }
-            }
-        } else {
-            lo = 0.0;
-            hi = 1.0;
-            while count(self, hi) == 0 {
-                lo = hi;
-                hi *= 4.0;
-                if hi > 1e30 {
-                    return None;
-                }
-            }
-            // refine the lower end below zero: the minimum may be slightly negative at round-off
-            lo = lo.min(-ZERO_TOLERANCE);
-        }
-        for _ in 0..200 {
-            if hi - lo <= 1e-7 * hi.abs().max(lo.abs()).max(ZERO_TOLERANCE) {
-                break;
-            }
-            let mid = 0.5 * (lo + hi);
-            if count(self, mid) > 0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        Some(0.5 * (lo + hi))
+    let neg = count_below(p, ev, mult, -tau);
+    match (neg, below) {
+        (Some(n), Some(b)) => (n, b.saturating_sub(n)),
+        (Some(n), None) => (n, 1),
+        (None, Some(b)) => (b.saturating_sub(1), 1),
+        (None, None) => (0, 1),
     }
+}
 
-    /// The mode of the smallest eigenvalue (unknown-space vector, unit D-norm) by
-    /// inverse iteration with the shift sigma below it.
-    pub fn lowest_mode(&mut self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Option<Vec<f64>> {
-        let n = self.n_unknowns();
-        let m = self.s.constraints.len();
-        let vals = self.kkt_values(ev, mult, sigma);
-        self.fact.factor(&vals).ok()?;
-        // fixed, non-symmetric start vector
-        let mut v: Vec<f64> = (0..n)
-            .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin())
-            .collect();
-        for _ in 0..30 {
-            let mut rhs: Vec<f64> = v.iter().zip(&self.metric).map(|(a, d)| a * d).collect();
-            rhs.extend(std::iter::repeat_n(0.0, m));
-            let z = self.fact.solve(&vals, &rhs);
-            let nz: f64 = z[..n]
-                .iter()
-                .zip(&self.metric)
-                .map(|(a, d)| a * a * d)
-                .sum::<f64>()
-                .sqrt();
-            if !(nz.is_finite() && nz > 0.0) {
+/// The smallest eigenvalue of the reduced Hessian (bisection to relative 1e-7).
+pub fn min_eigenvalue<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+) -> Option<f64> {
+    let count = |s: &mut P, x: f64| -> usize {
+        count_below(s, ev, mult, x)
+            .or_else(|| count_below(s, ev, mult, x * (1.0 + 1e-9) + 1e-14))
+            .unwrap_or(0)
+    };
+    let (mut lo, mut hi);
+    if count(p, 0.0) > 0 {
+        hi = 0.0;
+        lo = -1.0;
+        while count(p, lo) > 0 {
+            lo *= 4.0;
+            if lo < -1e30 {
                 return None;
             }
-            v = z[..n].iter().map(|a| a / nz).collect();
         }
-        Some(v)
+    } else {
+        lo = 0.0;
+        hi = 1.0;
+        while count(p, hi) == 0 {
+            lo = hi;
+            hi *= 4.0;
+            if hi > 1e30 {
+                return None;
+            }
+        }
+        // refine the lower end below zero: the minimum may be slightly negative at round-off
+        lo = lo.min(-ZERO_TOLERANCE);
     }
+    for _ in 0..200 {
+        if hi - lo <= 1e-7 * hi.abs().max(lo.abs()).max(ZERO_TOLERANCE) {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        if count(p, mid) > 0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// The mode of the smallest eigenvalue (unknown-space vector, unit D-norm) by
+/// inverse iteration with the shift sigma below it.
+pub fn lowest_mode<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    sigma: f64,
+) -> Option<Vec<f64>> {
+    let n = p.n_unknowns();
+    let m = p.n_constraints();
+    let rho = p.penalty();
+    let vals = p.kkt_values(ev, mult, sigma, rho);
+    p.factorization().factor(&vals).ok()?;
+    let metric = p.metric().to_vec();
+    // fixed, non-symmetric start vector
+    let mut v: Vec<f64> = (0..n)
+        .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin())
+        .collect();
+    for _ in 0..30 {
+        let mut rhs: Vec<f64> = v.iter().zip(&metric).map(|(a, d)| a * d).collect();
+        rhs.extend(std::iter::repeat_n(0.0, m));
+        let z = p.factorization().solve(&vals, &rhs);
+        let nz: f64 = z[..n]
+            .iter()
+            .zip(&metric)
+            .map(|(a, d)| a * a * d)
+            .sum::<f64>()
+            .sqrt();
+        if !(nz.is_finite() && nz > 0.0) {
+            return None;
+        }
+        v = z[..n].iter().map(|a| a / nz).collect();
+    }
+    Some(v)
 }

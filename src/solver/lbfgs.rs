@@ -29,33 +29,31 @@
 //! edges against the penalty than buckle.
 
 use super::failure::SolverFailure;
-use super::newton::{NewtonOptions, NewtonReport, System};
-use crate::evaluation::{Derivatives, Evaluation};
-use crate::structure::State;
+use super::newton::{augmented_lagrangian, max_norm, stop, NewtonOptions, NewtonReport};
+use super::problem::{Derivatives, EquilibriumProblem};
 use argmin::core::{CostFunction, Executor, Gradient};
 use argmin::solver::linesearch::HagerZhangLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 
-struct Inner<'a, 'b> {
-    sys: &'a System<'b>,
-    base: &'a State,
+/// The inner minimization of one outer iteration: L_A as a function of the
+/// scaled unknowns z (y = scale * z) in the chart of `base`.
+struct Inner<'a, P: EquilibriumProblem> {
+    p: &'a P,
+    base: &'a P::State,
     mult: &'a [f64],
     rho: f64,
     scale: &'a [f64],
 }
 
-impl Inner<'_, '_> {
-    fn state(&self, z: &[f64]) -> State {
+impl<P: EquilibriumProblem> Inner<'_, P> {
+    fn state(&self, z: &[f64]) -> P::State {
         let y: Vec<f64> = z.iter().zip(self.scale).map(|(a, s)| a * s).collect();
-        let mut t = self.base.apply(self.sys.s, &self.sys.to_full(&y));
-        // frozen references: the stencils transport from the base tangents
-        t.t_ref.clone_from(&self.base.t_ref);
-        t.u_ref.clone_from(&self.base.u_ref);
-        t
+        // frozen chart: for rods, the stencils transport from the base tangents
+        self.p.apply_in_chart(self.base, &y)
     }
 }
 
-impl CostFunction for Inner<'_, '_> {
+impl<P: EquilibriumProblem> CostFunction for Inner<'_, P> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, z: &Vec<f64>) -> Result<f64, argmin::core::Error> {
@@ -64,33 +62,28 @@ impl CostFunction for Inner<'_, '_> {
                 "non-finite L-BFGS iterate (the search direction broke down)",
             ));
         }
-        let ev = self.sys.evaluate(&self.state(z), Derivatives::Energy);
-        let mut v = ev.energy + ev.load_potential;
-        for (c, &mu) in ev.constraints.iter().zip(self.mult) {
-            v += mu * c.value + 0.5 * self.rho * c.value * c.value;
-        }
+        let ev = self.p.evaluate(&self.state(z), Derivatives::Energy);
+        let v = augmented_lagrangian(self.p, &ev, self.mult, self.rho);
         // a non-finite trial (a step far outside the domain) is rejected by the line search
         Ok(if v.is_finite() { v } else { f64::INFINITY })
     }
 }
 
-impl Gradient for Inner<'_, '_> {
+impl<P: EquilibriumProblem> Gradient for Inner<'_, P> {
     type Param = Vec<f64>;
     type Gradient = Vec<f64>;
     fn gradient(&self, z: &Vec<f64>) -> Result<Vec<f64>, argmin::core::Error> {
-        let ev = self.sys.evaluate(&self.state(z), Derivatives::Gradient);
-        let eff: Vec<f64> = ev
-            .constraints
+        let ev = self.p.evaluate(&self.state(z), Derivatives::Gradient);
+        let eff: Vec<f64> = self
+            .p
+            .constraint_values(&ev)
             .iter()
             .zip(self.mult)
-            .map(|(c, &mu)| mu + self.rho * c.value)
+            .map(|(c, &mu)| mu + self.rho * c)
             .collect();
-        let g = self.sys.lagrangian_gradient(&ev, &eff, 0.0);
         Ok(self
-            .sys
-            .s
-            .dofs
-            .gather(&g)
+            .p
+            .lagrangian_gradient(&ev, &eff)
             .iter()
             .zip(self.scale)
             .map(|(v, s)| v * s)
@@ -100,33 +93,41 @@ impl Gradient for Inner<'_, '_> {
 
 /// Solve one equilibrium by L-BFGS on the augmented Lagrangian. `iterations`
 /// counts L-BFGS iterations (summed over the multiplier updates).
-pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, NewtonReport) {
+pub fn solve<P: EquilibriumProblem>(
+    p: &mut P,
+    mut st: P::State,
+    opts: &NewtonOptions,
+) -> (P::State, NewtonReport<P::Evaluation>) {
     let mut rep = NewtonReport::default();
-    let n = sys.n_unknowns();
+    let n = p.n_unknowns();
     let max_outer = 60;
     let max_inner = 200 * opts.max_iterations.max(1) as u64;
     let mut floor = 0.0;
     // first-order multipliers if they explain the forces better than the given ones
     {
-        let ev = sys.evaluate(&st, Derivatives::Gradient);
-        adopt_better_multipliers(sys, &mut st, &ev);
+        let ev = p.evaluate(&st, Derivatives::Gradient);
+        adopt_better_multipliers(p, &mut st, &ev);
     }
     for outer in 0..max_outer {
-        let rho = if outer == 0 { 10.0 * sys.rho } else { sys.rho };
-        let ev = sys.evaluate(&st, Derivatives::Hessian);
-        let r = sys.residual(&ev, &st.multipliers);
-        let rn = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        if sys.stop(&st, &ev, rn, opts.tolerance, floor, &mut rep) {
+        let rho = if outer == 0 {
+            10.0 * p.penalty()
+        } else {
+            p.penalty()
+        };
+        let ev = p.evaluate(&st, Derivatives::Hessian);
+        let r = p.residual(&ev, p.multipliers(&st));
+        let rn = max_norm(&r);
+        if stop(p, &st, &ev, rn, opts.tolerance, floor, &mut rep) {
             // the same for the final state (its inertia depends on the multipliers)
-            adopt_better_multipliers(sys, &mut st, &ev);
+            adopt_better_multipliers(p, &mut st, &ev);
             return (st, rep);
         }
         // Jacobi scaling from the diagonal of the augmented Hessian
-        let vals = sys.kkt_values(&ev, &st.multipliers, 0.0);
-        let p = &sys.fact.pattern;
+        let vals = p.kkt_values(&ev, p.multipliers(&st), 0.0, p.penalty());
+        let pat = &p.factorization().pattern;
         let scale: Vec<f64> = (0..n)
             .map(|i| {
-                let d = vals[p.slot(i, i)].abs();
+                let d = vals[pat.slot(i, i)].abs();
                 if d > 0.0 {
                     1.0 / d.sqrt()
                 } else {
@@ -141,8 +142,8 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
         {
             let mut rows = vec![0.0; n];
             for j in 0..n {
-                for q in p.col_ptr[j]..p.col_ptr[j + 1] {
-                    let i = p.row_idx[q];
+                for q in pat.col_ptr[j]..pat.col_ptr[j + 1] {
+                    let i = pat.row_idx[q];
                     if i < n {
                         let a = vals[q].abs() * scale[i] * scale[j];
                         rows[i] += a;
@@ -156,24 +157,25 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
                 gersh = gersh.max(r);
             }
         }
-        let mult = st.multipliers.clone();
+        drop(vals);
+        let mult = p.multipliers(&st).to_vec();
         // stop an inner run when the cost no longer changes beyond round-off
-        let cost_scale = (ev.energy.abs() + ev.load_potential.abs())
-            .max(sys.s.reference_stiffness / sys.s.reference_length);
+        let cost_scale = p.potential_magnitude(&ev).max(p.potential_unit());
+        let res_scale = p.scale();
         floor = (2.0 * f64::EPSILON * cost_scale * gersh).sqrt()
-            * (0..n).map(|i| sys.scale[i] / scale[i]).fold(0.0, f64::max);
+            * (0..n).map(|i| res_scale[i] / scale[i]).fold(0.0, f64::max);
+        // gradient tolerance in the scaled variables, from the residual tolerance
+        let gtol = (0..n)
+            .map(|i| opts.tolerance / res_scale[i] * scale[i])
+            .fold(f64::INFINITY, f64::min)
+            * 1e-2;
         let inner = Inner {
-            sys,
+            p: &*p,
             base: &st,
             mult: &mult,
             rho,
             scale: &scale,
         };
-        // gradient tolerance in the scaled variables, from the residual tolerance
-        let gtol = (0..n)
-            .map(|i| opts.tolerance / sys.scale[i] * scale[i])
-            .fold(f64::INFINITY, f64::min)
-            * 1e-2;
         let ls = HagerZhangLineSearch::new();
         let solver = match LBFGS::new(ls, 10)
             .with_tolerance_grad(gtol)
@@ -202,10 +204,11 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
             }
         };
         let y: Vec<f64> = z.iter().zip(&scale).map(|(a, s)| a * s).collect();
-        let mut next = st.apply(sys.s, &sys.to_full(&y));
-        let evn = sys.evaluate(&next, Derivatives::Energy);
-        for (m, c) in next.multipliers.iter_mut().zip(&evn.constraints) {
-            *m += rho * c.value;
+        let mut next = p.apply(&st, &y);
+        let evn = p.evaluate(&next, Derivatives::Energy);
+        let c = p.constraint_values(&evn);
+        for (m, c) in p.multipliers_mut(&mut next).iter_mut().zip(&c) {
+            *m += rho * c;
         }
         st = next;
     }
@@ -213,17 +216,63 @@ pub fn solve(sys: &mut System, mut st: State, opts: &NewtonOptions) -> (State, N
     (st, rep)
 }
 
+/// Least-squares multipliers at a state: mu minimizing |grad Pi + A^T mu| in
+/// the inverse metric, from the KKT system [[D, A^T], [A, 0]] [v; mu] = [-g; 0]
+/// on the problem's pattern (D the metric diagonal, with a small -eps I in the
+/// multiplier block). At an equilibrium these are its multipliers (to
+/// O(eps)); elsewhere a first-order estimate.
+pub fn multiplier_estimate<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+) -> Option<Vec<f64>> {
+    let n = p.n_unknowns();
+    let m = p.n_constraints();
+    let v = metric_kkt_values(p, ev)?;
+    let zero = vec![0.0; m];
+    let mut rhs: Vec<f64> = p
+        .lagrangian_gradient(ev, &zero)
+        .iter()
+        .map(|v| -v)
+        .collect();
+    rhs.extend(std::iter::repeat_n(0.0, m));
+    let z = p.factorization().solve(&v, &rhs);
+    let mu = z[n..].to_vec();
+    mu.iter().all(|x| x.is_finite()).then_some(mu)
+}
+
+/// Factor [[D, A^T], [A, -eps I]] and return its values.
+fn metric_kkt_values<P: EquilibriumProblem>(p: &mut P, ev: &P::Evaluation) -> Option<Vec<f64>> {
+    let n = p.n_unknowns();
+    let m = p.n_constraints();
+    let pat = &p.factorization().pattern;
+    let diag: Vec<usize> = (0..pat.dim).map(|i| pat.slot(i, i)).collect();
+    let mut v = vec![0.0; pat.row_idx.len()];
+    p.add_jacobian(ev, &mut v);
+    for (i, &d) in p.metric().iter().enumerate() {
+        v[diag[i]] += d;
+    }
+    // Tikhonov term -eps I on the multipliers: a minimum-norm estimate where the
+    // constraints are (nearly) redundant, e.g. a straight rod between fixed ends
+    let dmin = p.metric().iter().fold(f64::INFINITY, |a, &b| a.min(b));
+    let eps = 1e-8 / dmin.max(1e-300);
+    for j in 0..m {
+        v[diag[n + j]] -= eps;
+    }
+    p.factorization().factor(&v).ok()?;
+    Some(v)
+}
+
 /// Replace the multipliers of `st` by their least-squares estimate when that
 /// explains the forces better (smaller scaled residual, max norm).
-fn adopt_better_multipliers(sys: &mut System, st: &mut State, ev: &Evaluation) {
-    if let Some(mu) = sys.multiplier_estimate(st, ev) {
-        let norm = |m: &[f64]| {
-            sys.residual(ev, m)
-                .iter()
-                .fold(0.0f64, |a, v| a.max(v.abs()))
-        };
-        if norm(&mu) < norm(&st.multipliers) {
-            st.multipliers = mu;
+fn adopt_better_multipliers<P: EquilibriumProblem>(
+    p: &mut P,
+    st: &mut P::State,
+    ev: &P::Evaluation,
+) {
+    if let Some(mu) = multiplier_estimate(p, ev) {
+        let norm = |m: &[f64]| max_norm(&p.residual(ev, m));
+        if norm(&mu) < norm(p.multipliers(st)) {
+            p.multipliers_mut(st).copy_from_slice(&mu);
         }
     }
 }
@@ -238,7 +287,7 @@ mod tests {
         let text = crate::scene::workloads::elastica_scene(8, 0.1, 2, "lbfgs");
         let scene = crate::scene::parse(text.as_bytes()).unwrap();
         let pb = crate::driver::problem(&scene).unwrap();
-        let sys = System::new(&pb.structure);
+        let sys = crate::evaluation::System::new(&pb.structure);
         let mut rng = SplitMix64(5);
         let n = sys.n_unknowns();
         let mult: Vec<f64> = (0..pb.structure.constraints.len())
@@ -246,10 +295,10 @@ mod tests {
             .collect();
         let scale: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 2.0)).collect();
         let inner = Inner {
-            sys: &sys,
+            p: &sys,
             base: &pb.state,
             mult: &mult,
-            rho: sys.rho,
+            rho: sys.penalty(),
             scale: &scale,
         };
         let z: Vec<f64> = (0..n).map(|_| rng.uniform(-0.05, 0.05)).collect();

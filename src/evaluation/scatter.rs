@@ -12,8 +12,8 @@
 //! same order as in the serial loop, so the values are bit-identical whatever
 //! the number of threads.
 
-use super::kkt::Pattern;
-use crate::evaluation::{Buffer, Evaluation, Layout, Pool};
+use super::{Buffer, Evaluation, Layout, Pool};
+use crate::solver::kkt::Pattern;
 use crate::structure::Structure;
 use rayon::prelude::*;
 
@@ -347,7 +347,7 @@ mod tests {
         let text = crate::scene::workloads::case_scene(1, 4, 10);
         let pb = crate::driver::problem(&crate::scene::parse(text.as_bytes()).unwrap()).unwrap();
         let s = &pb.structure;
-        let sys = crate::solver::System::new(s);
+        let sys = crate::evaluation::System::new(s);
         let mut st = pb.state.clone();
         st.set_lambda(s, 0.3);
         st.multipliers
