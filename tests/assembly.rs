@@ -239,7 +239,7 @@ fn case3_centring_constraints_carry_no_reaction() {
         .constraints
         .iter()
         .zip(&out.state.multipliers)
-        .filter(|(c, _)| matches!(c, rodnet::structure::Constraint::Linear { .. }))
+        .filter(|(c, _)| matches!(c, rodnet::structure::Constraint::Linear(_)))
         .map(|(_, &m)| m)
         .collect();
     assert_eq!(linear.len(), 2, "x and y centring");

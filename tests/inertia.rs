@@ -99,7 +99,7 @@ fn with_column<R>(
     assert!(s
         .constraints
         .iter()
-        .all(|c| matches!(c, Constraint::Inextensible { .. })));
+        .all(|c| matches!(c, Constraint::Inextensible(_))));
     let mut st = pb.state.clone();
     st.set_lambda(s, 1.0);
     let sys = System::new(s);

@@ -16,6 +16,8 @@ pub use crate::solver::Derivatives;
 /// asked, and the constraints, at one state.
 #[derive(Clone, Debug)]
 pub struct Evaluation {
+    /// The order it was evaluated to.
+    pub order: Derivatives,
     /// Elastic energy (without the loads' potential).
     pub energy: f64,
     /// Potential of the dead loads, -lambda F.x.
@@ -28,8 +30,12 @@ pub struct Evaluation {
     /// Per stencil (with `Derivatives::Gradient` or `Derivatives::Hessian`): the gradient of
     /// its energy in its eight local variables (the rods' own gradients are sums of them).
     pub stencil_grads: Buffer<[f64; 8]>,
-    /// Constraint values, gradients (and Hessians).
+    /// Constraint values and gradients; with `Derivatives::Hessian` each
+    /// non-affine constraint's Hessian is in `constraint_hessians`.
     pub constraints: Vec<constraints::ConstraintEval>,
+    /// The constraints' local Hessians (with `Derivatives::Hessian`), n x n
+    /// row-major each, at their `hessian_start`; see [`Evaluation::constraint_hessian`].
+    pub constraint_hessians: Buffer<f64>,
     /// Per energy term of the structure (`Structure::terms`): its gradient in
     /// its local variables (with `Derivatives::Gradient` or higher) and its Hessian,
     /// n x n row-major (with `Derivatives::Hessian`); empty otherwise.
@@ -37,6 +43,18 @@ pub struct Evaluation {
     /// Per energy term: its Hessian in its local variables, n x n row-major (with
     /// `Derivatives::Hessian`); empty otherwise.
     pub term_hessians: Vec<Vec<f64>>,
+}
+
+impl Evaluation {
+    /// Constraint j's Hessian on its DOFs (n x n, row-major), if it was
+    /// evaluated and the constraint is not affine.
+    #[inline]
+    pub fn constraint_hessian(&self, j: usize) -> Option<&[f64]> {
+        let c = &self.constraints[j];
+        let n = c.dofs.len();
+        c.hessian_start
+            .map(|a| &self.constraint_hessians[a..a + n * n])
+    }
 }
 
 /// Problems at or above this many stencils are assembled in parallel.
@@ -106,6 +124,8 @@ pub struct Pools {
     pub gradients: Pool<[f64; 8]>,
     /// Vectors on the full DOFs (the gradient).
     pub vectors: Pool<f64>,
+    /// The constraints' local Hessians, flat.
+    pub constraint_hessians: Pool<f64>,
 }
 
 /// Evaluate at `st`, with storage from `pools`.
@@ -177,13 +197,16 @@ pub fn evaluate(
     }
     let (term_grads, term_hessians) =
         add_terms(s, st, order, &mut energy, &mut load_potential, &mut grad);
+    let (constraints, constraint_hessians) = constraint_evaluations(s, st, order, pools);
     Evaluation {
+        order,
         energy,
         load_potential,
         grad,
         hessians,
         stencil_grads,
-        constraints: constraint_evaluations(s, st),
+        constraints,
+        constraint_hessians,
         term_grads,
         term_hessians,
     }
@@ -235,19 +258,57 @@ fn add_terms(
     (grads, hessians)
 }
 
-/// Every constraint's value, gradient and Hessian at `st`, in parallel like the
-/// stencils (collect keeps the order: no dependence on threads).
-pub fn constraint_evaluations(s: &Structure, st: &State) -> Vec<constraints::ConstraintEval> {
+/// Every constraint's value and gradient at `st`, and with
+/// `Derivatives::Hessian` the Hessians of the non-affine ones into one flat
+/// buffer (each at its `hessian_start`), in parallel like the stencils above
+/// [`PARALLEL_STENCILS`] constraints (collect keeps the order: no dependence on
+/// threads).
+pub fn constraint_evaluations(
+    s: &Structure,
+    st: &State,
+    order: Derivatives,
+    pools: &Pools,
+) -> (Vec<constraints::ConstraintEval>, Buffer<f64>) {
     let q = |d: usize| st.q(s, d);
-    if s.constraints.len() >= PARALLEL_STENCILS {
+    if order != Derivatives::Hessian {
+        let evs = if s.constraints.len() >= PARALLEL_STENCILS {
+            s.constraints
+                .par_iter()
+                .map(|c| constraints::evaluate(c, q, None, None))
+                .collect()
+        } else {
+            s.constraints
+                .iter()
+                .map(|c| constraints::evaluate(c, q, None, None))
+                .collect()
+        };
+        return (evs, Buffer::unpooled(vec![]));
+    }
+    let lens: Vec<usize> = s.constraints.iter().map(constraints::hessian_len).collect();
+    let mut hessians = pools
+        .constraint_hessians
+        .take(lens.iter().sum(), 0.0, true);
+    // each constraint's slice of the flat buffer, and where it starts
+    let mut slices: Vec<(Option<usize>, &mut [f64])> = Vec::with_capacity(lens.len());
+    let mut rest = &mut hessians[..];
+    let mut start = 0;
+    for &len in &lens {
+        let (head, tail) = rest.split_at_mut(len);
+        slices.push(((len > 0).then_some(start), head));
+        rest = tail;
+        start += len;
+    }
+    let one = |(c, (at, h)): (&constraints::Constraint, (Option<usize>, &mut [f64]))| {
+        constraints::evaluate(c, q, at.map(|_| h), at)
+    };
+    let evs = if s.constraints.len() >= PARALLEL_STENCILS {
         s.constraints
             .par_iter()
-            .map(|c| constraints::evaluate(c, s, &st.x, q))
+            .zip(slices.into_par_iter())
+            .map(one)
             .collect()
     } else {
-        s.constraints
-            .iter()
-            .map(|c| constraints::evaluate(c, s, &st.x, q))
-            .collect()
-    }
+        s.constraints.iter().zip(slices).map(one).collect()
+    };
+    (evs, hessians)
 }

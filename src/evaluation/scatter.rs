@@ -288,8 +288,8 @@ impl Scatter {
                 for t in &self.hessian[j as usize][a as usize..b as usize] {
                     let (p, q) = (t.p as usize, t.q as usize);
                     let mut x = rho * c.grad[p] * c.grad[q];
-                    if c.has_hessian() {
-                        x += mult[j as usize] * c.hessian(p, q);
+                    if let Some(h) = ev.constraint_hessian(j as usize) {
+                        x += mult[j as usize] * h[p * c.dofs.len() + q];
                     }
                     out[at(t.slot as usize)] += f64::from(t.coef) * x;
                 }
@@ -358,7 +358,7 @@ mod tests {
         let cons: Vec<Vec<usize>> = s
             .constraints
             .iter()
-            .map(|c| constraint_dofs(c, s))
+            .map(|c| constraint_dofs(c))
             .collect();
         let pattern = &sys.fact.pattern;
         let serial = Scatter::partitioned(s, &sys.layout, pattern, &cons, 1);

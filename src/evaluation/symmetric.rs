@@ -99,13 +99,16 @@ pub fn expand(
             sign[a] * sign[b] * h[8 * perm[a] + perm[b]]
         })
     });
+    let (constraints, constraint_hessians) = constraint_evaluations(s, st, cell.order, pools);
     Evaluation {
+        order: cell.order,
         energy: k as f64 * cell.energy,
         load_potential: k as f64 * cell.load_potential,
         grad,
         hessians,
         stencil_grads,
-        constraints: constraint_evaluations(s, st),
+        constraints,
+        constraint_hessians,
         // a structure with energy terms has no symmetry cell (`Structure::add_term`)
         term_grads: vec![],
         term_hessians: vec![],

@@ -96,7 +96,7 @@ impl<'a> System<'a> {
         let cons_dofs: Vec<Vec<usize>> = s
             .constraints
             .iter()
-            .map(|c| constraint_dofs(c, s))
+            .map(|c| constraint_dofs(c))
             .collect();
         for (j, cd) in cons_dofs.iter().enumerate() {
             let us = unknowns_of(cd);
@@ -796,18 +796,23 @@ mod tests {
                         dq[c.dofs[q]] += e;
                     }
                     let t = st.apply(&s, &dq);
-                    crate::structure::constraints::evaluate(&s.constraints[j], &s, &t.x, |x| {
-                        t.q(&s, x)
-                    })
+                    crate::structure::constraints::evaluate(
+                        &s.constraints[j],
+                        |x| t.q(&s, x),
+                        None,
+                        None,
+                    )
                     .value
                 };
                 let fd = derivative(|d| val(d, None), 1e-4);
                 assert!((fd - c.grad[p]).abs() < 1e-8, "constraint {j} gradient {p}");
-                let hmax = (0..k * k).fold(0.0f64, |a, i| a.max(c.hessian(i / k, i % k).abs()));
+                let zero = vec![0.0; k * k];
+                let h = ev.constraint_hessian(j).unwrap_or(&zero);
+                let hmax = h.iter().fold(0.0f64, |a, v| a.max(v.abs()));
                 for q in 0..k {
                     let fd = derivative(|e| derivative(|d| val(d, Some((q, e))), 1e-3), 1e-3);
                     assert!(
-                        (fd - c.hessian(p, q)).abs() < 1e-6 * hmax,
+                        (fd - h[p * k + q]).abs() < 1e-6 * hmax,
                         "constraint {j} Hessian ({p},{q})"
                     );
                 }

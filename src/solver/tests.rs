@@ -11,12 +11,17 @@ use super::tangent::tangent_predictor;
 /// A value with its gradient and row-major Hessian.
 type Jet = (f64, Vec<f64>, Vec<f64>);
 
+/// A potential f(y, lambda) as a jet.
+type PotentialFn = Box<dyn Fn(&[f64], f64) -> Jet>;
+/// Constraints c_j(y) as jets.
+type ConstraintsFn = Box<dyn Fn(&[f64]) -> Vec<Jet>>;
+
 /// A potential f(y, lambda) on R^n with constraints c_j(y) = 0, all given as jets.
 struct Dense {
     n: usize,
     m: usize,
-    potential: Box<dyn Fn(&[f64], f64) -> Jet>,
-    constraints: Box<dyn Fn(&[f64]) -> Vec<Jet>>,
+    potential: PotentialFn,
+    constraints: ConstraintsFn,
     metric: Vec<f64>,
     scale: Vec<f64>,
     rho: f64,

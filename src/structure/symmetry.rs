@@ -26,6 +26,7 @@
 //! that of the full Hessian, which sees modes that break the symmetry.
 
 use super::dofs::DofMap;
+use super::constraints::LinearConstraint;
 use super::{Constraint, FrameSource, State, Structure};
 use nalgebra::{Matrix3, Vector3};
 
@@ -301,8 +302,8 @@ impl Symmetry {
         // constraints: an edge's onto its image's
         let inextensible = super::constraints::of_edges(s);
         for c in &s.constraints {
-            if let Constraint::Inextensible { edge: e } = c {
-                inextensible[edge[*e]]?;
+            if let Constraint::Inextensible(c) = c {
+                inextensible[edge[c.edge]]?;
             }
         }
         Some(Symmetry {
@@ -351,7 +352,8 @@ impl SymmetryCell {
     /// identically on symmetric states (it would have to be kept, and mapped).
     /// With a cell, the structure's data are first made exactly symmetric: every
     /// image stencil and edge takes its representative's rest strains, length and
-    /// rest length (changes of round-off size), so that the cell and the whole
+    /// rest length (its inextensibility constraint's too: changes of round-off
+    /// size), so that the cell and the whole
     /// structure pose the same problem.
     pub fn new(s: &mut Structure, sym: Symmetry) -> Option<SymmetryCell> {
         let k = sym.order;
@@ -361,6 +363,11 @@ impl SymmetryCell {
         let stencil_orbit = orbits(&sym.stencil, k)?;
         for (e, &(r, _)) in edge_orbit.iter().enumerate() {
             s.edges[e].rest_length = s.edges[r].rest_length;
+        }
+        for c in &mut s.constraints {
+            if let Constraint::Inextensible(c) = c {
+                c.set_rest_length(s.edges[c.edge].rest_length);
+            }
         }
         for (i, &(r, _)) in stencil_orbit.iter().enumerate() {
             s.stencils[i].rest = s.stencils[r].rest;
@@ -427,13 +434,13 @@ impl SymmetryCell {
         let mut cell_constraints = Vec::new();
         for (j, c) in s.constraints.iter().enumerate() {
             match c {
-                Constraint::Inextensible { edge } => {
-                    if edge_orbit[*edge].1 == 0 {
-                        cell_of_edge[*edge] = Some(cell_constraints.len());
+                Constraint::Inextensible(c) => {
+                    if edge_orbit[c.edge].1 == 0 {
+                        cell_of_edge[c.edge] = Some(cell_constraints.len());
                         cell_constraints.push(j);
                     }
                 }
-                Constraint::Linear { terms, .. } => {
+                Constraint::Linear(LinearConstraint { terms, .. }) => {
                     let mut reduced = vec![0.0; dofs.free.len()];
                     for &(f, w) in terms {
                         for (u, c) in dofs.unknown_terms(f) {
@@ -454,7 +461,7 @@ impl SymmetryCell {
             .constraints
             .iter()
             .map(|c| match c {
-                Constraint::Inextensible { edge } => cell_of_edge[edge_orbit[*edge].0],
+                Constraint::Inextensible(c) => cell_of_edge[edge_orbit[c.edge].0],
                 Constraint::Linear { .. } | Constraint::Custom(_) => None,
             })
             .collect();

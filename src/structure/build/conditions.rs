@@ -7,6 +7,7 @@
 use super::bodies::Supports;
 use super::nodes::Mesh;
 use super::Network;
+use crate::structure::constraints::{Inextensibility, LinearConstraint};
 use crate::structure::{Constraint, Load};
 
 /// Phase 7a: the constraints.
@@ -24,7 +25,12 @@ pub(super) fn constraints(
         .filter(|&e| {
             (0..3).any(|k| is_free[3 * edges[e].tail + k] || is_free[3 * edges[e].head + k])
         })
-        .map(|edge| Constraint::Inextensible { edge })
+        .map(|edge| {
+            let (t, h) = (edges[edge].tail, edges[edge].head);
+            // the position DOFs 3 p + k of tail and head (`DofMap::edge_positions`)
+            let dofs = [3 * t, 3 * t + 1, 3 * t + 2, 3 * h, 3 * h + 1, 3 * h + 2];
+            Constraint::Inextensible(Inextensibility::new(edge, dofs, edges[edge].rest_length))
+        })
         .collect();
     if net.remove_free_translations {
         let pts: Vec<usize> = support_info.iter().map(|i| i.point).collect();
@@ -40,10 +46,10 @@ pub(super) fn constraints(
             }
             let w = 1.0 / pts.len() as f64;
             let target = pts.iter().map(|&p| x[p][k]).sum::<f64>() * w;
-            constraints.push(Constraint::Linear {
-                terms: pts.iter().map(|&p| (3 * p + k, w)).collect(),
+            constraints.push(Constraint::Linear(LinearConstraint::new(
+                pts.iter().map(|&p| (3 * p + k, w)).collect(),
                 target,
-            });
+            )));
         }
     }
     constraints

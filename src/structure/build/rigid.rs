@@ -1,6 +1,7 @@
 //! The last check of building a structure: no rigid motion is left free.
 
 use super::BuildError;
+use crate::structure::constraints::LinearConstraint;
 use crate::structure::{Constraint, State, Structure};
 use nalgebra::{DMatrix, Vector3};
 
@@ -33,7 +34,7 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
             rows.push(row);
         }
         for c in &s.constraints {
-            if let Constraint::Linear { terms, .. } = c {
+            if let Constraint::Linear(LinearConstraint { terms, .. }) = c {
                 let mut row = [0.0; 6];
                 for &(dof, a) in terms {
                     let pt = dof / 3;
@@ -134,7 +135,7 @@ fn blocked_at_second_order(
         .filter(|p| pts.contains(&(p.dof / 3)))
         .any(|p| second(p.dof / 3)[p.dof % 3].abs() > tol);
     for c in &s.constraints {
-        if let Constraint::Linear { terms, .. } = c {
+        if let Constraint::Linear(LinearConstraint { terms, .. }) = c {
             let v: f64 = terms
                 .iter()
                 .filter(|t| t.0 < 3 * s.n_points)
