@@ -163,9 +163,10 @@ pub fn rod_gradients(
 ) -> Vec<Vec<f64>> {
     let mut g = vec![vec![0.0; s.dofs.n_full()]; s.rods.len()];
     for (i, stc) in s.stencils.iter().enumerate() {
-        let map = &layout.stencils[i];
+        let map = &layout.stencils.maps[i];
+        let local = ev.local_gradient(crate::evaluation::layout::Family::Stencils, i);
         for &(k, p, c) in &map.terms {
-            g[stc.rod][map.dofs[p]] += c * ev.stencil_grads[i][k];
+            g[stc.rod][map.dofs[p]] += c * local[k];
         }
     }
     g

@@ -187,7 +187,8 @@ fn the_expanded_evaluation_is_the_whole_structures() {
         let mut st = pb.state.clone();
         st.set_lambda(s, 0.4);
         let pools = Pools::default();
-        let full = evaluate(s, &Layout::new(s), &st, Derivatives::Hessian, &pools);
+        let layout = Layout::new(s);
+        let full = evaluate(s, &layout, &st, Derivatives::Hessian, &pools);
         let cst = sc.to_cell(st.clone());
         let cell = evaluate(
             &sc.cell,
@@ -196,7 +197,7 @@ fn the_expanded_evaluation_is_the_whole_structures() {
             Derivatives::Hessian,
             &pools,
         );
-        let ex = rodnet::evaluation::symmetric::expand(s, sc, &cell, &st, &pools);
+        let ex = rodnet::evaluation::symmetric::expand(s, &layout, sc, &cell, &st, &pools);
         assert!((ex.energy - full.energy).abs() <= 1e-12 * full.energy.abs());
         let gmax = full.grad.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         for (i, (a, b)) in ex.grad.iter().zip(full.grad.iter()).enumerate() {

@@ -13,9 +13,11 @@
 //!
 //! Terms are added to a built structure (`Structure::add_term`); a structure
 //! with terms is always solved whole (no symmetry cell: a term's symmetry is
-//! not known). The bend-twist stencils and the point dead loads are evaluated
-//! by their own fast paths (`evaluation::evaluate`); a term is evaluated in the
-//! order the terms were added, serially, so results do not depend on threads.
+//! not known). The assembly treats a plug-in like the built-in bend-twist
+//! stencils and point dead loads, through its chain-rule map and local
+//! derivatives (`evaluation::layout`); the built-ins are evaluated in batches
+//! (the stencils' closed-form jets), a plug-in term by term in the order they
+//! were added, serially, so results do not depend on threads.
 
 /// What a term is, for the records: elastic energy (part of `energy`) or the
 /// potential of a load (part of `potential`, and not of the stored energy).

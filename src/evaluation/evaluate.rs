@@ -3,7 +3,7 @@
 //! its eight local variables (scattered later into the sparse system in a fixed
 //! order, so the result does not depend on the number of threads).
 
-use super::layout::Layout;
+use super::layout::{Family, FamilyLayout, Layout};
 use super::pool::{Buffer, Pool};
 use crate::energy::jet::FrameJet;
 use crate::energy::term::TermKind;
@@ -36,6 +36,8 @@ pub struct Evaluation {
     /// The constraints' local Hessians (with `Derivatives::Hessian`), n x n
     /// row-major each, at their `hessian_start`; see [`Evaluation::constraint_hessian`].
     pub constraint_hessians: Buffer<f64>,
+    /// Per point load (`Structure::loads`): its local gradient -lambda F.
+    pub load_grads: Vec<[f64; 3]>,
     /// Per energy term of the structure (`Structure::terms`): its gradient in
     /// its local variables (with `Derivatives::Gradient` or higher) and its Hessian,
     /// n x n row-major (with `Derivatives::Hessian`); empty otherwise.
@@ -46,6 +48,28 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
+    /// Term i's gradient in its local variables (`Layout::family(f).maps[i]`),
+    /// with `Derivatives::Gradient` or higher.
+    #[inline]
+    pub fn local_gradient(&self, f: Family, i: usize) -> &[f64] {
+        match f {
+            Family::Stencils => &self.stencil_grads[i],
+            Family::Loads => &self.load_grads[i],
+            Family::Terms => &self.term_grads[i],
+        }
+    }
+
+    /// Term i's Hessian in its local variables, width x width row-major, with
+    /// `Derivatives::Hessian` (None for an affine family).
+    #[inline]
+    pub fn local_hessian(&self, f: Family, i: usize) -> Option<&[f64]> {
+        match f {
+            Family::Stencils => Some(&self.hessians[i]),
+            Family::Loads => None,
+            Family::Terms => Some(&self.term_hessians[i]),
+        }
+    }
+
     /// Constraint j's Hessian on its DOFs (n x n, row-major), if it was
     /// evaluated and the constraint is not affine.
     #[inline]
@@ -177,26 +201,22 @@ pub fn evaluate(
     };
     let mut energy = blocks.iter().flatten().sum::<f64>();
     let mut grad = pools.vectors.take(s.dofs.n_full(), 0.0, true);
+    // per DOF, the families' local gradients in family and term order: the
+    // same sums in parallel as in series
     if order != Derivatives::Energy {
-        // per DOF, its terms in stencil order: the same sums in parallel as in series
-        layout
-            .gather
-            .add_into(&mut grad, n_st >= PARALLEL_STENCILS, |terms, o| {
-                for &(i, k, c) in terms {
-                    *o += f64::from(c) * stencil_grads[i as usize][k as usize];
-                }
-            });
+        gather(
+            &layout.stencils,
+            &mut grad,
+            n_st >= PARALLEL_STENCILS,
+            |i, k| stencil_grads[i][k],
+        );
     }
-    let mut load_potential = 0.0;
-    for ld in &s.loads {
-        for k in 0..3 {
-            let f = st.lambda * ld.force[k];
-            load_potential -= f * st.x[ld.point][k];
-            grad[s.dofs.pos(ld.point, k)] -= f;
-        }
+    let (mut load_potential, load_grads) = loads(s, st);
+    gather(&layout.loads, &mut grad, false, |i, k| load_grads[i][k]);
+    let (term_grads, term_hessians) = add_terms(s, st, order, &mut energy, &mut load_potential);
+    if order != Derivatives::Energy {
+        gather(&layout.terms, &mut grad, false, |i, k| term_grads[i][k]);
     }
-    let (term_grads, term_hessians) =
-        add_terms(s, st, order, &mut energy, &mut load_potential, &mut grad);
     let (constraints, constraint_hessians) = constraint_evaluations(s, st, order, pools);
     Evaluation {
         order,
@@ -205,6 +225,7 @@ pub fn evaluate(
         grad,
         hessians,
         stencil_grads,
+        load_grads,
         constraints,
         constraint_hessians,
         term_grads,
@@ -212,9 +233,44 @@ pub fn evaluate(
     }
 }
 
+/// The point dead loads at `st`: their potential -lambda sum F.x and each
+/// one's local gradient -lambda F on its point's coordinates.
+pub fn loads(s: &Structure, st: &State) -> (f64, Vec<[f64; 3]>) {
+    let mut load_potential = 0.0;
+    let mut grads = Vec::with_capacity(s.loads.len());
+    for ld in &s.loads {
+        let mut g = [0.0; 3];
+        for k in 0..3 {
+            let f = st.lambda * ld.force[k];
+            load_potential -= f * st.x[ld.point][k];
+            g[k] = -f;
+        }
+        grads.push(g);
+    }
+    (load_potential, grads)
+}
+
+/// grad[f] += sum of a family's local gradient entries on DOF f (`local(term,
+/// local variable)` times the chain-rule coefficient), per DOF in term order.
+fn gather(
+    family: &FamilyLayout,
+    grad: &mut [f64],
+    parallel: bool,
+    local: impl Fn(usize, usize) -> f64 + Sync,
+) {
+    if family.maps.is_empty() {
+        return;
+    }
+    family.gather.add_into(grad, parallel, |entries, o| {
+        for &(i, k, c) in entries {
+            *o += f64::from(c) * local(i as usize, k as usize);
+        }
+    });
+}
+
 /// The structure's energy terms at `st`, in the order they were added: their
-/// values added to the energy or the loads' potential (by kind), their
-/// gradients to `grad`; their local gradients and Hessians returned.
+/// values added to the energy or the loads' potential (by kind); their local
+/// gradients and Hessians returned.
 #[allow(clippy::type_complexity)]
 fn add_terms(
     s: &Structure,
@@ -222,7 +278,6 @@ fn add_terms(
     order: Derivatives,
     energy: &mut f64,
     load_potential: &mut f64,
-    grad: &mut [f64],
 ) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let mut grads = Vec::with_capacity(s.terms.len());
     let mut hessians = Vec::with_capacity(s.terms.len());
@@ -248,9 +303,6 @@ fn add_terms(
         match t.kind() {
             TermKind::Elastic => *energy += v,
             TermKind::Load => *load_potential += v,
-        }
-        for (k, &d) in dofs.iter().enumerate().take(g.len()) {
-            grad[d] += g[k];
         }
         grads.push(g);
         hessians.push(h);
@@ -285,9 +337,7 @@ pub fn constraint_evaluations(
         return (evs, Buffer::unpooled(vec![]));
     }
     let lens: Vec<usize> = s.constraints.iter().map(constraints::hessian_len).collect();
-    let mut hessians = pools
-        .constraint_hessians
-        .take(lens.iter().sum(), 0.0, true);
+    let mut hessians = pools.constraint_hessians.take(lens.iter().sum(), 0.0, true);
     // each constraint's slice of the flat buffer, and where it starts
     let mut slices: Vec<(Option<usize>, &mut [f64])> = Vec::with_capacity(lens.len());
     let mut rest = &mut hessians[..];

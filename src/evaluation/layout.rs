@@ -1,29 +1,90 @@
-//! Which full degrees of freedom each stencil depends on, and how its eight
-//! local variables (two sides of (e, theta) or (w, beta)) map onto them:
-//! e = x_head - x_tail for an edge side, the body's own variables otherwise.
+//! The chain rule of every energy term: which full degrees of freedom it
+//! depends on and how its local variables map onto them (local variable =
+//! sum of coef * DOF, coef = +-1). The assembly (gradient gather, KKT pattern
+//! and scatter, symmetric expansion, reactions) works from these maps and the
+//! terms' local gradients and Hessians only, whatever the kind of term:
+//! - [`Family::Stencils`]: the bend-twist stencils, eight local variables,
+//!   two sides of (e, theta) or (w, beta): e = x_head - x_tail for an edge
+//!   side, the body's own variables otherwise (evaluated by their closed-form
+//!   jets, `evaluate`);
+//! - [`Family::Loads`]: the point dead loads, the three coordinates of their
+//!   point (affine: no Hessian);
+//! - [`Family::Terms`]: the plug-in terms (`energy::term::EnergyTerm`), their
+//!   own DOFs in order.
 
 use crate::structure::{FrameSource, Structure};
 
-/// How one stencil's eight local variables depend on the full DOFs: side A gives 0..4, side B 4..8,
-/// each (e, theta) for an edge (e = x_head - x_tail) or (w1, w2, w3, beta) for a body; local
-/// variable = sum of coef * DOF, coef = +-1.
+/// How one term's local variables depend on the full DOFs: local variable =
+/// sum of coef * DOF over its `terms`.
 #[derive(Clone, Debug)]
-pub struct StencilMap {
-    /// Full DOFs of the stencil (no repeats).
+pub struct TermMap {
+    /// Full DOFs of the term (no repeats).
     pub dofs: Vec<usize>,
-    /// (local variable 0..8, position in `dofs`, coefficient).
+    /// (local variable, position in `dofs`, coefficient).
     pub terms: Vec<(usize, usize, f64)>,
+    /// The number of local variables.
+    pub width: usize,
+    /// The first local variable of each triple that holds the world components
+    /// of a vector (turned with the structure by a rotation R: an edge vector e,
+    /// a point's coordinates); the other local variables are scalars or
+    /// measured in bodies' own axes, and do not turn.
+    pub vectors: Vec<usize>,
 }
 
-/// The DOF maps of all stencils of a structure: the chain rule from their local gradients and
-/// Hessians to the full DOFs.
+impl TermMap {
+    /// The identity map of a term whose local variables are `dofs`, in order.
+    pub fn identity(dofs: &[usize]) -> Self {
+        TermMap {
+            dofs: dofs.to_vec(),
+            terms: (0..dofs.len()).map(|k| (k, k, 1.0)).collect(),
+            width: dofs.len(),
+            vectors: vec![],
+        }
+    }
+}
+
+/// The kinds of energy terms, in the order their contributions are summed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    /// The bend-twist stencils (`Structure::stencils`).
+    Stencils,
+    /// The point dead loads (`Structure::loads`).
+    Loads,
+    /// The plug-in terms (`Structure::terms`).
+    Terms,
+}
+
+impl Family {
+    /// Every family, in summation order.
+    pub const ALL: [Family; 3] = [Family::Stencils, Family::Loads, Family::Terms];
+
+    /// Whether the family's terms are affine in their local variables (no Hessian).
+    pub fn is_affine(self) -> bool {
+        self == Family::Loads
+    }
+}
+
+/// The maps of one family of terms, and the same maps transposed for the
+/// gradient gather.
+#[derive(Clone, Debug)]
+pub struct FamilyLayout {
+    /// The map of each term of the family, in order.
+    pub maps: Vec<TermMap>,
+    /// Per full DOF, the (term, local variable, coefficient +-1) entries of the
+    /// family's local gradients on it, in term order.
+    pub gather: ByDof<(u32, u16, i8)>,
+}
+
+/// The DOF maps of all terms of a structure: the chain rule from their local
+/// gradients and Hessians to the full DOFs, per [`Family`].
 #[derive(Clone, Debug)]
 pub struct Layout {
-    /// The map of each stencil of `Structure::stencils`, in order.
-    pub stencils: Vec<StencilMap>,
-    /// The same maps transposed: per full DOF, the (stencil, local variable,
-    /// coefficient +-1) terms of the stencils' gradients on it, in stencil order.
-    pub gather: ByDof<(u32, u8, i8)>,
+    /// The stencils' maps (eight local variables each), in order.
+    pub stencils: FamilyLayout,
+    /// The point loads' maps (the point's three coordinates).
+    pub loads: FamilyLayout,
+    /// The plug-in terms' maps (identity on their DOFs).
+    pub terms: FamilyLayout,
 }
 
 /// Entries grouped by full DOF, each DOF's in the order they were given: sums
@@ -76,20 +137,40 @@ impl<T: Copy + Default + Send + Sync> ByDof<T> {
     }
 }
 
+impl FamilyLayout {
+    /// The layout of a family with these maps.
+    fn new(n_full: usize, maps: Vec<TermMap>) -> Self {
+        let mut items = Vec::new();
+        for (i, map) in maps.iter().enumerate() {
+            for &(k, p, c) in &map.terms {
+                assert!(c == 1.0 || c == -1.0, "layout coefficient {c}");
+                let i = u32::try_from(i).expect("below 2^32 terms");
+                let k = u16::try_from(k).expect("below 2^16 local variables");
+                items.push((map.dofs[p], (i, k, c as i8)));
+            }
+        }
+        let gather = ByDof::new(n_full, &items);
+        FamilyLayout { maps, gather }
+    }
+}
+
 impl Layout {
-    /// The layout of `s`: for an edge side, e_k = x_head,k - x_tail,k (coefficients +1, -1) and
-    /// theta; for a body side, its four variables.
+    /// The layout of `s`. A stencil's edge side: e_k = x_head,k - x_tail,k
+    /// (coefficients +1, -1) and theta; a body side: its four variables. A
+    /// load: its point's coordinates. A plug-in term: its DOFs.
     pub fn new(s: &Structure) -> Self {
         let d = &s.dofs;
-        let stencils: Vec<StencilMap> = s
+        let stencils: Vec<TermMap> = s
             .stencils
             .iter()
             .map(|st| {
-                let mut map = StencilMap {
+                let mut map = TermMap {
                     dofs: vec![],
                     terms: vec![],
+                    width: 8,
+                    vectors: vec![],
                 };
-                let add = |local: usize, dof: usize, coef: f64, m: &mut StencilMap| {
+                let add = |local: usize, dof: usize, coef: f64, m: &mut TermMap| {
                     let pos = match m.dofs.iter().position(|&x| x == dof) {
                         Some(p) => p,
                         None => {
@@ -102,6 +183,7 @@ impl Layout {
                 for (side, off) in [(&st.a, 0usize), (&st.b, 4usize)] {
                     match side {
                         FrameSource::Edge(e) => {
+                            map.vectors.push(off);
                             let ed = &s.edges[*e];
                             for k in 0..3 {
                                 add(off + k, d.pos(ed.head, k), 1.0, &mut map);
@@ -119,15 +201,32 @@ impl Layout {
                 map
             })
             .collect();
-        let mut items = Vec::new();
-        for (i, map) in stencils.iter().enumerate() {
-            for &(k, p, c) in &map.terms {
-                assert!(c == 1.0 || c == -1.0, "layout coefficient {c}");
-                let i = u32::try_from(i).expect("below 2^32 stencils");
-                items.push((map.dofs[p], (i, k as u8, c as i8)));
-            }
+        let loads = s
+            .loads
+            .iter()
+            .map(|ld| TermMap {
+                vectors: vec![0],
+                ..TermMap::identity(&[d.pos(ld.point, 0), d.pos(ld.point, 1), d.pos(ld.point, 2)])
+            })
+            .collect();
+        let terms = s
+            .terms
+            .iter()
+            .map(|t| TermMap::identity(t.dofs()))
+            .collect();
+        Layout {
+            stencils: FamilyLayout::new(d.n_full(), stencils),
+            loads: FamilyLayout::new(d.n_full(), loads),
+            terms: FamilyLayout::new(d.n_full(), terms),
         }
-        let gather = ByDof::new(d.n_full(), &items);
-        Layout { stencils, gather }
+    }
+
+    /// The layout of one family.
+    pub fn family(&self, f: Family) -> &FamilyLayout {
+        match f {
+            Family::Stencils => &self.stencils,
+            Family::Loads => &self.loads,
+            Family::Terms => &self.terms,
+        }
     }
 }

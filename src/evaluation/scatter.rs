@@ -1,29 +1,31 @@
 //! Assembly of the KKT values (upper triangle, slots of `kkt::Pattern`) from an
 //! evaluation:
 //!
-//!   K = sum_stencils T_s^T H_s T_s + sum_j (mu_j Hess c_j + rho grad c_j grad c_j^T) - sigma D,
+//!   K = sum_terms T_t^T H_t T_t + sum_j (mu_j Hess c_j + rho grad c_j grad c_j^T) - sigma D,
 //!   A_j = grad c_j,
 //!
-//! with H_s the stencil's 8 x 8 Hessian in its local variables and T_s the
-//! chain rule of `Layout` (entries +-1). Each stencil and constraint knows the
-//! slots it adds to, sorted by slot. For large problems the slots are split into
-//! fixed ranges and each range is filled by one task, visiting the stencils and
-//! constraints that touch it in their order: every slot receives its terms in the
-//! same order as in the serial loop, so the values are bit-identical whatever
-//! the number of threads.
+//! with H_t a term's Hessian in its local variables and T_t its chain rule
+//! (`layout::TermMap`, entries +-1), for every non-affine family of terms
+//! (stencils, plug-in terms), then the constraints. Each term and constraint
+//! knows the slots it adds to, sorted by slot. For large problems the slots are
+//! split into fixed ranges and each range is filled by one task, visiting the
+//! terms and constraints that touch it in their order: every slot receives its
+//! contributions in the same order as in the serial loop, so the values are
+//! bit-identical whatever the number of threads.
 
+use super::layout::{Family, TermMap};
 use super::{Buffer, Evaluation, Layout, Pool};
 use crate::solver::kkt::Pattern;
 use crate::structure::Structure;
 use rayon::prelude::*;
 
-/// One contribution of a stencil's local Hessian: vals[slot] += coef * h[kl].
+/// One contribution of a term's local Hessian: vals[slot] += coef * h[kl].
 /// coef is a sum of products of the +-1 chain-rule coefficients, a small integer;
 /// packed into 8 bytes, since the assembly streams these once per Newton iteration.
 #[derive(Clone, Copy, Debug)]
 struct HessianTerm {
     slot: u32,
-    kl: u8,
+    kl: u16,
     coef: i8,
 }
 
@@ -57,7 +59,7 @@ impl HessianTerm {
         let (slot, coef) = packed(slot, coef);
         HessianTerm {
             slot,
-            kl: kl as u8,
+            kl: u16::try_from(kl).expect("terms of at most 255 local variables"),
             coef,
         }
     }
@@ -78,10 +80,10 @@ impl ConstraintTerm {
 }
 
 /// The terms of one slot range: (item, first term, end) runs into the sorted term
-/// lists of the stencils, the constraints' Jacobian entries and their Hessian entries.
+/// lists of each family's terms, the constraints' Jacobian entries and their Hessian entries.
 struct Part {
     start: usize,
-    stencils: Vec<(u32, u32, u32)>,
+    families: Vec<Vec<(u32, u32, u32)>>,
     jacobian: Vec<(u32, u32, u32)>,
     hessian: Vec<(u32, u32, u32)>,
 }
@@ -91,16 +93,15 @@ const PARALLEL_STENCILS: usize = 2048;
 /// Slot ranges of a parallel scatter (fixed: the result does not depend on it).
 const PARTS: usize = 16;
 
-/// The slot maps from an evaluation to the KKT values: for each stencil, energy term and
-/// constraint, the slot of each entry of its local Hessian (and a constraint's Jacobian) with its
-/// chain-rule coefficient to the unknowns (a symmetry cell's images included), and the fixed slot
-/// ranges of a parallel scatter.
+/// The slot maps from an evaluation to the KKT values: for each term of each
+/// non-affine family and each constraint, the slot of each entry of its local
+/// Hessian (and a constraint's Jacobian) with its chain-rule coefficient to the
+/// unknowns (a symmetry cell's images included), and the fixed slot ranges of a
+/// parallel scatter.
 pub struct Scatter {
     nnz: usize,
-    stencil_terms: Vec<Vec<HessianTerm>>,
-    /// Per energy term of the structure (`Structure::terms`): (slot, entry of its
-    /// n x n local Hessian, chain-rule coefficient), added serially in term order.
-    energy_terms: Vec<Vec<(usize, usize, f64)>>,
+    /// Per non-affine family, per term: its Hessian entries, by slot.
+    families: Vec<(Family, Vec<Vec<HessianTerm>>)>,
     /// Per constraint: its Jacobian entries (p = local index), by slot.
     jacobian: Vec<Vec<ConstraintTerm>>,
     /// Per constraint: its Hessian entries (p, q local indices), by slot.
@@ -129,6 +130,37 @@ fn runs<T>(
     out
 }
 
+/// The Hessian entries of one term through its chain rule `map` to the
+/// unknowns (`unknowns[p]`: DOF `map.dofs[p]` as (unknown, coefficient)
+/// terms): ((slot, kl), coefficient) with kl canonical (k <= l, h symmetric),
+/// summed per (slot, kl), zeros dropped, sorted by slot.
+fn hessian_terms(
+    map: &TermMap,
+    unknowns: &[Vec<(usize, f64)>],
+    pattern: &Pattern,
+) -> Vec<HessianTerm> {
+    let w = map.width;
+    let mut acc: Vec<((usize, usize), f64)> = Vec::new();
+    for &(k, p, c) in &map.terms {
+        for &(l, q, e) in &map.terms {
+            for &(a, ca) in &unknowns[p] {
+                for &(b, cb) in &unknowns[q] {
+                    if a <= b {
+                        let kl = w * k.min(l) + k.max(l);
+                        acc.push(((pattern.slot(a, b), kl), c * e * ca * cb));
+                    }
+                }
+            }
+        }
+    }
+    acc.sort_by_key(|t| t.0);
+    acc.chunk_by(|x, y| x.0 == y.0)
+        .map(|run| (run[0].0, run.iter().map(|t| t.1).sum::<f64>()))
+        .filter(|&(_, coef)| coef != 0.0)
+        .map(|((slot, kl), coef)| HessianTerm::new(slot, kl, coef))
+        .collect()
+}
+
 impl Scatter {
     /// `cons_dofs[j]`: the full DOFs of constraint j in the order of its gradient.
     pub fn new(
@@ -137,7 +169,7 @@ impl Scatter {
         pattern: &Pattern,
         cons_dofs: &[Vec<usize>],
     ) -> Self {
-        let n_parts = if layout.stencils.len() >= PARALLEL_STENCILS {
+        let n_parts = if layout.stencils.maps.len() >= PARALLEL_STENCILS {
             PARTS
         } else {
             1
@@ -155,34 +187,22 @@ impl Scatter {
     ) -> Self {
         let d = &s.dofs;
         let n = pattern.n_primal;
-        let stencil_terms: Vec<Vec<HessianTerm>> = layout
-            .stencils
+        let families: Vec<(Family, Vec<Vec<HessianTerm>>)> = Family::ALL
             .iter()
-            .map(|st| {
-                // ((slot, kl), coefficient) terms, kl canonical (k <= l: h is symmetric),
-                // summed per (slot, kl) after sorting
-                let mut acc: Vec<((usize, usize), f64)> = Vec::new();
-                // each DOF as unknowns (with their coefficients in a symmetry cell)
-                let unknowns: Vec<Vec<(usize, f64)>> =
-                    st.dofs.iter().map(|&f| d.unknown_terms(f)).collect();
-                for &(k, p, c) in &st.terms {
-                    for &(l, q, e) in &st.terms {
-                        for &(a, ca) in &unknowns[p] {
-                            for &(b, cb) in &unknowns[q] {
-                                if a <= b {
-                                    let kl = 8 * k.min(l) + k.max(l);
-                                    acc.push(((pattern.slot(a, b), kl), c * e * ca * cb));
-                                }
-                            }
-                        }
-                    }
-                }
-                acc.sort_by_key(|t| t.0);
-                acc.chunk_by(|x, y| x.0 == y.0)
-                    .map(|run| (run[0].0, run.iter().map(|t| t.1).sum::<f64>()))
-                    .filter(|&(_, coef)| coef != 0.0)
-                    .map(|((slot, kl), coef)| HessianTerm::new(slot, kl, coef))
-                    .collect()
+            .filter(|f| !f.is_affine())
+            .map(|&f| {
+                let lists = layout
+                    .family(f)
+                    .maps
+                    .iter()
+                    .map(|map| {
+                        // each DOF as unknowns (with their coefficients in a symmetry cell)
+                        let unknowns: Vec<Vec<(usize, f64)>> =
+                            map.dofs.iter().map(|&f| d.unknown_terms(f)).collect();
+                        hessian_terms(map, &unknowns, pattern)
+                    })
+                    .collect();
+                (f, lists)
             })
             .collect();
         let mut jacobian = Vec::new();
@@ -209,29 +229,6 @@ impl Scatter {
             jacobian.push(a);
             hessian.push(h);
         }
-        let energy_terms = s
-            .terms
-            .iter()
-            .map(|t| {
-                let dofs = t.dofs();
-                let n = dofs.len();
-                let unknowns: Vec<Vec<(usize, f64)>> =
-                    dofs.iter().map(|&f| d.unknown_terms(f)).collect();
-                let mut out = Vec::new();
-                for a in 0..n {
-                    for b in 0..n {
-                        for &(u, cu) in &unknowns[a] {
-                            for &(w, cw) in &unknowns[b] {
-                                if u <= w {
-                                    out.push((pattern.slot(u, w), a * n + b, cu * cw));
-                                }
-                            }
-                        }
-                    }
-                }
-                out
-            })
-            .collect();
         let diag = (0..pattern.dim).map(|i| pattern.slot(i, i)).collect();
         let nnz = pattern.row_idx.len();
         let parts = (0..n_parts)
@@ -239,7 +236,10 @@ impl Scatter {
                 let (start, end) = (k * nnz / n_parts, (k + 1) * nnz / n_parts);
                 Part {
                     start,
-                    stencils: runs(&stencil_terms, |t| t.slot as usize, start, end),
+                    families: families
+                        .iter()
+                        .map(|(_, lists)| runs(lists, |t| t.slot as usize, start, end))
+                        .collect(),
                     jacobian: runs(&jacobian, |t| t.slot as usize, start, end),
                     hessian: runs(&hessian, |t| t.slot as usize, start, end),
                 }
@@ -247,8 +247,7 @@ impl Scatter {
             .collect();
         Scatter {
             nnz,
-            stencil_terms,
-            energy_terms,
+            families,
             jacobian,
             hessian,
             diag,
@@ -271,10 +270,14 @@ impl Scatter {
         let fill = |part: &Part, out: &mut [f64]| {
             out.fill(0.0);
             let at = |slot: usize| slot - part.start;
-            for &(i, a, b) in &part.stencils {
-                let h = &ev.hessians[i as usize];
-                for t in &self.stencil_terms[i as usize][a as usize..b as usize] {
-                    out[at(t.slot as usize)] += f64::from(t.coef) * h[t.kl as usize];
+            for ((family, lists), runs) in self.families.iter().zip(&part.families) {
+                for &(i, a, b) in runs {
+                    let h = ev
+                        .local_hessian(*family, i as usize)
+                        .expect("an evaluation with Hessians");
+                    for t in &lists[i as usize][a as usize..b as usize] {
+                        out[at(t.slot as usize)] += f64::from(t.coef) * h[t.kl as usize];
+                    }
                 }
             }
             for &(j, a, b) in &part.jacobian {
@@ -314,11 +317,6 @@ impl Scatter {
                 fill(part, out);
             }
         }
-        for (terms, h) in self.energy_terms.iter().zip(&ev.term_hessians) {
-            for &(slot, kl, c) in terms {
-                v[slot] += c * h[kl];
-            }
-        }
         for (i, &m) in metric.iter().enumerate() {
             v[self.diag[i]] -= sigma * m;
         }
@@ -355,11 +353,7 @@ mod tests {
             .enumerate()
             .for_each(|(j, m)| *m = 0.1 * j as f64);
         let ev = sys.evaluate(&st, Derivatives::Hessian);
-        let cons: Vec<Vec<usize>> = s
-            .constraints
-            .iter()
-            .map(|c| constraint_dofs(c))
-            .collect();
+        let cons: Vec<Vec<usize>> = s.constraints.iter().map(constraint_dofs).collect();
         let pattern = &sys.fact.pattern;
         let serial = Scatter::partitioned(s, &sys.layout, pattern, &cons, 1);
         let split = Scatter::partitioned(s, &sys.layout, pattern, &cons, 7);

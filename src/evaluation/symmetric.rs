@@ -8,21 +8,24 @@
 //!   whichever DOFs they touch), the plain sum for angles and body variables
 //!   (measured in the bodies' own axes), and g[g^j(r)] = R^j g[r];
 //! - stencil gradients and Hessians: the image g^j(s) of a representative
-//!   stencil s has g' = T g and H' = T H T^T in its local variables,
-//!   T = diag(R^j or I, 1, R^j or I, 1): an edge side's e turns, a body side's
-//!   (w, beta) do not;
+//!   stencil s has g' = T g and H' = T H T^T in its local variables, T = R^j
+//!   on the vector triples of its map (`TermMap::vectors`: an edge side's e),
+//!   I elsewhere (theta, a body side's (w, beta));
+//! - the loads' local gradients -lambda F: evaluated directly;
 //! - constraints: evaluated directly (they are cheap).
 
 use super::evaluate::{constraint_evaluations, Evaluation, Pools};
+use super::layout::Layout;
 use super::pool::{Buffer, Pool};
 use crate::structure::symmetry::SymmetryCell;
-use crate::structure::{FrameSource, State, Structure};
+use crate::structure::{State, Structure};
 use nalgebra::Vector3;
 
 /// The evaluation of `s` at the symmetric state `st` from its cell's evaluation
 /// `cell` there (with Hessians if the cell's has them).
 pub fn expand(
     s: &Structure,
+    layout: &Layout,
     sc: &SymmetryCell,
     cell: &Evaluation,
     st: &State,
@@ -69,21 +72,19 @@ pub fn expand(
             }
         }
     }
-    // the images' local variables: T = diag(R^j or I, 1, R^j or I, 1), a signed
-    // permutation for quarter and half turns: T[a][perm[a]] = sign[a]
+    // the images' local variables: T = R^j on each vector triple of the term's
+    // map (`TermMap::vectors`), I elsewhere; a signed permutation for quarter
+    // and half turns: T[a][perm[a]] = sign[a]
     let local_turn = |i: usize, j: usize| {
-        let st_ = &s.stencils[i];
         let mut perm: [usize; 8] = std::array::from_fn(|a| a);
         let mut sign = [1.0; 8];
-        for (side, off) in [(&st_.a, 0), (&st_.b, 4)] {
-            if matches!(side, FrameSource::Edge(_)) {
-                for a in 0..3 {
-                    let c = (0..3)
-                        .find(|&c| turns[j][(a, c)] != 0.0)
-                        .expect("a signed permutation");
-                    perm[off + a] = off + c;
-                    sign[off + a] = turns[j][(a, c)];
-                }
+        for &off in &layout.stencils.maps[i].vectors {
+            for a in 0..3 {
+                let c = (0..3)
+                    .find(|&c| turns[j][(a, c)] != 0.0)
+                    .expect("a signed permutation");
+                perm[off + a] = off + c;
+                sign[off + a] = turns[j][(a, c)];
             }
         }
         (perm, sign)
@@ -107,6 +108,8 @@ pub fn expand(
         grad,
         hessians,
         stencil_grads,
+        // the loads' local gradients -lambda F: evaluated directly, like the constraints
+        load_grads: super::evaluate::loads(s, st).1,
         constraints,
         constraint_hessians,
         // a structure with energy terms has no symmetry cell (`Structure::add_term`)

@@ -14,6 +14,7 @@
 //! [`EquilibriumProblem::equilibrium`] and [`System::tangent_predictor`] run
 //! on the cell while the state is symmetric, and expand the result.
 
+use super::layout::Family;
 use super::scatter::Scatter;
 use super::{evaluate, Buffer, ByDof, Derivatives, Evaluation, Layout, Pool, Pools};
 use crate::solver::kkt::{Factorization, Pattern};
@@ -78,11 +79,11 @@ impl<'a> System<'a> {
             us.dedup();
             us
         };
-        for st in layout
-            .stencils
+        // every non-affine term couples the unknowns of its DOFs
+        for st in Family::ALL
             .iter()
-            .map(|st| &st.dofs[..])
-            .chain(s.terms.iter().map(|t| t.dofs()))
+            .filter(|f| !f.is_affine())
+            .flat_map(|&f| layout.family(f).maps.iter().map(|m| &m.dofs[..]))
         {
             let us = unknowns_of(st);
             for &a in &us {
@@ -93,11 +94,7 @@ impl<'a> System<'a> {
                 }
             }
         }
-        let cons_dofs: Vec<Vec<usize>> = s
-            .constraints
-            .iter()
-            .map(|c| constraint_dofs(c))
-            .collect();
+        let cons_dofs: Vec<Vec<usize>> = s.constraints.iter().map(constraint_dofs).collect();
         for (j, cd) in cons_dofs.iter().enumerate() {
             let us = unknowns_of(cd);
             for &a in &us {
@@ -443,10 +440,9 @@ impl EquilibriumProblem for System<'_> {
         if let Some((cell, sc)) = self.cell_at(&st) {
             let (out, mut rep) = newton::iterate(cell, sc.to_cell(st), opts, Mode::Equilibrium);
             let out = sc.from_cell(out);
-            rep.evaluation = rep
-                .evaluation
-                .take()
-                .map(|ev| super::symmetric::expand(self.s, sc, &ev, &out, &self.pools));
+            rep.evaluation = rep.evaluation.take().map(|ev| {
+                super::symmetric::expand(self.s, &self.layout, sc, &ev, &out, &self.pools)
+            });
             return (out, rep);
         }
         newton::iterate(self, st, opts, Mode::Equilibrium)

@@ -130,12 +130,7 @@ impl ConstraintTerm for LinearConstraint {
         for (g, t) in grad.iter_mut().zip(&self.terms) {
             *g = t.1;
         }
-        self.terms
-            .iter()
-            .zip(q)
-            .map(|(t, &v)| t.1 * v)
-            .sum::<f64>()
-            - self.target
+        self.terms.iter().zip(q).map(|(t, &v)| t.1 * v).sum::<f64>() - self.target
     }
 
     fn is_affine(&self) -> bool {

@@ -25,8 +25,8 @@
 //! are left out. Stability is not a property of the cell: the inertia is always
 //! that of the full Hessian, which sees modes that break the symmetry.
 
-use super::dofs::DofMap;
 use super::constraints::LinearConstraint;
+use super::dofs::DofMap;
 use super::{Constraint, FrameSource, State, Structure};
 use nalgebra::{Matrix3, Vector3};
 
