@@ -1,7 +1,9 @@
 //! Dense bordering of a problem's sparse KKT matrix J by k rows and columns:
 //!
+//! ```text
 //!   [ J    B ] [x]   [f]
 //!   [ B^T  C ] [y] = [g],     B: dim x k dense, C: k x k symmetric,
+//! ```
 //!
 //! solved by block elimination with J's factorization: X = J^-1 B (k solves),
 //! w = J^-1 f, the Schur complement S = C - B^T X, y = S^-1 (g - B^T w),

@@ -25,72 +25,7 @@
 
 use super::failure::SolverFailure;
 use super::problem::{Derivatives, EquilibriumProblem};
-
-/// The globalization of Newton's iterations.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
-    /// Converge to the nearby equilibrium whatever its stability: merit the 2-norm of the scaled
-    /// residual, shifts sigma D only when the factorization fails.
-    Equilibrium,
-    /// Go downhill towards a minimum (to leave a saddle): K shifted by sigma D until the reduced
-    /// Hessian is positive definite (negative pivots = number of constraints), merit the augmented
-    /// Lagrangian Pi + mu.c + rho/2 |c|^2.
-    Descent,
-}
-
-/// When Newton stops, and whether it may take chord steps.
-#[derive(Clone, Debug)]
-pub struct NewtonOptions {
-    /// Converged when the max norm of the scaled residual (for rods: forces times L^2/B, moments
-    /// times L/B, constraint values over L: dimensionless) is at most this.
-    pub tolerance: f64,
-    /// The most iterations (ten times as many in descent mode) before failing with
-    /// `SolverFailure::IterationLimit`.
-    pub max_iterations: usize,
-    /// Chord steps: while Newton contracts the residual fast (by
-    /// [`CHORD_CONTRACTION`] or more in the last iteration), the next step reuses the
-    /// last factorization instead of factoring the Hessian at the new iterate.
-    pub reuse_factorization: bool,
-}
-
-/// The contraction of the last iteration, r_k <= CHORD_CONTRACTION r_(k-1), below
-/// which a chord step is tried. A chord step with the Jacobian K(y_j) of an earlier
-/// iterate contracts by about |K(y_k) - K(y_j)| |K^-1| = O(|y_k - y_j|), the same
-/// order as Newton's last contraction r_k / r_(k-1) = O(|y_k - y_(k-1)|): fast
-/// contraction predicts a good chord step (Shamanskii's modified Newton).
-pub const CHORD_CONTRACTION: f64 = 1e-2;
-
-/// What one Newton solve did: iterations, residual history, floor, outcome;
-/// `E` is the problem's evaluation.
-#[derive(Clone, Debug)]
-pub struct NewtonReport<E> {
-    /// Iterations taken (chord steps included; the residual history has one more entry, the start).
-    pub iterations: usize,
-    /// Scaled residual (max norm) of every iterate, the last one converged.
-    pub residuals: Vec<f64>,
-    /// Estimated round-off floor of the scaled residual at the last iterate (see [`residual_floor`]).
-    pub floor: f64,
-    /// Whether the last iterate met the tolerance, or stagnated below the round-off floor `floor`.
-    pub converged: bool,
-    /// Why the solver stopped, when it did not converge.
-    pub failure: Option<SolverFailure>,
-    /// The evaluation (with Hessians) at the returned state, when Newton converged
-    /// there: post-processing reuses it instead of evaluating again.
-    pub evaluation: Option<E>,
-}
-
-impl<E> Default for NewtonReport<E> {
-    fn default() -> Self {
-        NewtonReport {
-            iterations: 0,
-            residuals: Vec::new(),
-            floor: 0.0,
-            converged: false,
-            failure: None,
-            evaluation: None,
-        }
-    }
-}
+pub use super::problem::{Mode, NewtonOptions, NewtonReport, CHORD_CONTRACTION};
 
 /// The max norm of a vector (the scaled residual's norm in the stopping rule).
 pub fn max_norm(v: &[f64]) -> f64 {

@@ -28,8 +28,8 @@
 //! pattern stays the problem's and the inertia of the bordered matrix is
 //! J's plus that of the k x k Schur complement C - B^T J^-1 B (Haynsworth).
 
+use super::failure::SolverFailure;
 use super::kkt::Factorization;
-use super::newton::{iterate, Mode, NewtonOptions, NewtonReport};
 
 /// What an evaluation computes; each level includes the ones before it, and the
 /// constraints are always evaluated with their gradients.
@@ -124,17 +124,79 @@ pub trait EquilibriumProblem {
     /// the multipliers' absolute values).
     fn magnitudes(&self, st: &Self::State) -> Vec<f64>;
 
-    /// Newton's equilibrium iterations from `st`. By default on this problem;
-    /// a problem with a reduced form (e.g. a symmetry cell, valid while the
-    /// state is symmetric) may iterate there instead.
+    /// Newton's equilibrium iterations from `st`: for most problems
+    /// `solver::newton::iterate(self, st, opts, Mode::Equilibrium)`; a problem
+    /// with a reduced form (e.g. a symmetry cell, valid while the state is
+    /// symmetric) may iterate there instead and expand the result.
     fn equilibrium(
         &mut self,
         st: Self::State,
         opts: &NewtonOptions,
-    ) -> (Self::State, NewtonReport<Self::Evaluation>)
-    where
-        Self: Sized,
-    {
-        iterate(self, st, opts, Mode::Equilibrium)
+    ) -> (Self::State, NewtonReport<Self::Evaluation>);
+}
+
+/// The globalization of Newton's iterations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Converge to the nearby equilibrium whatever its stability: merit the 2-norm of the scaled
+    /// residual, shifts sigma D only when the factorization fails.
+    Equilibrium,
+    /// Go downhill towards a minimum (to leave a saddle): K shifted by sigma D until the reduced
+    /// Hessian is positive definite (negative pivots = number of constraints), merit the augmented
+    /// Lagrangian Pi + mu.c + rho/2 |c|^2.
+    Descent,
+}
+
+/// When Newton stops, and whether it may take chord steps.
+#[derive(Clone, Debug)]
+pub struct NewtonOptions {
+    /// Converged when the max norm of the scaled residual (for rods: forces times L^2/B, moments
+    /// times L/B, constraint values over L: dimensionless) is at most this.
+    pub tolerance: f64,
+    /// The most iterations (ten times as many in descent mode) before failing with
+    /// `SolverFailure::IterationLimit`.
+    pub max_iterations: usize,
+    /// Chord steps: while Newton contracts the residual fast (by
+    /// [`CHORD_CONTRACTION`] or more in the last iteration), the next step reuses the
+    /// last factorization instead of factoring the Hessian at the new iterate.
+    pub reuse_factorization: bool,
+}
+
+/// The contraction of the last iteration, r_k <= CHORD_CONTRACTION r_(k-1), below
+/// which a chord step is tried. A chord step with the Jacobian K(y_j) of an earlier
+/// iterate contracts by about |K(y_k) - K(y_j)| |K^-1| = O(|y_k - y_j|), the same
+/// order as Newton's last contraction r_k / r_(k-1) = O(|y_k - y_(k-1)|): fast
+/// contraction predicts a good chord step (Shamanskii's modified Newton).
+pub const CHORD_CONTRACTION: f64 = 1e-2;
+
+/// What one Newton solve did: iterations, residual history, floor, outcome;
+/// `E` is the problem's evaluation.
+#[derive(Clone, Debug)]
+pub struct NewtonReport<E> {
+    /// Iterations taken (chord steps included; the residual history has one more entry, the start).
+    pub iterations: usize,
+    /// Scaled residual (max norm) of every iterate, the last one converged.
+    pub residuals: Vec<f64>,
+    /// Estimated round-off floor of the scaled residual at the last iterate (see [`super::newton::residual_floor`]).
+    pub floor: f64,
+    /// Whether the last iterate met the tolerance, or stagnated below the round-off floor `floor`.
+    pub converged: bool,
+    /// Why the solver stopped, when it did not converge.
+    pub failure: Option<SolverFailure>,
+    /// The evaluation (with Hessians) at the returned state, when Newton converged
+    /// there: post-processing reuses it instead of evaluating again.
+    pub evaluation: Option<E>,
+}
+
+impl<E> Default for NewtonReport<E> {
+    fn default() -> Self {
+        NewtonReport {
+            iterations: 0,
+            residuals: Vec::new(),
+            floor: 0.0,
+            converged: false,
+            failure: None,
+            evaluation: None,
+        }
     }
 }

@@ -4,7 +4,7 @@
 
 use super::inertia::{count_below, inertia, lowest_mode, min_eigenvalue};
 use super::kkt::{Factorization, Pattern};
-use super::newton::{solve, Mode, NewtonOptions};
+use super::newton::{iterate, solve, Mode, NewtonOptions, NewtonReport};
 use super::problem::{Derivatives, EquilibriumProblem};
 use super::tangent::tangent_predictor;
 
@@ -201,6 +201,9 @@ impl EquilibriumProblem for Dense {
             .map(|v| v.abs().max(1.0))
             .chain(st.mu.iter().map(|m| m.abs()))
             .collect()
+    }
+    fn equilibrium(&mut self, st: Point, opts: &NewtonOptions) -> (Point, NewtonReport<Eval>) {
+        iterate(self, st, opts, Mode::Equilibrium)
     }
 }
 
