@@ -1,6 +1,9 @@
 #!/bin/sh
 # Behaviour check for refactors: runs every shipped scene (scenes/*.json and
-# scenes/studies/*.json when present) with the binary of an earlier commit and
+# scenes/studies/*.json when present) and the test-like scenes of
+# tools/compare-scenes/ (the paths the shipped scenes do not take: a plug-in
+# term, joints in a network, point loads, L-BFGS with and without a symmetry
+# cell) with the binary of an earlier commit and
 # with the working tree's, one thread each, and compares results.json step by
 # step (tools/compare_results.py): lambda, force, energy, negative and zero
 # eigenvalues identical or within REL (default 1e-12) relative; residuals and
@@ -24,7 +27,7 @@ fi
 OLD_BIN=$WORK/old-target/release/rodnet
 NEW_BIN=$ROOT/target/release/rodnet
 status=0
-for scene in "$ROOT"/scenes/*.json "$ROOT"/scenes/studies/*.json; do
+for scene in "$ROOT"/scenes/*.json "$ROOT"/scenes/studies/*.json "$ROOT"/tools/compare-scenes/*.json; do
     [ -f "$scene" ] || continue
     name=$(basename "$scene" .json)
     rm -rf "$WORK/out-old/$name" "$WORK/out-new/$name"
