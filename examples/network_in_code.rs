@@ -26,6 +26,8 @@ fn straight(name: &str, from: [f64; 3], to: [f64; 3], n_edges: usize) -> RodSpec
             to: Vector3::from(to),
         },
         n_edges,
+        material: None,
+        rest: None,
     }
 }
 

@@ -75,6 +75,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 to: Vector3::new(half, 0.0, 0.0),
             },
             n_edges: 512,
+            material: None,
+            rest: None,
         }],
         joints: vec![],
         // the loaded end slides freely along and across the beam: only y is fixed there

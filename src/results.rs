@@ -140,10 +140,13 @@ pub struct JointCurvatures {
 
 /// The joint curvatures of rod R0 (else the first rod), for Sadowsky ribbons.
 fn joint_curvatures(s: &Structure, st: &State) -> Option<JointCurvatures> {
-    if !matches!(s.material, Material::Sadowsky { .. }) || s.rods.is_empty() {
+    if s.rods.is_empty() {
         return None;
     }
     let r = s.rods.iter().position(|r| r.name == "R0").unwrap_or(0);
+    if !matches!(s.materials[r], Material::Sadowsky { .. }) {
+        return None;
+    }
     let l = s.reference_length;
     let js = response::joint_strains(s, st, r);
     Some(JointCurvatures {
@@ -312,7 +315,7 @@ pub fn final_out(
             let moments: Vec<[f64; 3]> = strains
                 .iter()
                 .zip(&rest)
-                .map(|(x, r0)| s.material.moments(x.1, r0))
+                .map(|(x, r0)| s.materials[r].moments(x.1, r0))
                 .collect();
             RodOut {
                 name: rod.name.clone(),

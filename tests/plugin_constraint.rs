@@ -39,6 +39,8 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
                 to: Vector3::new(1.0, 0.0, 0.0),
             },
             n_edges: edges,
+            material: None,
+            rest: None,
         }],
         joints: vec![],
         supports: vec![SupportSpec {

@@ -86,10 +86,10 @@ const KINK_HALVINGS: i32 = 3;
 /// changes it crosses the kink of the force curve and is bisected, so that the
 /// kink is bracketed by steps at most 1/8 of the grid step apart.
 pub(super) fn degenerate_cells(s: &Structure, st: &State) -> usize {
-    if !s.material.has_regimes() {
+    if !s.has_regimes() {
         return 0;
     }
     (0..s.stencils.len())
-        .filter(|&i| s.material.in_degenerate_branch(st.strains(s, i)))
+        .filter(|&i| s.stencil_material(i).in_degenerate_branch(st.strains(s, i)))
         .count()
 }

@@ -7,5 +7,6 @@ pub mod invariants;
 pub mod jet;
 pub mod model;
 pub mod scalar;
+pub mod section;
 pub mod stencil;
 pub mod term;

@@ -138,7 +138,7 @@ impl<'a> System<'a> {
             .iter()
             .map(|e| e.rest_length)
             .fold(f64::INFINITY, f64::min);
-        let rho = s.material.max_stiffness() / lmin.powi(3);
+        let rho = s.max_stiffness() / lmin.powi(3);
         System {
             s,
             layout,
@@ -424,7 +424,7 @@ impl EquilibriumProblem for System<'_> {
         self.rho
     }
     fn degenerate(&self) -> bool {
-        self.s.material.is_degenerate()
+        self.s.is_degenerate()
     }
     fn magnitudes(&self, st: &State) -> Vec<f64> {
         self.magnitudes_at(st)
@@ -478,6 +478,8 @@ mod tests {
                 d2: Some(d2),
             },
             n_edges: 6,
+            material: None,
+            rest: None,
         }];
         let sup = vec![
             SupportSpec {

@@ -87,6 +87,8 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
             name: all[i].0.clone(),
             curve: all[i].1.clone(),
             n_edges: (m as f64 * 2.0 * p as f64 * a.turns).round().max(1.0) as usize,
+            material: None,
+            rest: None,
         })
         .collect();
     let ds = a.length / (2.0 * p as f64 * a.turns);
@@ -140,7 +142,8 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
             });
         }
     }
-    let (material, rest) = super::material::material(&scene.model);
+    let m = super::material::default_material(scene);
+    let (material, rest) = (m.material, m.rest);
     build_network(&Network {
         rods,
         joints,

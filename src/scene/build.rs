@@ -90,10 +90,15 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
     let n_edges = scene.mesh.edges.unwrap_or(1);
     let specs: Vec<RodSpec> = rods
         .iter()
-        .map(|r| RodSpec {
-            name: r.name.clone(),
-            curve: curve(r),
-            n_edges,
+        .map(|r| {
+            let m = super::material::rod_material(scene, r);
+            RodSpec {
+                name: r.name.clone(),
+                curve: curve(r),
+                n_edges,
+                material: Some(m.material),
+                rest: Some(m.rest),
+            }
         })
         .collect();
     let supports: Vec<SupportSpec> = scene
@@ -118,17 +123,25 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         .iter()
         .filter_map(|l| {
             Some(LoadSpec {
-                rod: index(&l.rod),
+                rod: index(l.rod.as_ref()?),
                 at_end: l.end? == End::End,
                 force: v3(l.force.as_ref()?),
             })
         })
         .collect();
-    let distributed: Vec<(usize, Vector3<f64>)> = scene
+    let mut distributed: Vec<(usize, Vector3<f64>)> = scene
         .loads
         .iter()
-        .filter_map(|l| Some((index(&l.rod), v3(l.distributed.as_ref()?))))
+        .filter_map(|l| Some((index(l.rod.as_ref()?), v3(l.distributed.as_ref()?))))
         .collect();
+    // gravity: (mass per length) g on every rod with a mass
+    for g in scene.loads.iter().filter_map(|l| l.gravity.as_ref()) {
+        for (r, rod) in rods.iter().enumerate() {
+            if let Some(m) = super::material::rod_material(scene, rod).mass_per_length {
+                distributed.push((r, v3(g) * m));
+            }
+        }
+    }
     let joints: Vec<JointSpec> = scene
         .joints
         .iter()
@@ -142,7 +155,8 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
             },
         })
         .collect();
-    let (material, rest) = super::material::material(&scene.model);
+    let default = super::material::default_material(scene);
+    let (material, rest) = (default.material, default.rest);
     let at = if joints.is_empty() {
         "supports"
     } else {

@@ -30,8 +30,16 @@ pub struct Scene {
     /// Dead loads at explicit rods' ends, applied as lambda times the force.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub loads: Vec<LoadDef>,
-    /// Material of every rod: `{"kind": "kirchhoff", ...}` or `{"kind": "sadowsky", ...}`.
-    pub model: Model,
+    /// Named materials (`{"steel": {"kind": "kirchhoff", "E": ..., "section": ...}, ...}`)
+    /// that rods choose by `rods[].material`.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub materials: std::collections::BTreeMap<String, Model>,
+    /// The default material, of every rod that names none: `{"kind": "kirchhoff", ...}` or
+    /// `{"kind": "sadowsky", ...}`; required for an assembly and whenever a rod names no
+    /// material. Its B1 (B for a ribbon) is `reference_stiffness`; without it, the largest
+    /// among `materials`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<Model>,
     /// End conditions of an assembly.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub boundary: Option<Boundary>,
@@ -100,6 +108,9 @@ pub struct RodDef {
     /// Polyline only: one d2 vector per edge (projected normal to the edge).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub d2: Option<Vec<[f64; 3]>>,
+    /// The rod's material, a key of `materials`; default: `model`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
 }
 
 /// The initial centre line of an explicit rod, with its d2 director.
@@ -288,8 +299,9 @@ pub struct SupportDef {
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LoadDef {
-    /// Name of the loaded rod.
-    pub rod: String,
+    /// Name of the loaded rod (every load but `gravity`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rod: Option<String>,
     /// With `force`: the rod end the force acts at.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end: Option<End>,
@@ -300,6 +312,11 @@ pub struct LoadDef {
     /// whole rod at lambda = 1, in world axes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub distributed: Option<[f64; 3]>,
+    /// Alone (no `rod`): the acceleration of gravity g at lambda = 1, in world axes (e.g.
+    /// [0, 0, -9.81]): every rod whose material has a mass (`mass_per_length`, or `density`
+    /// with a `section`) carries the dead load (mass per length) g per unit length.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 3]>,
 }
 
 /// The material of every rod, chosen by `kind`. The elastic energy is the integral along
@@ -332,6 +349,9 @@ pub struct SadowskyDef {
     /// Regularization zeta >= 0 (paper: 0.2 B); 0 is Sadowsky's exact energy.
     #[serde(default)]
     pub zeta: f64,
+    /// Mass per unit length, for `gravity` (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_per_length: Option<f64>,
     /// In-plane bending stiffness of the narrow ribbon, B2/B ~ (w/t)^2: default 100
     /// (w/t = 10), in the units of B.
     #[serde(rename = "B2", default = "default_ribbon_b2")]
@@ -352,17 +372,70 @@ fn straight() -> RestDef {
 pub struct KirchhoffDef {
     /// B1: bending stiffness for kappa1 = d2'.d3 (rotation about d1), in energy times length
     /// (e.g. N m^2); results.json's `reference_stiffness`, by which `force_hat` is scaled.
-    #[serde(rename = "B1")]
-    pub b1: f64,
+    /// Give B1, B2 and B3, or `E` with `G` or `poisson` and a `section`.
+    #[serde(rename = "B1", default, skip_serializing_if = "Option::is_none")]
+    pub b1: Option<f64>,
     /// B2: bending stiffness for kappa2 = d3'.d1 (rotation about d2), in the units of B1.
-    #[serde(rename = "B2")]
-    pub b2: f64,
+    #[serde(rename = "B2", default, skip_serializing_if = "Option::is_none")]
+    pub b2: Option<f64>,
     /// B3: twisting stiffness for Omega = d1'.d2 (rotation about d3), in the units of B1.
-    #[serde(rename = "B3")]
-    pub b3: f64,
+    #[serde(rename = "B3", default, skip_serializing_if = "Option::is_none")]
+    pub b3: Option<f64>,
+    /// Young's modulus E (with a `section`: B1 = E I1, B2 = E I2).
+    #[serde(rename = "E", default, skip_serializing_if = "Option::is_none")]
+    pub e: Option<f64>,
+    /// Shear modulus G (B3 = G J); or give `poisson`.
+    #[serde(rename = "G", default, skip_serializing_if = "Option::is_none")]
+    pub g: Option<f64>,
+    /// Poisson's ratio nu, in (-1, 0.5]: G = E / (2 (1 + nu)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+    /// The cross-section, with `E`: `{"circle": {"radius": r}}`, `{"tube": {"outer": R,
+    /// "inner": r}}`, `{"ellipse": {"a1": a, "a2": b}}` (semi-axes along d1, d2) or
+    /// `{"rectangle": {"width": w, "thickness": t}}` (w along d1, t along d2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub section: Option<SectionDef>,
+    /// Density (mass per volume), with a `section`: mass per length = density x area.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Mass per unit length, for `gravity` (instead of `density`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_per_length: Option<f64>,
     /// Rest strains: `initial` (default) or `straight`.
     #[serde(default)]
     pub rest: RestDef,
+}
+
+/// A rod's cross-section (`energy::section`): d1 and d2 are the material directors.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum SectionDef {
+    /// A solid circle: I1 = I2 = pi r^4/4, J = pi r^4/2.
+    Circle {
+        /// Radius.
+        radius: f64,
+    },
+    /// A circular tube: I1 = I2 = pi (R^4 - r^4)/4, J = 2 I1.
+    Tube {
+        /// Outer radius R.
+        outer: f64,
+        /// Inner radius r, 0 <= r < R.
+        inner: f64,
+    },
+    /// A solid ellipse: I1 = pi a1 a2^3/4, I2 = pi a1^3 a2/4, J = pi a1^3 a2^3/(a1^2 + a2^2).
+    Ellipse {
+        /// Semi-axis along d1.
+        a1: f64,
+        /// Semi-axis along d2.
+        a2: f64,
+    },
+    /// A solid rectangle: I1 = w t^3/12, I2 = t w^3/12, J by Saint-Venant's series.
+    Rectangle {
+        /// Width w along d1.
+        width: f64,
+        /// Thickness t along d2.
+        thickness: f64,
+    },
 }
 
 /// The rest (stress-free) strains of a Kirchhoff rod.

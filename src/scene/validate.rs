@@ -47,26 +47,11 @@ fn finite3(at: &str, v: &[f64; 3]) -> R {
 /// first error found, at its JSON path. [`parse`](super::load::parse) runs it after the
 /// types are read; checks that need the mesh are made when the structure is built.
 pub fn validate(s: &Scene) -> R {
-    match &s.model {
-        Model::Kirchhoff(k) => {
-            positive("model.B1", k.b1)?;
-            positive("model.B2", k.b2)?;
-            positive("model.B3", k.b3)?;
-        }
-        Model::Sadowsky(r) => {
-            positive("model.B", r.b)?;
-            positive("model.B2", r.b2)?;
-            finite("model.zeta", r.zeta)?;
-            if r.zeta < 0.0 {
-                return err("model.zeta", format!("expected zeta >= 0, got {}", r.zeta));
-            }
-            if r.rest != RestDef::Straight {
-                return err(
-                    "model.rest",
-                    "a Sadowsky ribbon is naturally straight: rest must be \"straight\"",
-                );
-            }
-        }
+    if let Some(m) = &s.model {
+        validate_material("model", m)?;
+    }
+    for (name, m) in &s.materials {
+        validate_material(&format!("materials.{name}"), m)?;
     }
     let c = &s.continuation;
     if c.steps == 0 || c.steps > MAX_STEPS {
@@ -88,6 +73,147 @@ pub fn validate(s: &Scene) -> R {
     }
 }
 
+/// A material definition at JSON path `at`: B1, B2, B3 given directly, or E
+/// with G or a Poisson ratio and a section (not both); a density only with a
+/// section, and not with `mass_per_length`; every number finite and positive
+/// where it must be.
+fn validate_material(at: &str, m: &Model) -> R {
+    let key = |k: &str| format!("{at}.{k}");
+    match m {
+        Model::Kirchhoff(k) => {
+            let direct = k.b1.is_some() || k.b2.is_some() || k.b3.is_some();
+            let elastic =
+                k.e.is_some() || k.g.is_some() || k.poisson.is_some() || k.section.is_some();
+            match (direct, elastic) {
+                (true, true) => {
+                    return err(
+                        key("E"),
+                        "give the stiffnesses B1, B2, B3 or E with a section, not both",
+                    )
+                }
+                (true, false) => {
+                    for (name, v) in [("B1", k.b1), ("B2", k.b2), ("B3", k.b3)] {
+                        match v {
+                            Some(v) => positive(&key(name), v)?,
+                            None => {
+                                return err(key(name), "missing field (B1, B2 and B3 go together)")
+                            }
+                        }
+                    }
+                }
+                (false, true) => {
+                    match k.e {
+                        Some(e) => positive(&key("E"), e)?,
+                        None => {
+                            return err(
+                                key("E"),
+                                "missing field: Young's modulus, with the section",
+                            )
+                        }
+                    }
+                    match (k.g, k.poisson) {
+                        (Some(_), Some(_)) => {
+                            return err(key("poisson"), "give G or poisson, not both")
+                        }
+                        (None, None) => {
+                            return err(
+                                key("poisson"),
+                                "missing field: give the shear modulus G or Poisson's ratio",
+                            )
+                        }
+                        (Some(g), None) => positive(&key("G"), g)?,
+                        (None, Some(nu)) => {
+                            finite(&key("poisson"), nu)?;
+                            if !(nu > -1.0 && nu <= 0.5) {
+                                return err(
+                                    key("poisson"),
+                                    format!("expected a Poisson ratio in (-1, 0.5], got {nu}"),
+                                );
+                            }
+                        }
+                    }
+                    match &k.section {
+                        Some(sec) => validate_section(&key("section"), sec)?,
+                        None => {
+                            return err(key("section"), "missing field: the cross-section, with E")
+                        }
+                    }
+                }
+                (false, false) => {
+                    return err(
+                        key("B1"),
+                        "missing field: give B1, B2 and B3, or E with G or poisson and a section",
+                    )
+                }
+            }
+            if let Some(d) = k.density {
+                positive(&key("density"), d)?;
+                if k.section.is_none() {
+                    return err(
+                        key("density"),
+                        "a density needs a section (mass per length = density x area); or give mass_per_length",
+                    );
+                }
+                if k.mass_per_length.is_some() {
+                    return err(
+                        key("mass_per_length"),
+                        "give density (with the section) or mass_per_length, not both",
+                    );
+                }
+            }
+            if let Some(q) = k.mass_per_length {
+                positive(&key("mass_per_length"), q)?;
+            }
+        }
+        Model::Sadowsky(r) => {
+            positive(&key("B"), r.b)?;
+            positive(&key("B2"), r.b2)?;
+            finite(&key("zeta"), r.zeta)?;
+            if r.zeta < 0.0 {
+                return err(key("zeta"), format!("expected zeta >= 0, got {}", r.zeta));
+            }
+            if r.rest != RestDef::Straight {
+                return err(
+                    key("rest"),
+                    "a Sadowsky ribbon is naturally straight: rest must be \"straight\"",
+                );
+            }
+            if let Some(q) = r.mass_per_length {
+                positive(&key("mass_per_length"), q)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A cross-section at JSON path `at`: positive dimensions, a tube's inner
+/// radius in [0, outer).
+fn validate_section(at: &str, s: &SectionDef) -> R {
+    let key = |k: &str| format!("{at}.{k}");
+    match *s {
+        SectionDef::Circle { radius } => positive(&key("circle.radius"), radius),
+        SectionDef::Tube { outer, inner } => {
+            positive(&key("tube.outer"), outer)?;
+            finite(&key("tube.inner"), inner)?;
+            if !(0.0..outer).contains(&inner) {
+                return err(
+                    key("tube.inner"),
+                    format!("expected 0 <= inner < outer = {outer}, got {inner}"),
+                );
+            }
+            Ok(())
+        }
+        SectionDef::Ellipse { a1, a2 } => {
+            positive(&key("ellipse.a1"), a1)?;
+            positive(&key("ellipse.a2"), a2)
+        }
+        SectionDef::Rectangle { width, thickness } => {
+            positive(&key("rectangle.width"), width)?;
+            positive(&key("rectangle.thickness"), thickness)
+        }
+    }
+}
+
 fn mesh_size(at: &str, v: Option<usize>) -> Result<usize, SceneError> {
     match v {
         None => Err(SceneError::new(at, "missing field")),
@@ -101,6 +227,18 @@ fn mesh_size(at: &str, v: Option<usize>) -> Result<usize, SceneError> {
 }
 
 fn validate_assembly(s: &Scene, a: &Assembly) -> R {
+    if s.model.is_none() {
+        return err(
+            "model",
+            "missing field: an assembly's rods take the default `model`",
+        );
+    }
+    if !s.materials.is_empty() {
+        return err(
+            "materials",
+            "named materials are for explicit rods; an assembly takes `model`",
+        );
+    }
     if a.pairs == 0 || a.pairs > 1000 {
         return err(
             "assembly.pairs",
@@ -236,6 +374,24 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                 format!("{at}.name"),
                 format!("rod name {:?} is used twice", r.name),
             );
+        }
+        match &r.material {
+            Some(m) if !s.materials.contains_key(m) => {
+                return err(
+                    format!("{at}.material"),
+                    format!(
+                        "unknown material {m:?} (materials: {:?})",
+                        s.materials.keys().collect::<Vec<_>>()
+                    ),
+                )
+            }
+            None if s.model.is_none() => {
+                return err(
+                    format!("{at}.material"),
+                    "missing field: the rod names no material and the scene has no default `model`",
+                )
+            }
+            _ => {}
         }
         let len = match &r.shape {
             Shape::Helix(h) => {
@@ -390,7 +546,38 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
     }
     for (i, ld) in s.loads.iter().enumerate() {
         let at = format!("loads[{i}]");
-        find(format!("{at}.rod"), &ld.rod)?;
+        if let Some(g) = &ld.gravity {
+            if ld.rod.is_some()
+                || ld.end.is_some()
+                || ld.force.is_some()
+                || ld.distributed.is_some()
+            {
+                return err(
+                    format!("{at}.gravity"),
+                    "gravity acts on every rod with a mass: give it alone, as {\"gravity\": [gx, gy, gz]}",
+                );
+            }
+            finite3(&format!("{at}.gravity"), g)?;
+            let massive = rods.iter().any(|r| {
+                super::material::rod_material(s, r)
+                    .mass_per_length
+                    .is_some()
+            });
+            if !massive {
+                return err(
+                    format!("{at}.gravity"),
+                    "no rod's material has a mass: give `mass_per_length`, or `density` with a section",
+                );
+            }
+            continue;
+        }
+        let Some(rod) = &ld.rod else {
+            return err(
+                format!("{at}.rod"),
+                "missing field: the loaded rod (or `gravity` alone)",
+            );
+        };
+        find(format!("{at}.rod"), rod)?;
         match (&ld.end, &ld.force, &ld.distributed) {
             (Some(_), Some(f), None) => finite3(&format!("{at}.force"), f)?,
             (None, None, Some(q)) => finite3(&format!("{at}.distributed"), q)?,

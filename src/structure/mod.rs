@@ -200,13 +200,14 @@ pub struct Structure {
     pub supports: Vec<SupportInfo>,
     /// Joints between rods, for their reactions.
     pub joints: Vec<JointInfo>,
-    /// The material of every rod: its energy density W and stiffnesses.
-    pub material: Material,
+    /// The material of each rod (index as `rods`): its energy density W and stiffnesses.
+    pub materials: Vec<Material>,
     /// Numbering of the full DOFs (3 per point, 1 per edge, 4 per body) and of the unknowns.
     pub dofs: DofMap,
     /// L: the longest rod; forces are scaled by B/L^2, moments by B/L.
     pub reference_length: f64,
-    /// B: the material's reference stiffness (B1 for a Kirchhoff rod, B for a Sadowsky ribbon).
+    /// B: the reference stiffness (B1 for a Kirchhoff rod, B for a Sadowsky ribbon) of the
+    /// default material (`Network::material`).
     /// With L it makes the residual dimensionless: forces times L^2/B, moments times L/B.
     pub reference_stiffness: f64,
     /// A cyclic symmetry of the structure and its initial state, with the cell
@@ -218,6 +219,30 @@ pub struct Structure {
 }
 
 impl Structure {
+    /// The material of stencil i (its rod's).
+    #[inline]
+    pub fn stencil_material(&self, i: usize) -> &Material {
+        &self.materials[self.stencils[i].rod]
+    }
+
+    /// The largest second derivative of any rod's density.
+    pub fn max_stiffness(&self) -> f64 {
+        self.materials
+            .iter()
+            .map(Material::max_stiffness)
+            .fold(0.0, f64::max)
+    }
+
+    /// Whether any rod's density has flat directions (`Material::is_degenerate`).
+    pub fn is_degenerate(&self) -> bool {
+        self.materials.iter().any(Material::is_degenerate)
+    }
+
+    /// Whether any rod's density has regimes with a kink (`Material::has_regimes`).
+    pub fn has_regimes(&self) -> bool {
+        self.materials.iter().any(Material::has_regimes)
+    }
+
     /// Add an energy term (its DOFs are this structure's full DOFs). The
     /// structure is then solved whole: its symmetry cell, if any, is dropped,
     /// since the term's own symmetry is not known.

@@ -89,7 +89,7 @@ impl State {
             b: self.frame_data(s, &st.b),
             l: st.length,
             rest: st.rest,
-            material: &s.material,
+            material: s.stencil_material(i),
         }
     }
 

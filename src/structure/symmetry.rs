@@ -198,7 +198,7 @@ impl Symmetry {
         }
         for (rod, list) in by_rod.iter().enumerate() {
             let images = &by_rod[rod_image[rod]];
-            if images.len() != list.len() {
+            if images.len() != list.len() || s.materials[rod] != s.materials[rod_image[rod]] {
                 return None;
             }
             for (&i, &j) in list.iter().zip(images) {

@@ -11,7 +11,7 @@ mod shapes;
 use super::plot::*;
 use crate::analytic::helix;
 use crate::results::{FinalOut, Results};
-use crate::scene::format::{Boundary, Model};
+use crate::scene::format::Boundary;
 use crate::scene::Scene;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -56,9 +56,9 @@ fn n_h0(s: &Scene) -> (f64, f64) {
 }
 
 fn k3(s: &Scene) -> f64 {
-    match &s.model {
-        Model::Kirchhoff(k) => k.b3 / k.b1,
-        Model::Sadowsky(_) => f64::NAN,
+    match crate::scene::material::default_material(s).material {
+        crate::energy::model::Material::Kirchhoff { b1, b3, .. } => b3 / b1,
+        crate::energy::model::Material::Sadowsky { .. } => f64::NAN,
     }
 }
 

@@ -72,6 +72,10 @@ pub struct RodSpec {
     /// length (at least one each), nodes at equal arc length in each piece; ignored for a polyline,
     /// which keeps its points.
     pub n_edges: usize,
+    /// The rod's material; None: the network's default (`Network::material`).
+    pub material: Option<Material>,
+    /// Where the rod's rest strains come from; None: the network's default (`Network::rest`).
+    pub rest: Option<Rest>,
 }
 
 /// A support at one end of a rod: fixed translation components, a rotation condition, and
@@ -151,9 +155,10 @@ pub struct Network {
     pub supports: Vec<SupportSpec>,
     /// The dead point loads at rod ends.
     pub loads: Vec<LoadSpec>,
-    /// The material of every rod: energy density W and stiffnesses.
+    /// The default material of the rods (those whose `RodSpec::material` is None), and the source
+    /// of the reference stiffness B (`Structure::reference_stiffness`).
     pub material: Material,
-    /// Where the rest strains come from.
+    /// Where the rest strains come from, for rods whose `RodSpec::rest` is None.
     pub rest: Rest,
     /// Remove the rigid translations along axes that no support fixes, by fixing
     /// the mean of the supported points' coordinate there (Case 3 of the paper).
@@ -224,7 +229,11 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         loads,
         supports: support_info,
         joints: joint_info,
-        material: net.material.clone(),
+        materials: net
+            .rods
+            .iter()
+            .map(|r| r.material.clone().unwrap_or_else(|| net.material.clone()))
+            .collect(),
         dofs,
         reference_length,
         reference_stiffness,
@@ -243,8 +252,9 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         pin_angles: vec![0.0; n_bodies],
         multipliers: vec![0.0; n_c],
     };
-    if net.rest == Rest::Initial {
-        for i in 0..n_st {
+    for i in 0..n_st {
+        let rod = structure.stencils[i].rod;
+        if net.rods[rod].rest.unwrap_or(net.rest) == Rest::Initial {
             structure.stencils[i].rest = state.strains(&structure, i);
         }
     }
