@@ -14,7 +14,8 @@ use rodnet::energy::model::Material;
 use rodnet::geometry::curves::Curve;
 use rodnet::scene::format::{OnSaddleDef, SolverDef};
 use rodnet::structure::build::{
-    build_network, JointKind, JointSpec, LoadSpec, Network, Rest, RodSpec, RotationBc, SupportSpec,
+    build_network, JointKind, JointSpec, LoadSpec, Network, Rest, RodPoint, RodSpec, RotationBc,
+    SupportSpec,
 };
 use rodnet::System;
 
@@ -28,6 +29,8 @@ fn straight(name: &str, from: [f64; 3], to: [f64; 3], n_edges: usize) -> RodSpec
         n_edges,
         material: None,
         rest: None,
+        nodes_at: vec![],
+        max_edge_length: None,
     }
 }
 
@@ -66,7 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         supports: vec![clamp(0, false, [0.0; 3])],
         loads: vec![LoadSpec {
             rod: 0,
-            at_end: true,
+            at: RodPoint::End,
             force: Vector3::new(0.0, 0.0, -p),
         }],
         material: material.clone(),

@@ -17,7 +17,7 @@ use rodnet::energy::model::Material;
 use rodnet::energy::term::{EnergyTerm, TermKind};
 use rodnet::geometry::curves::Curve;
 use rodnet::structure::build::{
-    build_network, LoadSpec, Network, Rest, RodSpec, RotationBc, SupportSpec,
+    build_network, LoadSpec, Network, Rest, RodPoint, RodSpec, RotationBc, SupportSpec,
 };
 use rodnet::System;
 use std::sync::Arc;
@@ -77,6 +77,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             n_edges: 512,
             material: None,
             rest: None,
+            nodes_at: vec![],
+            max_edge_length: None,
         }],
         joints: vec![],
         // the loaded end slides freely along and across the beam: only y is fixed there
@@ -86,7 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ],
         loads: vec![LoadSpec {
             rod: 0,
-            at_end: false,
+            at: RodPoint::Start,
             force: Vector3::new(0.0, 0.0, -p / 2.0),
         }],
         material: Material::Kirchhoff {

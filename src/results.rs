@@ -85,6 +85,9 @@ pub struct StepOut {
     pub force_error_estimate: Option<f64>,
     /// Stored elastic energy of the whole structure (the dead loads' potential excluded).
     pub energy: f64,
+    /// Total potential: `energy` minus the work of the dead loads (point loads, distributed
+    /// loads, gravity), the quantity an equilibrium makes stationary.
+    pub potential: f64,
     /// Iterations of the solve that converged (Newton, a descent under `on_saddle: leave`, or
     /// L-BFGS iterations), plus one when a saddle was left; failed attempts not counted.
     pub iterations: usize,
@@ -270,6 +273,7 @@ pub fn step_out(s: &Structure, st: &State, drive: Drive, rec: &StepRecord) -> St
         force_extrapolated: None,
         force_error_estimate: None,
         energy: rec.energy,
+        potential: rec.potential,
         iterations: rec.iterations,
         residual: rec.residual,
         residual_floor: rec.residual_floor,

@@ -112,6 +112,8 @@ pub struct LeftSaddle {
     /// Elastic energy at the saddle (without the loads' potential), in the
     /// scene's units (B per unit length).
     pub energy: f64,
+    /// Total potential at the saddle: elastic energy minus the work of the dead loads.
+    pub potential: f64,
 }
 
 /// What a converged step records ([`record`]); results.json's `steps[]` is made
@@ -124,6 +126,10 @@ pub struct StepRecord {
     /// Elastic energy: the sum of l W(kappa1, kappa2, Omega) over the stencils plus
     /// the energy terms' elastic part, without the dead loads' potential.
     pub energy: f64,
+    /// Total potential: `energy` minus the work of the dead loads (lambda F . x for
+    /// point loads, and the distributed loads' and gravity's), the quantity an
+    /// equilibrium makes stationary.
+    pub potential: f64,
     /// Solver iterations of the step's last attempt (Newton or L-BFGS), plus one
     /// when a saddle was left.
     pub iterations: usize,
@@ -307,6 +313,7 @@ pub fn run(
             let saddle = LeftSaddle {
                 negative_eigenvalues: rec.negative_eigenvalues,
                 energy: rec.energy,
+                potential: rec.potential,
             };
             if let Some(left) = saddle::leave_saddle(sys, &sol, opts) {
                 sol = left;

@@ -35,6 +35,7 @@ pub fn record(
     StepRecord {
         lambda: st.lambda,
         energy: ev.energy,
+        potential: ev.energy + ev.load_potential,
         iterations: 0,
         residual,
         residual_history: vec![],

@@ -454,7 +454,9 @@ mod tests {
     use super::*;
     use crate::energy::model::Material;
     use crate::geometry::curves::Curve;
-    use crate::structure::build::{build, LoadSpec, Rest, RodSpec, RotationBc, SupportSpec};
+    use crate::structure::build::{
+        build, LoadSpec, Rest, RodPoint, RodSpec, RotationBc, SupportSpec,
+    };
     use crate::testing::{derivative, SplitMix64};
     use nalgebra::Vector3;
 
@@ -480,6 +482,8 @@ mod tests {
             n_edges: 6,
             material: None,
             rest: None,
+            nodes_at: vec![],
+            max_edge_length: None,
         }];
         let sup = vec![
             SupportSpec {
@@ -501,7 +505,7 @@ mod tests {
         ];
         let loads = vec![LoadSpec {
             rod: 0,
-            at_end: true,
+            at: RodPoint::End,
             force: Vector3::new(0.3, -0.2, 0.5),
         }];
         let (s, st) = build(

@@ -29,12 +29,26 @@ impl EdgeLoad {
         }
     }
 
-    /// One term per edge of rod `r`: the load q per unit length on the whole rod.
-    pub fn on_rod(s: &Structure, r: usize, q: Vector3<f64>) -> Vec<EdgeLoad> {
-        s.rods[r]
-            .edges
+    /// One term per edge of rod `r`: the load q per unit length on the whole
+    /// rod, or on the edges within the arc lengths `interval` = (from, to) (the
+    /// mesh has nodes there: an edge is loaded when its midpoint lies inside).
+    pub fn on_rod(
+        s: &Structure,
+        r: usize,
+        q: Vector3<f64>,
+        interval: Option<(f64, f64)>,
+    ) -> Vec<EdgeLoad> {
+        let rod = &s.rods[r];
+        rod.edges
             .iter()
-            .map(|&e| Self::new(s, e, q))
+            .enumerate()
+            .filter(|&(k, _)| {
+                interval.is_none_or(|(a, b)| {
+                    let mid = 0.5 * (rod.s_nodes[k] + rod.s_nodes[k + 1]);
+                    mid > a && mid < b
+                })
+            })
+            .map(|(_, &e)| Self::new(s, e, q))
             .collect()
     }
 }

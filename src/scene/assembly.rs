@@ -83,12 +83,12 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
     let p = a.pairs;
     let rods: Vec<RodSpec> = keep
         .iter()
-        .map(|&i| RodSpec {
-            name: all[i].0.clone(),
-            curve: all[i].1.clone(),
-            n_edges: (m as f64 * 2.0 * p as f64 * a.turns).round().max(1.0) as usize,
-            material: None,
-            rest: None,
+        .map(|&i| {
+            RodSpec::new(
+                all[i].0.clone(),
+                all[i].1.clone(),
+                (m as f64 * 2.0 * p as f64 * a.turns).round().max(1.0) as usize,
+            )
         })
         .collect();
     let ds = a.length / (2.0 * p as f64 * a.turns);

@@ -5,8 +5,8 @@ use super::format::*;
 use crate::geometry::curves::Curve;
 use crate::loads::distributed::EdgeLoad;
 use crate::structure::build::{
-    build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, RodSpec, RotationBc,
-    SupportSpec,
+    build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, RodPoint, RodSpec,
+    RotationBc, SupportSpec,
 };
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
@@ -15,6 +15,10 @@ use std::f64::consts::PI;
 fn v3(a: &[f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
+
+/// A distributed load to add: (rod, load per length, interval of arc length;
+/// None: the whole rod).
+type Distributed = (usize, Vector3<f64>, Option<(f64, f64)>);
 
 /// The centre line of an explicit rod.
 pub fn curve(r: &RodDef) -> Curve {
@@ -92,12 +96,20 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         .iter()
         .map(|r| {
             let m = super::material::rod_material(scene, r);
+            // the ends of the rod's distributed loads' intervals are nodes
+            let nodes_at = scene
+                .loads
+                .iter()
+                .filter(|l| l.distributed.is_some() && l.rod.as_deref() == Some(&r.name))
+                .flat_map(|l| [l.from, l.to])
+                .flatten()
+                .collect();
             RodSpec {
-                name: r.name.clone(),
-                curve: curve(r),
-                n_edges,
                 material: Some(m.material),
                 rest: Some(m.rest),
+                nodes_at,
+                max_edge_length: scene.mesh.edge_length,
+                ..RodSpec::new(r.name.clone(), curve(r), n_edges)
             }
         })
         .collect();
@@ -124,21 +136,35 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         .filter_map(|l| {
             Some(LoadSpec {
                 rod: index(l.rod.as_ref()?),
-                at_end: l.end? == End::End,
+                at: match (l.end, l.s) {
+                    (Some(End::End), _) => RodPoint::End,
+                    (Some(End::Start), _) => RodPoint::Start,
+                    (None, s) => RodPoint::At(s?),
+                },
                 force: v3(l.force.as_ref()?),
             })
         })
         .collect();
-    let mut distributed: Vec<(usize, Vector3<f64>)> = scene
+    let mut distributed: Vec<Distributed> = scene
         .loads
         .iter()
-        .filter_map(|l| Some((index(l.rod.as_ref()?), v3(l.distributed.as_ref()?))))
+        .filter_map(|l| {
+            let r = index(l.rod.as_ref()?);
+            let q = v3(l.distributed.as_ref()?);
+            let interval = (l.from.is_some() || l.to.is_some()).then(|| {
+                (
+                    l.from.unwrap_or(0.0),
+                    l.to.unwrap_or_else(|| specs[r].curve.length()),
+                )
+            });
+            Some((r, q, interval))
+        })
         .collect();
     // gravity: (mass per length) g on every rod with a mass
     for g in scene.loads.iter().filter_map(|l| l.gravity.as_ref()) {
         for (r, rod) in rods.iter().enumerate() {
             if let Some(m) = super::material::rod_material(scene, rod).mass_per_length {
-                distributed.push((r, v3(g) * m));
+                distributed.push((r, v3(g) * m, None));
             }
         }
     }
@@ -172,8 +198,8 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         remove_free_translations: false,
     })
     .map_err(|e| SceneError::new(at, e.to_string()))?;
-    for (r, q) in distributed {
-        for term in EdgeLoad::on_rod(&s, r, q) {
+    for (r, q, interval) in distributed {
+        for term in EdgeLoad::on_rod(&s, r, q, interval) {
             s.add_term(std::sync::Arc::new(term));
         }
     }

@@ -302,14 +302,25 @@ pub struct LoadDef {
     /// Name of the loaded rod (every load but `gravity`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rod: Option<String>,
-    /// With `force`: the rod end the force acts at.
+    /// With `force`: the rod end the force acts at (or give `s`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end: Option<End>,
+    /// With `force`, instead of `end`: the arc length the force acts at (a node is placed
+    /// there; on a polyline, one of its points).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub s: Option<f64>,
+    /// With `distributed`: the start of its interval of arc length (default 0; a node is
+    /// placed there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from: Option<f64>,
+    /// With `distributed`: the end of its interval of arc length (default the rod's length).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<f64>,
     /// Dead force at lambda = 1 (at `end`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub force: Option<[f64; 3]>,
-    /// Instead of `end` and `force`: a uniform dead load per unit length on the
-    /// whole rod at lambda = 1, in world axes.
+    /// Instead of `end` and `force`: a uniform dead load per unit length at lambda = 1, in
+    /// world axes, on the rod's arc lengths `from`..`to` (default: the whole rod).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub distributed: Option<[f64; 3]>,
     /// Alone (no `rod`): the acceleration of gravity g at lambda = 1, in world axes (e.g.
@@ -478,9 +489,15 @@ pub enum Boundary {
 #[derive(Clone, Debug, Default, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Mesh {
-    /// Edges per rod (explicit rods).
+    /// Edges per rod (explicit rods), shared out among the pieces between nodes that must
+    /// be there (joints, loads at an arc length) by length.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub edges: Option<usize>,
+    /// Instead of `edges` (explicit rods): the largest edge length h; every piece between
+    /// nodes that must be there gets ceil(length/h) equal edges, so that rods cut at
+    /// arbitrary arc lengths refine consistently in an order study.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_length: Option<f64>,
     /// Edges between consecutive joints (assemblies).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub edges_between_joints: Option<usize>,

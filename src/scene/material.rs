@@ -39,9 +39,8 @@ pub fn material(m: &Model) -> Resolved {
             let (b1, b2, b3) = match (k.b1, k.b2, k.b3, k.e, &props) {
                 (Some(b1), Some(b2), Some(b3), _, _) => (b1, b2, b3),
                 (_, _, _, Some(e), Some(p)) => {
-                    let g = k
-                        .g
-                        .unwrap_or_else(|| shear_modulus(e, k.poisson.expect("validated")));
+                    let g =
+                        k.g.unwrap_or_else(|| shear_modulus(e, k.poisson.expect("validated")));
                     (e * p.i1, e * p.i2, g * p.j)
                 }
                 _ => unreachable!("validated: B1, B2, B3 or E and a section"),
@@ -52,9 +51,7 @@ pub fn material(m: &Model) -> Resolved {
                     RestDef::Initial => Rest::Initial,
                     RestDef::Straight => Rest::Straight,
                 },
-                mass_per_length: k
-                    .mass_per_length
-                    .or_else(|| Some(k.density? * props?.area)),
+                mass_per_length: k.mass_per_length.or_else(|| Some(k.density? * props?.area)),
             }
         }
         Model::Sadowsky(r) => Resolved {

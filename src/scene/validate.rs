@@ -315,6 +315,12 @@ fn validate_assembly(s: &Scene, a: &Assembly) -> R {
             "an assembly is meshed by `edges_between_joints`",
         );
     }
+    if s.mesh.edge_length.is_some() {
+        return err(
+            "mesh.edge_length",
+            "an assembly is meshed by `edges_between_joints`",
+        );
+    }
     mesh_size("mesh.edges_between_joints", s.mesh.edges_between_joints)?;
     let c = &s.continuation;
     match (c.to_height, c.to_strain) {
@@ -494,8 +500,30 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
         }
         lengths.push(len);
     }
-    if needs_mesh {
-        mesh_size("mesh.edges", s.mesh.edges)?;
+    match (s.mesh.edges, s.mesh.edge_length) {
+        (Some(_), Some(_)) => {
+            return err(
+                "mesh.edge_length",
+                "give `edges` or `edge_length`, not both",
+            )
+        }
+        (None, Some(h)) => {
+            positive("mesh.edge_length", h)?;
+            let longest = lengths.iter().fold(0.0f64, |a, &b| a.max(b));
+            if longest / h > MAX_EDGES_PER_ROD as f64 {
+                return err(
+                    "mesh.edge_length",
+                    format!(
+                        "gives {:.0} edges on the longest rod, more than {MAX_EDGES_PER_ROD}",
+                        longest / h
+                    ),
+                );
+            }
+        }
+        _ if needs_mesh => {
+            mesh_size("mesh.edges", s.mesh.edges)?;
+        }
+        _ => {}
     }
     if s.mesh.edges_between_joints.is_some() {
         return err(
@@ -577,19 +605,86 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                 "missing field: the loaded rod (or `gravity` alone)",
             );
         };
-        find(format!("{at}.rod"), rod)?;
+        let r = find(format!("{at}.rod"), rod)?;
+        let len = lengths[r];
+        let within = |key: &str, v: f64| -> R {
+            finite(&format!("{at}.{key}"), v)?;
+            if v < 0.0 || v > len * (1.0 + 1e-12) {
+                return err(
+                    format!("{at}.{key}"),
+                    format!("expected an arc length in [0, L] = [0, {len}], got {v}"),
+                );
+            }
+            Ok(())
+        };
         match (&ld.end, &ld.force, &ld.distributed) {
-            (Some(_), Some(f), None) => finite3(&format!("{at}.force"), f)?,
-            (None, None, Some(q)) => finite3(&format!("{at}.distributed"), q)?,
+            (Some(_), Some(_), None) if ld.s.is_some() => {
+                return err(format!("{at}.s"), "give `end` or `s`, not both")
+            }
+            (Some(_), Some(f), None) | (None, Some(f), None) => {
+                finite3(&format!("{at}.force"), f)?;
+                match ld.s {
+                    Some(sv) => {
+                        within("s", sv)?;
+                        // a polyline keeps its points: a load at s must sit on one
+                        if let Shape::Polyline(p) = &rods[r].shape {
+                            let mut acc = 0.0;
+                            let mut at_point = sv.abs() <= 1e-9 * len;
+                            for w in p.windows(2) {
+                                acc += (0..3).map(|k| (w[1][k] - w[0][k]).powi(2)).sum::<f64>().sqrt();
+                                at_point |= (acc - sv).abs() <= 1e-9 * len;
+                            }
+                            if !at_point {
+                                return err(
+                                    format!("{at}.s"),
+                                    format!("rod {rod:?} is a polyline, which keeps its points: load it at one of their arc lengths, not s = {sv}"),
+                                );
+                            }
+                        }
+                    }
+                    None if ld.end.is_none() => {
+                        return err(format!("{at}.end"), "a force needs its place: `end` or `s`")
+                    }
+                    None => {}
+                }
+                for (key, v) in [("from", ld.from), ("to", ld.to)] {
+                    if v.is_some() {
+                        return err(format!("{at}.{key}"), "`from` and `to` are for a distributed load");
+                    }
+                }
+            }
+            (None, None, Some(q)) => {
+                finite3(&format!("{at}.distributed"), q)?;
+                if ld.s.is_some() {
+                    return err(
+                        format!("{at}.s"),
+                        "a distributed load acts on an interval: give `from` and `to`, not `s`",
+                    );
+                }
+                let a = ld.from.unwrap_or(0.0);
+                let b = ld.to.unwrap_or(len);
+                if let Some(v) = ld.from {
+                    within("from", v)?;
+                }
+                if let Some(v) = ld.to {
+                    within("to", v)?;
+                }
+                if a >= b {
+                    return err(
+                        format!("{at}.to"),
+                        format!("expected from < to, got from = {a}, to = {b}"),
+                    );
+                }
+            }
             (_, _, Some(_)) => {
                 return err(
                     format!("{at}.distributed"),
-                    "a distributed load acts on the whole rod: give it without `end` and `force`",
+                    "a distributed load acts on an interval of a rod (`from`, `to`): give it without `end` and `force`",
                 )
             }
-            (None, _, None) => return err(
+            (None, None, None) => return err(
                 format!("{at}.end"),
-                "give `end` and `force` (a force at a rod end) or `distributed` (per unit length)",
+                "give `end` (or `s`) and `force`, or `distributed` (per unit length)",
             ),
             (Some(_), None, None) => {
                 return err(

@@ -6,7 +6,7 @@
 
 use super::bodies::Supports;
 use super::nodes::Mesh;
-use super::Network;
+use super::{BuildError, Network, RodPoint};
 use crate::structure::constraints::{Inextensibility, LinearConstraint};
 use crate::structure::{Constraint, Load};
 
@@ -55,21 +55,33 @@ pub(super) fn constraints(
     constraints
 }
 
-/// Phase 7b: the dead loads at their points.
-pub(super) fn loads(net: &Network, mesh: &Mesh) -> Vec<Load> {
+/// Phase 7b: the dead loads at their points (at an arc length: the node the
+/// mesh placed there, or on a polyline one of its points).
+pub(super) fn loads(net: &Network, mesh: &Mesh) -> Result<Vec<Load>, BuildError> {
     let out_rods = &mesh.rods;
     net.loads
         .iter()
-        .map(|l| {
+        .enumerate()
+        .map(|(i, l)| {
             let rod = &out_rods[l.rod];
-            Load {
-                point: if l.at_end {
-                    *rod.points.last().unwrap()
-                } else {
-                    rod.points[0]
-                },
+            let point = match l.at {
+                RodPoint::Start => rod.points[0],
+                RodPoint::End => *rod.points.last().unwrap(),
+                RodPoint::At(s) => {
+                    let k = super::nodes::node_at(&rod.s_nodes, s);
+                    if (rod.s_nodes[k] - s).abs() > 1e-9 * rod.length {
+                        return Err(BuildError::IllPosed(format!(
+                            "load {i}: rod {:?} has no node at s = {s} (a polyline keeps its points: load it at one of them)",
+                            rod.name
+                        )));
+                    }
+                    rod.points[k]
+                }
+            };
+            Ok(Load {
+                point,
                 force: l.force,
-            }
+            })
         })
         .collect()
 }

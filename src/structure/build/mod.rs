@@ -76,6 +76,38 @@ pub struct RodSpec {
     pub material: Option<Material>,
     /// Where the rod's rest strains come from; None: the network's default (`Network::rest`).
     pub rest: Option<Rest>,
+    /// Arc lengths where the mesh must have a node (e.g. the ends of a load's interval),
+    /// besides the joints and the point loads, which place their own; not for a polyline.
+    pub nodes_at: Vec<f64>,
+    /// The largest edge length h: each piece between nodes that must be there gets
+    /// ceil(length / h) equal edges, and `n_edges` is ignored; None: `n_edges`.
+    pub max_edge_length: Option<f64>,
+}
+
+impl RodSpec {
+    /// A rod of the network's default material and rest state, meshed by `n_edges`.
+    pub fn new(name: impl Into<String>, curve: Curve, n_edges: usize) -> Self {
+        RodSpec {
+            name: name.into(),
+            curve,
+            n_edges,
+            material: None,
+            rest: None,
+            nodes_at: vec![],
+            max_edge_length: None,
+        }
+    }
+}
+
+/// Where on its rod a point load acts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RodPoint {
+    /// At s = 0.
+    Start,
+    /// At s = L.
+    End,
+    /// At arc length s (a node is placed there; on a polyline s must be one of its points).
+    At(f64),
 }
 
 /// A support at one end of a rod: fixed translation components, a rotation condition, and
@@ -99,13 +131,13 @@ pub struct SupportSpec {
     pub rotate: Vector3<f64>,
 }
 
-/// A dead point force at one end of a rod.
+/// A dead point force on a rod.
 #[derive(Clone, Debug)]
 pub struct LoadSpec {
     /// The loaded rod (index in `Network::rods`).
     pub rod: usize,
-    /// Which end: false the start (s = 0), true the end (s = L).
-    pub at_end: bool,
+    /// Where on the rod: an end or an arc length.
+    pub at: RodPoint,
     /// The force at lambda = 1, in world axes and units of force, applied as lambda times it
     /// (potential -lambda F.x).
     pub force: Vector3<f64>,
@@ -194,7 +226,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let stencils = stencils::stencils(&mesh, &b.attach_at);
     let u = unknowns::unknowns(&mesh, &b.bodies, &supports.prescribed_mask);
     let constraints = conditions::constraints(net, &mesh, &u.is_free, &supports);
-    let loads = conditions::loads(net, &mesh);
+    let loads = conditions::loads(net, &mesh)?;
 
     let nodes::Mesh {
         x,

@@ -4,7 +4,7 @@
 //! and the edges with their initial material frames (the curve's directors at
 //! the edge midpoints, made normal to the chord).
 
-use super::{BuildError, Network, RodSpec};
+use super::{BuildError, Network, RodPoint, RodSpec};
 use crate::geometry::curves::{frame_from, Curve};
 use crate::structure::{Edge, Rod};
 use nalgebra::{Matrix3, Vector3};
@@ -48,8 +48,10 @@ impl Mesh {
     }
 }
 
-/// Node arc lengths of a rod: cut at `cuts`, N edges shared out by length.
-fn node_arc_lengths(len: f64, n_edges: usize, cuts: &[f64]) -> Vec<f64> {
+/// Node arc lengths of a rod: cut at `cuts`, then N edges shared out by
+/// length (at least one per piece), or with `max_edge` each piece cut into
+/// ceil(piece / max_edge) equal edges.
+fn node_arc_lengths(len: f64, n_edges: usize, max_edge: Option<f64>, cuts: &[f64]) -> Vec<f64> {
     let mut br: Vec<f64> = vec![0.0, len];
     for &c in cuts {
         if c > 1e-12 * len && c < len * (1.0 - 1e-12) {
@@ -60,7 +62,10 @@ fn node_arc_lengths(len: f64, n_edges: usize, cuts: &[f64]) -> Vec<f64> {
     br.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * len);
     let mut s = vec![0.0];
     for w in br.windows(2) {
-        let k = ((n_edges as f64 * (w[1] - w[0]) / len).round() as usize).max(1);
+        let k = match max_edge {
+            Some(h) => (((w[1] - w[0]) / h) * (1.0 - 1e-12)).ceil().max(1.0) as usize,
+            None => ((n_edges as f64 * (w[1] - w[0]) / len).round() as usize).max(1),
+        };
         for j in 1..=k {
             s.push(w[0] + (w[1] - w[0]) * j as f64 / k as f64);
         }
@@ -69,7 +74,7 @@ fn node_arc_lengths(len: f64, n_edges: usize, cuts: &[f64]) -> Vec<f64> {
 }
 
 /// Index of the node at arc length `s` (nodes include every cut).
-fn node_at(s_nodes: &[f64], s: f64) -> usize {
+pub(super) fn node_at(s_nodes: &[f64], s: f64) -> usize {
     s_nodes
         .iter()
         .enumerate()
@@ -98,8 +103,18 @@ fn rod_nodes(net: &Network) -> (Vec<Vector3<f64>>, Vec<Rod>) {
                     .joints
                     .iter()
                     .flat_map(|j| (0..2).filter(move |&k| j.rods[k] == r).map(move |k| j.s[k]))
+                    .chain(
+                        net.loads
+                            .iter()
+                            .filter(|l| l.rod == r)
+                            .filter_map(|l| match l.at {
+                                RodPoint::At(s) => Some(s),
+                                _ => None,
+                            }),
+                    )
+                    .chain(spec.nodes_at.iter().copied())
                     .collect();
-                let s = node_arc_lengths(len, spec.n_edges, &cuts);
+                let s = node_arc_lengths(len, spec.n_edges, spec.max_edge_length, &cuts);
                 let p = c.sample(&s);
                 (s, p)
             }
