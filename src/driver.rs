@@ -134,7 +134,7 @@ pub fn solve_problem(
         length: s.reference_length,
         reference_stiffness: s.reference_stiffness,
         steps: vec![],
-        final_state: results::final_out(s, &pb.state, &[], &[]),
+        final_state: results::final_out(s, &pb.state, &[], &[], &[]),
         statistics: Statistics {
             unknowns: sys.n_unknowns(),
             constraints: s.constraints.len(),
@@ -159,10 +159,20 @@ pub fn solve_problem(
         let go_on = observer(&so).is_continue();
         results.steps.push(so);
         results.statistics.seconds = t0.elapsed().as_secs_f64();
-        last_reactions = Some((rec.end_forces.clone(), rec.joint_reactions.clone()));
+        last_reactions = Some((
+            rec.end_forces.clone(),
+            rec.joint_reactions.clone(),
+            rec.internal_forces.clone(),
+        ));
         if let (Some(dir), Some(f)) = (out, file.as_mut()) {
             // the file written after every step carries that step's final state
-            results.final_state = results::final_out(s, st, &rec.end_forces, &rec.joint_reactions);
+            results.final_state = results::final_out(
+                s,
+                st,
+                &rec.end_forces,
+                &rec.joint_reactions,
+                &rec.internal_forces,
+            );
             let written = f.write(&mut results).and_then(|_| {
                 if states {
                     crate::vtk::write_step(dir, results.steps.len(), s, st)
@@ -180,8 +190,9 @@ pub fn solve_problem(
     if let Some(e) = io_error {
         return Err(RunError::Io(e));
     }
-    if let Some((end_forces, joint_reactions)) = &last_reactions {
-        results.final_state = results::final_out(s, &outcome.state, end_forces, joint_reactions);
+    if let Some((end_forces, joint_reactions, internal)) = &last_reactions {
+        results.final_state =
+            results::final_out(s, &outcome.state, end_forces, joint_reactions, internal);
     }
     results.statistics.symbolic_factorizations = outcome.symbolic_factorizations;
     results.statistics.numeric_factorizations = sys.numeric_factorizations();

@@ -215,3 +215,51 @@ pub fn inextensibility_violation(s: &Structure, st: &State) -> f64 {
         .map(|e| ((st.x[e.head] - st.x[e.tail]).norm() - e.rest_length).abs() / e.rest_length)
         .fold(0.0, f64::max)
 }
+
+/// The internal force of every rod along every edge, in world axes: n_k, the
+/// force that the part beyond edge k (larger arc length) exerts on the part
+/// before it, so that n' + f = 0 for an external load f per length and a tip
+/// force P gives n = P. The rod's own terms (its stencils, its edges'
+/// inextensibility with their multipliers) put the force F_j = -(g_j + sum
+/// mu dc/dx_j) on node j; internal forces among the nodes beyond the cut
+/// cancel, so n_k = sum_(j > k) (g_j + sum mu dc/dx_j), the suffix sums of
+/// the rod's own gradient (`rod_gradients`) with its constraint forces.
+pub fn internal_forces(
+    s: &Structure,
+    st: &State,
+    ev: &Evaluation,
+    grads: &[Vec<f64>],
+) -> Vec<Vec<[f64; 3]>> {
+    let edge_constraint = crate::structure::constraints::of_edges(s);
+    s.rods
+        .iter()
+        .enumerate()
+        .map(|(r, rod)| {
+            let g = &grads[r];
+            let mut f: Vec<Vector3<f64>> = rod
+                .points
+                .iter()
+                .map(|&p| Vector3::from_fn(|k, _| g[s.dofs.pos(p, k)]))
+                .collect();
+            for (k, &e) in rod.edges.iter().enumerate() {
+                let Some(j) = edge_constraint[e] else {
+                    continue;
+                };
+                let (cev, mu) = (&ev.constraints[j], st.multipliers[j]);
+                for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
+                    if d < 3 * s.n_points {
+                        let node = if d / 3 == rod.points[k] { k } else { k + 1 };
+                        f[node][d % 3] += mu * a;
+                    }
+                }
+            }
+            let mut n = vec![[0.0; 3]; rod.edges.len()];
+            let mut acc = Vector3::zeros();
+            for k in (0..rod.edges.len()).rev() {
+                acc += f[k + 1];
+                n[k] = [acc[0], acc[1], acc[2]];
+            }
+            n
+        })
+        .collect()
+}

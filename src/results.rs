@@ -210,6 +210,18 @@ pub struct RodOut {
     pub m3: Vec<f64>,
     /// The rod's end force as in `steps[].end_force` (zeros before the first step).
     pub end_force: [f64; 3],
+    /// Internal force n at each sample (world axes): the force that the part of the rod
+    /// beyond the sample exerts on the part before it (the mean of the forces in the
+    /// sample's two edges; empty before the first step).
+    pub n: Vec<[f64; 3]>,
+    /// Internal moment m = M1 d1 + M2 d2 + M3 d3 at each sample (world axes), the moment the
+    /// part beyond exerts on the part before.
+    pub m: Vec<[f64; 3]>,
+    /// n in the material frame at each sample: (n.d1, n.d2, n.d3), n.d3 the axial force
+    /// (tension positive); empty before the first step.
+    pub n_material: Vec<[f64; 3]>,
+    /// m in the material frame: (M1, M2, M3), the same as `m1`, `m2`, `m3`.
+    pub m_material: Vec<[f64; 3]>,
 }
 
 impl Results {
@@ -297,12 +309,54 @@ pub fn step_out(s: &Structure, st: &State, drive: Drive, rec: &StepRecord) -> St
     }
 }
 
+/// At every sample of rod r (its stencils in order): the internal force n
+/// (world; the mean of its edges' forces `edge_forces`, empty if not given),
+/// n in the material frame, and the moment m = sum M_i d_i in world axes. The
+/// frame is the sample's side A: the strains are the rotation vector of
+/// A^T B, whose components are the same in A and B.
+#[allow(clippy::type_complexity)]
+fn sample_forces(
+    s: &Structure,
+    st: &State,
+    r: usize,
+    moments: &[[f64; 3]],
+    edge_forces: Option<&Vec<[f64; 3]>>,
+) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    use crate::structure::FrameSource;
+    let rod = &s.rods[r];
+    let local = |e: usize| rod.edges.iter().position(|&x| x == e);
+    let (mut n, mut nm, mut m) = (vec![], vec![], vec![]);
+    for (stc, mom) in s.stencils.iter().filter(|x| x.rod == r).zip(moments) {
+        let d = st.frame_data(s, &stc.a).current_frame();
+        m.push(std::array::from_fn(|k| {
+            (0..3).map(|i| mom[i] * d[i][k]).sum::<f64>()
+        }));
+        let Some(forces) = edge_forces else { continue };
+        let sides: Vec<[f64; 3]> = [&stc.a, &stc.b]
+            .iter()
+            .filter_map(|side| match side {
+                FrameSource::Edge(e) => local(*e).map(|k| forces[k]),
+                _ => None,
+            })
+            .collect();
+        let mean: [f64; 3] = std::array::from_fn(|k| {
+            sides.iter().map(|f| f[k]).sum::<f64>() / sides.len().max(1) as f64
+        });
+        nm.push(std::array::from_fn(|i| {
+            (0..3).map(|k| mean[k] * d[i][k]).sum::<f64>()
+        }));
+        n.push(mean);
+    }
+    (n, nm, m)
+}
+
 /// The configuration and strains of every rod in a state.
 pub fn final_out(
     s: &Structure,
     st: &State,
     end_forces: &[[f64; 3]],
     joint_reactions: &[[[f64; 6]; 2]],
+    internal_forces: &[Vec<[f64; 3]>],
 ) -> FinalOut {
     let rods = s
         .rods
@@ -321,6 +375,7 @@ pub fn final_out(
                 .zip(&rest)
                 .map(|(x, r0)| s.materials[r].moments(x.1, r0))
                 .collect();
+            let (n, n_material, m) = sample_forces(s, st, r, &moments, internal_forces.get(r));
             RodOut {
                 name: rod.name.clone(),
                 s: rod.s_nodes.clone(),
@@ -337,6 +392,10 @@ pub fn final_out(
                 m2: moments.iter().map(|m| m[1]).collect(),
                 m3: moments.iter().map(|m| m[2]).collect(),
                 end_force: end_forces.get(r).copied().unwrap_or([0.0; 3]),
+                n,
+                m,
+                n_material,
+                m_material: moments.clone(),
             }
         })
         .collect();

@@ -162,3 +162,94 @@ fn bad_loads_at_arc_lengths_are_rejected_with_their_path() {
     assert_eq!(e.at, "loads[0].s", "{e}");
     assert!(rodnet::parse(poly.replace("0.4", "0.5").as_bytes()).is_ok());
 }
+
+/// final.rods[].n and .m on a cantilever under a tip force P (large
+/// deflection, |P| L^2/B = 2) and a uniform load q on [0.5, 1]: the discrete
+/// statics give n exactly (per edge, P plus the lumped load on the nodes
+/// beyond it; at a sample, the mean of its two edges), to the residual; m = M_i d_i equals the moment of the loads beyond about the
+/// sample's point to O(h^2), and n_material.d3 is the axial force.
+#[test]
+fn internal_forces_and_moments_balance_the_loads_beyond() {
+    let (p, q) = ([0.0, 0.5, -2.0], [0.0, 0.0, -1.0]);
+    let loads = format!(
+        r#"{{"rod": "A", "end": "end", "force": [{}, {}, {}]}},
+           {{"rod": "A", "distributed": [{}, {}, {}], "from": 0.5}}"#,
+        p[0], p[1], p[2], q[0], q[1], q[2]
+    );
+    let mut moment_errs = vec![];
+    for h in [1.0 / 16.0, 1.0 / 32.0, 1.0 / 64.0] {
+        let r = solve(&cantilever(&loads, h, 10));
+        assert_eq!(r.status, "complete", "{:?}", r.failure);
+        let rod = &r.final_state.rods[0];
+        let x = &rod.positions;
+        let tip = *x.last().unwrap();
+        let mut worst_m: f64 = 0.0;
+        for (k, &sk) in rod.s_curv.iter().enumerate() {
+            // the node of this sample (interior samples: node k + 1)
+            let j = rod.s.iter().position(|&v| (v - sk).abs() < 1e-12).unwrap();
+            // the discrete force in edge e: P and the lumped load on the nodes beyond
+            // it (the loaded edges beyond, and half of e itself if loaded)
+            let loaded = |e: usize| 0.5 * (rod.s[e] + rod.s[e + 1]) > 0.5;
+            let len = |e: usize| rod.s[e + 1] - rod.s[e];
+            let edge_force = |e: usize| -> f64 {
+                let beyond: f64 = (e + 1..rod.s.len() - 1)
+                    .filter(|&f| loaded(f))
+                    .map(len)
+                    .sum();
+                beyond + if loaded(e) { 0.5 * len(e) } else { 0.0 }
+            };
+            // the clamp's sample has one edge (its other side is the support's body)
+            let w = if j == 0 {
+                edge_force(0)
+            } else {
+                0.5 * (edge_force(j - 1) + edge_force(j))
+            };
+            let n: Vec<f64> = (0..3).map(|i| p[i] + q[i] * w).collect();
+            for i in 0..3 {
+                assert!(
+                    (rod.n[k][i] - n[i]).abs() <= 1e-8,
+                    "sample {k}: n {:?} vs {n:?}",
+                    rod.n[k]
+                );
+            }
+            // the moment of the loads beyond the node about it: the tip force and
+            // the lumped distributed load at the nodes beyond
+            let cross = |a: [f64; 3], b: [f64; 3]| {
+                [
+                    a[1] * b[2] - a[2] * b[1],
+                    a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0],
+                ]
+            };
+            let arm = |y: [f64; 3]| [y[0] - x[j][0], y[1] - x[j][1], y[2] - x[j][2]];
+            let mut m = cross(arm(tip), p);
+            for jj in j + 1..x.len() {
+                // lumped share of node jj: half of each loaded edge at it
+                let mut w = 0.0;
+                for (a, b) in [(jj - 1, jj), (jj, jj + 1)] {
+                    if b < x.len() && 0.5 * (rod.s[a] + rod.s[b]) > 0.5 {
+                        w += 0.5 * (rod.s[b] - rod.s[a]);
+                    }
+                }
+                let c = cross(arm(x[jj]), [q[0] * w, q[1] * w, q[2] * w]);
+                for i in 0..3 {
+                    m[i] += c[i];
+                }
+            }
+            for i in 0..3 {
+                worst_m = worst_m.max((rod.m[k][i] - m[i]).abs());
+            }
+            // the axial force: n along the tangent of the sample's side A, edge j - 1
+            if j > 0 {
+                let t: Vec<f64> = (0..3).map(|i| x[j][i] - x[j - 1][i]).collect();
+                let tn = t.iter().map(|v| v * v).sum::<f64>().sqrt();
+                let axial = (0..3).map(|i| rod.n[k][i] * t[i] / tn).sum::<f64>();
+                assert!((rod.n_material[k][2] - axial).abs() <= 1e-9, "{axial}");
+            }
+        }
+        moment_errs.push(worst_m);
+    }
+    eprintln!("largest moment error at h = 1/16, 1/32, 1/64: {moment_errs:?}");
+    // the residual tolerance 1e-10 in units of B/L (|m| ~ 2 B/L here)
+    assert!(moment_errs.iter().all(|&e| e <= 1e-9), "{moment_errs:?}");
+}

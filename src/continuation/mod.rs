@@ -168,6 +168,9 @@ pub struct StepRecord {
     pub end_forces: Vec<[f64; 3]>,
     /// Per joint, per rod: force and moment the joint exerts on the rod.
     pub joint_reactions: Vec<[[f64; 6]; 2]>,
+    /// Per rod, per edge: the internal force n (world axes) that the part beyond
+    /// the edge exerts on the part before it (`response::internal_forces`).
+    pub internal_forces: Vec<Vec<[f64; 3]>>,
     /// The saddle this step left (`on_saddle: leave`), None otherwise.
     pub left_saddle: Option<LeftSaddle>,
     /// Wall-clock time of the step, all attempts and the record included, in seconds.

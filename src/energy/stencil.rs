@@ -118,6 +118,12 @@ impl FrameData {
         }
     }
 
+    /// The frame (d1, d2, d3) at the current values (the columns of the material frame).
+    pub fn current_frame(&self) -> [Vector3<f64>; 3] {
+        let f = self.frame(&self.values());
+        f.map(|d| Vector3::new(d.0[0], d.0[1], d.0[2]))
+    }
+
     /// The frame (d1, d2, d3) as a function of the local variables v.
     pub fn frame<T: Scalar>(&self, v: &[T]) -> [V3<T>; 3] {
         match self {

@@ -61,7 +61,7 @@ fn run_scene(name: &str, scene: &Scene, dir: &Path) -> Result<figures::Run, Stri
     use std::io::IsTerminal;
     let pb = driver::problem(scene).map_err(|e| e.to_string())?;
     let no_reactions = vec![[[0.0; 6]; 2]; pb.structure.joints.len()];
-    let initial = crate::results::final_out(&pb.structure, &pb.state, &[], &no_reactions);
+    let initial = crate::results::final_out(&pb.structure, &pb.state, &[], &no_reactions, &[]);
     let terminal = std::io::stderr().is_terminal();
     let bar = indicatif::ProgressBar::new(scene.continuation.steps as u64);
     if terminal {
