@@ -232,12 +232,12 @@ fn internal_forces_and_moments_balance_the_loads_beyond() {
                     }
                 }
                 let c = cross(arm(x[jj]), [q[0] * w, q[1] * w, q[2] * w]);
-                for i in 0..3 {
-                    m[i] += c[i];
+                for (a, b) in m.iter_mut().zip(c) {
+                    *a += b;
                 }
             }
-            for i in 0..3 {
-                worst_m = worst_m.max((rod.m[k][i] - m[i]).abs());
+            for (a, b) in rod.m[k].iter().zip(&m) {
+                worst_m = worst_m.max((a - b).abs());
             }
             // the axial force: n along the tangent of the sample's side A, edge j - 1
             if j > 0 {
