@@ -256,3 +256,78 @@ fn bad_materials_and_gravity_are_rejected_with_their_path() {
     let e = rodnet::parse(direct.as_bytes()).unwrap_err();
     assert_eq!(e.at, "materials.steel.density", "{e}");
 }
+
+/// Four radial cantilevers under the quarter turn about e3 (clamped at r = 1,
+/// free at r = 0.2), of a named material from E and a rectangle, each with a
+/// point force at s = 0.35 (P L^2/B1 = 0.64; a node placed there,
+/// `edge_length` mesh): with
+/// `symmetry: use` the cell is used (two symbolic analyses: the structure's
+/// and the cell's) and the results equal `symmetry: ignore`'s to 1e-10; one
+/// rod of another material breaks the symmetry, and the cell is not used.
+#[test]
+fn the_symmetry_cell_knows_materials_and_interior_loads() {
+    let scene = |symmetry: &str, odd: bool| {
+        let rods: Vec<String> = (0..4)
+            .map(|i| {
+                let a = std::f64::consts::FRAC_PI_2 * i as f64;
+                let (c, s) = (a.cos(), a.sin());
+                let m = if odd && i == 3 { "brass" } else { "steel" };
+                format!(
+                    r#"{{"name": "R{i}", "material": "{m}", "shape": {{"straight": {{"from": [{}, {}, 0], "to": [{}, {}, 0]}}}}}}"#,
+                    c, s, 0.2 * c, 0.2 * s
+                )
+            })
+            .collect();
+        let supports: Vec<String> = (0..4)
+            .map(|i| format!(r#"{{"rod": "R{i}", "end": "start", "translation": "fixed", "rotation": "clamped"}}"#))
+            .collect();
+        let loads: Vec<String> = (0..4)
+            .map(|i| format!(r#"{{"rod": "R{i}", "s": 0.35, "force": [0, 0, -0.005]}}"#))
+            .collect();
+        format!(
+            r#"{{"materials": {{
+      "steel": {{"kind": "kirchhoff", "E": 200, "poisson": 0.3, "section": {{"rectangle": {{"width": 0.3, "thickness": 0.1}}}}, "rest": "straight"}},
+      "brass": {{"kind": "kirchhoff", "E": 100, "poisson": 0.34, "section": {{"rectangle": {{"width": 0.3, "thickness": 0.1}}}}, "rest": "straight"}}}},
+  "rods": [{}], "supports": [{}], "loads": [{}],
+  "mesh": {{"edge_length": 0.05}}, "continuation": {{"steps": 4}}, "solver": {{"symmetry": "{symmetry}"}}}}"#,
+            rods.join(", "),
+            supports.join(", "),
+            loads.join(", ")
+        )
+    };
+    for odd in [false, true] {
+        let used = solve(&scene("use", odd));
+        let whole = solve(&scene("ignore", odd));
+        assert_eq!(used.status, "complete", "{:?}", used.failure);
+        assert_eq!(whole.status, "complete", "{:?}", whole.failure);
+        let analyses = if odd { 1 } else { 2 };
+        assert_eq!(
+            used.statistics.symbolic_factorizations, analyses,
+            "odd = {odd}"
+        );
+        assert_eq!(whole.statistics.symbolic_factorizations, 1);
+        for (a, b) in used.steps.iter().zip(&whole.steps) {
+            assert!(
+                (a.energy - b.energy).abs() <= 1e-10 * b.energy,
+                "{} vs {}",
+                a.energy,
+                b.energy
+            );
+            assert_eq!(a.negative_eigenvalues, b.negative_eigenvalues);
+        }
+        for (ra, rb) in used.final_state.rods.iter().zip(&whole.final_state.rods) {
+            for (p, q) in ra.positions.iter().zip(&rb.positions) {
+                for k in 0..3 {
+                    assert!((p[k] - q[k]).abs() <= 1e-10, "{} {p:?} vs {q:?}", ra.name);
+                }
+            }
+        }
+        // the tips sink (the load bends the rods), brass more than steel
+        let sink =
+            |r: &rodnet::Results, i: usize| -r.final_state.rods[i].positions.last().unwrap()[2];
+        assert!(sink(&used, 0) > 1e-3);
+        if odd {
+            assert!(sink(&used, 3) > 1.5 * sink(&used, 0));
+        }
+    }
+}
