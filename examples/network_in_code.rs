@@ -38,6 +38,7 @@ fn clamp(rod: usize, at_end: bool, moves: [f64; 3]) -> SupportSpec {
     SupportSpec {
         rod,
         at_end,
+        s: None,
         fixed: [true; 3],
         rotation: RotationBc::Clamped,
         moves: Vector3::from(moves),

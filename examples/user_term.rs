@@ -62,6 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let support = |at_end: bool, fixed: [bool; 3]| SupportSpec {
         rod: 0,
         at_end,
+        s: None,
         fixed,
         rotation: RotationBc::Clamped,
         moves: Vector3::zeros(),

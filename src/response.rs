@@ -13,8 +13,12 @@ use nalgebra::Vector3;
 pub struct Reaction {
     /// The name of the supported rod.
     pub rod: String,
-    /// Which end of the rod is supported: "start" (s = 0) or "end" (s = L).
+    /// Which end of the rod is supported: "start" (s = 0) or "end" (s = L), or
+    /// "interior" for a support at arc length `s`.
     pub end: &'static str,
+    /// The arc length of an interior support.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub s: Option<f64>,
     /// R_k = dL/dx_k on each prescribed coordinate of the support point (L the
     /// Lagrangian Pi + mu.c), 0 on a free one; units of force (B per length^2).
     pub force: [f64; 3],
@@ -47,7 +51,12 @@ pub fn reactions(s: &Structure, st: &State, g: &[f64]) -> Vec<Reaction> {
             }
             Reaction {
                 rod: s.rods[sp.rod].name.clone(),
-                end: if sp.at_end { "end" } else { "start" },
+                end: match (sp.s, sp.at_end) {
+                    (Some(_), _) => "interior",
+                    (None, true) => "end",
+                    (None, false) => "start",
+                },
+                s: sp.s,
                 force: f,
                 moment: [m[0], m[1], m[2]],
             }

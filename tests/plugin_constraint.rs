@@ -48,6 +48,7 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
         supports: vec![SupportSpec {
             rod: 0,
             at_end: false,
+            s: None,
             fixed: [true; 3],
             rotation: RotationBc::Clamped,
             moves: Vector3::zeros(),

@@ -489,6 +489,7 @@ mod tests {
             SupportSpec {
                 rod: 0,
                 at_end: false,
+                s: None,
                 fixed: [true; 3],
                 rotation: RotationBc::Clamped,
                 moves: Vector3::zeros(),
@@ -497,6 +498,7 @@ mod tests {
             SupportSpec {
                 rod: 0,
                 at_end: true,
+                s: None,
                 fixed: [false, true, true],
                 rotation: RotationBc::AboutD2,
                 moves: Vector3::zeros(),

@@ -14,7 +14,7 @@ use super::error::SceneError;
 use super::format::*;
 use crate::geometry::curves::Curve;
 use crate::structure::build::{
-    build_network, JointKind as BuildJoint, JointSpec, Network, RodSpec, RotationBc, SupportSpec,
+    build_network, JointKind as BuildJoint, JointSpec, Network, RodSpec, SupportSpec,
 };
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
@@ -120,17 +120,14 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
     }
     let (xy_fixed, rotation) = end_conditions(scene.boundary.as_ref().expect("validated"));
     let h1 = target_height(a, &scene.continuation);
-    let rot = match rotation {
-        RotationDef::Clamped => RotationBc::Clamped,
-        RotationDef::AboutD2 => RotationBc::AboutD2,
-        RotationDef::Free => RotationBc::Free,
-    };
+    let rot = super::build::rotation_bc(rotation);
     let mut supports = Vec::new();
     for r in 0..rods.len() {
         for at_end in [false, true] {
             supports.push(SupportSpec {
                 rod: r,
                 at_end,
+                s: None,
                 fixed: [xy_fixed, xy_fixed, true],
                 rotation: rot,
                 moves: if at_end {

@@ -20,6 +20,16 @@ fn v3(a: &[f64; 3]) -> Vector3<f64> {
 /// None: the whole rod).
 type Distributed = (usize, Vector3<f64>, Option<(f64, f64)>);
 
+/// A support's rotation condition as the build's.
+pub fn rotation_bc(r: RotationDef) -> RotationBc {
+    match r {
+        RotationDef::Clamped => RotationBc::Clamped,
+        RotationDef::AboutD2 => RotationBc::AboutD2,
+        RotationDef::Free => RotationBc::Free,
+        RotationDef::TorsionLocked => RotationBc::TorsionLocked,
+    }
+}
+
 /// The centre line of an explicit rod.
 pub fn curve(r: &RodDef) -> Curve {
     match &r.shape {
@@ -118,13 +128,10 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         .iter()
         .map(|sp| SupportSpec {
             rod: index(&sp.rod),
-            at_end: sp.end == End::End,
+            at_end: sp.end == Some(End::End),
+            s: sp.s,
             fixed: sp.translation.fixed(),
-            rotation: match sp.rotation {
-                RotationDef::Clamped => RotationBc::Clamped,
-                RotationDef::AboutD2 => RotationBc::AboutD2,
-                RotationDef::Free => RotationBc::Free,
-            },
+            rotation: rotation_bc(sp.rotation),
             moves: sp.moves.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
             rotate: sp.rotate.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
         })
@@ -212,7 +219,10 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
 /// redundant with the supports (a singular system), so that is rejected too.
 fn check_end_distances(rods: &[RodSpec], sup: &[SupportSpec]) -> Result<(), SceneError> {
     for (r, spec) in rods.iter().enumerate() {
-        let at = |end: bool| sup.iter().position(|s| s.rod == r && s.at_end == end);
+        let at = |end: bool| {
+            sup.iter()
+                .position(|s| s.rod == r && s.s.is_none() && s.at_end == end)
+        };
         let (Some(i0), Some(i1)) = (at(false), at(true)) else {
             continue;
         };

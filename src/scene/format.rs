@@ -268,6 +268,12 @@ pub enum RotationDef {
     AboutD2,
     /// Any rotation: the end frame is not held (a support's `rotate` then has no effect).
     Free,
+    /// Bending free, twist about the tangent fixed (the 3D pinned end of a column), by a
+    /// swing-twist split: the end frame is the parallel transport of its initial frame from
+    /// the initial tangent to the current one, with no rotation about the tangent after it
+    /// (exact for any swing below pi). At a rod end that is not a joint.
+    #[serde(rename = "torsion_locked")]
+    TorsionLocked,
 }
 
 /// A support at one end of an explicit rod: the translations and rotations it holds and
@@ -279,8 +285,13 @@ pub enum RotationDef {
 pub struct SupportDef {
     /// Name of the supported rod.
     pub rod: String,
-    /// The supported end: `start` (s = 0) or `end` (s = L).
-    pub end: End,
+    /// The supported end: `start` (s = 0) or `end` (s = L); or give `s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end: Option<End>,
+    /// Instead of `end`: an interior support at this arc length (a node is placed there;
+    /// on a polyline one of its points), holding translations only (`rotation`: `free`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub s: Option<f64>,
     /// World components of the end point that are held, at the initial position plus lambda
     /// times `move` (`move` has no effect on the free ones): `fixed`, `free` or a list.
     pub translation: Translation,

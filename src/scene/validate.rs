@@ -214,6 +214,33 @@ fn validate_section(at: &str, s: &SectionDef) -> R {
     }
 }
 
+/// A polyline keeps its points: a load or support at arc length s on one
+/// must sit on one of them (to 1e-9 L).
+fn on_a_point(at: &str, rod: &RodDef, sv: f64, len: f64) -> R {
+    let Shape::Polyline(p) = &rod.shape else {
+        return Ok(());
+    };
+    let mut acc = 0.0;
+    let mut at_point = sv.abs() <= 1e-9 * len;
+    for w in p.windows(2) {
+        acc += (0..3)
+            .map(|k| (w[1][k] - w[0][k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        at_point |= (acc - sv).abs() <= 1e-9 * len;
+    }
+    if at_point {
+        return Ok(());
+    }
+    err(
+        at,
+        format!(
+            "rod {:?} is a polyline, which keeps its points: use one of their arc lengths, not s = {sv}",
+            rod.name
+        ),
+    )
+}
+
 fn mesh_size(at: &str, v: Option<usize>) -> Result<usize, SceneError> {
     match v {
         None => Err(SceneError::new(at, "missing field")),
@@ -556,13 +583,64 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             .ok_or_else(|| SceneError::new(at, format!("unknown rod {name:?}")))
     };
     let mut ends = HashSet::new();
+    let mut interior: Vec<(usize, f64)> = Vec::new();
     for (i, sp) in s.supports.iter().enumerate() {
         let at = format!("supports[{i}]");
         let r = find(format!("{at}.rod"), &sp.rod)?;
-        if !ends.insert((r, sp.end)) {
+        match (sp.end, sp.s) {
+            (Some(_), Some(_)) => return err(format!("{at}.s"), "give `end` or `s`, not both"),
+            (None, None) => {
+                return err(
+                    format!("{at}.end"),
+                    "missing field: the supported end, or `s`",
+                )
+            }
+            (Some(end), None) => {
+                if !ends.insert((r, end)) {
+                    return err(
+                        format!("{at}.end"),
+                        format!("rod {:?} already has a support at this end", sp.rod),
+                    );
+                }
+            }
+            (None, Some(sv)) => {
+                let len = lengths[r];
+                finite(&format!("{at}.s"), sv)?;
+                if sv <= 1e-12 * len || sv >= len * (1.0 - 1e-12) {
+                    return err(
+                        format!("{at}.s"),
+                        format!("expected an interior arc length in (0, L) = (0, {len}), got {sv} (use `end` at an end)"),
+                    );
+                }
+                on_a_point(&format!("{at}.s"), &rods[r], sv, len)?;
+                if interior
+                    .iter()
+                    .any(|&(q, t)| q == r && (t - sv).abs() <= 1e-9 * len)
+                {
+                    return err(
+                        format!("{at}.s"),
+                        format!("rod {:?} already has a support at s = {sv}", sp.rod),
+                    );
+                }
+                interior.push((r, sv));
+                if sp.rotation != RotationDef::Free {
+                    return err(
+                        format!("{at}.rotation"),
+                        "an interior support holds translations only: rotation must be \"free\"",
+                    );
+                }
+                if sp.rotate.is_some() {
+                    return err(
+                        format!("{at}.rotate"),
+                        "an interior support holds no rotation to turn",
+                    );
+                }
+            }
+        }
+        if sp.rotation == RotationDef::TorsionLocked && sp.rotate.is_some() {
             return err(
-                format!("{at}.end"),
-                format!("rod {:?} already has a support at this end", sp.rod),
+                format!("{at}.rotate"),
+                "a torsion_locked end holds no frame to turn",
             );
         }
         if let Some(m) = &sp.moves {
@@ -626,21 +704,7 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                 match ld.s {
                     Some(sv) => {
                         within("s", sv)?;
-                        // a polyline keeps its points: a load at s must sit on one
-                        if let Shape::Polyline(p) = &rods[r].shape {
-                            let mut acc = 0.0;
-                            let mut at_point = sv.abs() <= 1e-9 * len;
-                            for w in p.windows(2) {
-                                acc += (0..3).map(|k| (w[1][k] - w[0][k]).powi(2)).sum::<f64>().sqrt();
-                                at_point |= (acc - sv).abs() <= 1e-9 * len;
-                            }
-                            if !at_point {
-                                return err(
-                                    format!("{at}.s"),
-                                    format!("rod {rod:?} is a polyline, which keeps its points: load it at one of their arc lengths, not s = {sv}"),
-                                );
-                            }
-                        }
+                        on_a_point(&format!("{at}.s"), &rods[r], sv, len)?;
                     }
                     None if ld.end.is_none() => {
                         return err(format!("{at}.end"), "a force needs its place: `end` or `s`")

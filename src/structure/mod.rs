@@ -144,8 +144,10 @@ pub struct Load {
 pub struct SupportInfo {
     /// The supported rod (the first support's, when several rods share the point).
     pub rod: usize,
-    /// Which end of the rod: false its start (s = 0), true its end (s = L).
+    /// Which end of the rod: false its start (s = 0), true its end (s = L); see `s`.
     pub at_end: bool,
+    /// The arc length of an interior support (None: at `at_end`).
+    pub s: Option<f64>,
     /// The supported point, where the reaction force acts.
     pub point: usize,
     /// The body whose rotation the support constrains (where its reaction moment acts), or None for
@@ -213,6 +215,9 @@ pub struct Structure {
     /// A cyclic symmetry of the structure and its initial state, with the cell
     /// Newton solves on while the state stays symmetric (`symmetry`).
     pub symmetry: Option<Box<symmetry::SymmetryCell>>,
+    /// Per edge: whether its reference frame stays at its initial frame (never transported:
+    /// the end edge of a `torsion_locked` support, whose material angle is held at 0).
+    pub frozen_reference: Vec<bool>,
     /// Energy terms added to the built structure ([`Structure::add_term`]),
     /// beyond its stencils and point loads.
     pub terms: Vec<Arc<dyn EnergyTerm>>,

@@ -138,6 +138,9 @@ impl State {
     /// Transport every edge's reference frame to its current tangent.
     pub fn transport_references(&mut self, s: &Structure) {
         for (e, ed) in s.edges.iter().enumerate() {
+            if s.frozen_reference[e] {
+                continue;
+            }
             let t = (self.x[ed.head] - self.x[ed.tail]).normalize();
             let u = transport_f64(&self.t_ref[e], &t, &self.u_ref[e]);
             self.u_ref[e] = (u - t * t.dot(&u)).normalize();

@@ -356,6 +356,10 @@ impl SymmetryCell {
     /// size), so that the cell and the whole
     /// structure pose the same problem.
     pub fn new(s: &mut Structure, sym: Symmetry) -> Option<SymmetryCell> {
+        // a torsion-locked end's frozen reference is not part of the check: no cell
+        if s.frozen_reference.iter().any(|&f| f) {
+            return None;
+        }
         let k = sym.order;
         let point_orbit = orbits(&sym.point, k)?;
         let edge_orbit = orbits(&sym.edge, k)?;

@@ -26,6 +26,9 @@ pub(super) struct Supports {
     /// Per full position DOF: its prescribed displacement at lambda = 1, if fixed.
     pub prescribed_mask: Vec<Option<f64>>,
     pub info: Vec<SupportInfo>,
+    /// Edges whose twist is locked (`RotationBc::TorsionLocked`): material angle held, reference
+    /// frame frozen at the initial frame.
+    pub twist_locked: Vec<usize>,
 }
 
 /// Phase 4a: the joints' bodies.
@@ -110,7 +113,11 @@ pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildEr
 
 /// Phase 4b: the supports: prescribed coordinates, and bodies at the ends
 /// whose rotation they constrain (recorded as the rods' start and end bodies).
-pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> Supports {
+pub(super) fn support_bodies(
+    net: &Network,
+    mesh: &mut Mesh,
+    b: &mut Bodies,
+) -> Result<Supports, BuildError> {
     let n_points = mesh.x.len();
     let Bodies {
         bodies,
@@ -123,11 +130,27 @@ pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> 
     let mut prescribed_mask = vec![None::<f64>; 3 * n_points];
     let mut support_info: Vec<SupportInfo> = Vec::new();
     let mut end_bodies = Vec::new();
-    for sp in &net.supports {
-        let k_end = if sp.at_end {
-            out_rods[sp.rod].points.len() - 1
-        } else {
-            0
+    let mut twist_locked = Vec::new();
+    for (i, sp) in net.supports.iter().enumerate() {
+        let rod = &out_rods[sp.rod];
+        let k_end = match sp.s {
+            Some(s) => {
+                let k = super::nodes::node_at(&rod.s_nodes, s);
+                if (rod.s_nodes[k] - s).abs() > 1e-9 * rod.length {
+                    return Err(BuildError::IllPosed(format!(
+                        "support {i}: rod {:?} has no node at s = {s} (a polyline keeps its points)",
+                        rod.name
+                    )));
+                }
+                if sp.rotation != RotationBc::Free {
+                    return Err(BuildError::IllPosed(format!(
+                        "support {i}: an interior support holds translations only (rotation \"free\")"
+                    )));
+                }
+                k
+            }
+            None if sp.at_end => rod.points.len() - 1,
+            None => 0,
         };
         let point = out_rods[sp.rod].points[k_end];
         for k in 0..3 {
@@ -138,8 +161,22 @@ pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> 
         let allowed = match sp.rotation {
             RotationBc::Clamped => [false; 3],
             RotationBc::AboutD2 => [false, true, false],
-            RotationBc::Free => [true; 3],
+            RotationBc::Free | RotationBc::TorsionLocked => [true; 3],
         };
+        if sp.rotation == RotationBc::TorsionLocked {
+            if attach_at[sp.rod][k_end].is_some() {
+                return Err(BuildError::IllPosed(format!(
+                    "support {i}: torsion_locked holds a free rod end; this end of rod {:?} is at a joint",
+                    rod.name
+                )));
+            }
+            let e = if k_end == 0 {
+                rod.edges[0]
+            } else {
+                *rod.edges.last().unwrap()
+            };
+            twist_locked.push(e);
+        }
         let body = match &attach_at[sp.rod][k_end] {
             // an end that is also a joint: the condition acts on the joint's body
             Some(FrameSource::Body { body, pinned, .. }) => {
@@ -155,7 +192,7 @@ pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> 
                 }
                 Some(b)
             }
-            _ if sp.rotation != RotationBc::Free => {
+            _ if !matches!(sp.rotation, RotationBc::Free | RotationBc::TorsionLocked) => {
                 let b = bodies.len();
                 bodies.push(Body {
                     point,
@@ -181,6 +218,7 @@ pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> 
             support_info.push(SupportInfo {
                 rod: sp.rod,
                 at_end: sp.at_end,
+                s: sp.s,
                 point,
                 body,
                 moves: sp.moves,
@@ -195,8 +233,9 @@ pub(super) fn support_bodies(net: &Network, mesh: &mut Mesh, b: &mut Bodies) -> 
             mesh.rods[r].start_body = Some(b);
         }
     }
-    Supports {
+    Ok(Supports {
         prescribed_mask,
         info: support_info,
-    }
+        twist_locked,
+    })
 }

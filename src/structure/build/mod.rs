@@ -48,6 +48,14 @@ pub enum RotationBc {
     /// No rotation condition: no body (unless a joint puts one there), the end edge's frame is
     /// free.
     Free,
+    /// Bending free, twist fixed (the 3D pinned end of a column), by a swing-twist split of the
+    /// end edge's frame D = P(t0 -> t) D0 R3(phi): the swing P is the parallel transport (the
+    /// rotation of least angle) from the initial tangent t0 to the current one, the twist phi the
+    /// rotation about the tangent after it, and phi = 0. Implemented as the end edge's material
+    /// angle held at 0 with its reference frame frozen at the initial frame (never transported
+    /// along the path, so no path-dependent holonomy); exact for any swing below pi (singular
+    /// when the end tangent reverses). Not at a joint.
+    TorsionLocked,
 }
 
 /// Where the stencils' rest strains (kappa1, kappa2, Omega) come from.
@@ -116,8 +124,11 @@ pub enum RodPoint {
 pub struct SupportSpec {
     /// The supported rod (index in `Network::rods`).
     pub rod: usize,
-    /// Which end: false the start (s = 0), true the end (s = L).
+    /// Which end: false the start (s = 0), true the end (s = L); ignored with `s`.
     pub at_end: bool,
+    /// An interior support at arc length s instead of an end (a node is placed there;
+    /// translation only: its rotation must be `Free`).
+    pub s: Option<f64>,
     /// Fixed translation components.
     pub fixed: [bool; 3],
     /// The rotation condition of the end (a body for `Clamped` and `AboutD2`, or a condition on the
@@ -222,9 +233,14 @@ pub fn build(
 pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let mut mesh = nodes::mesh(net)?;
     let mut b = bodies::joint_bodies(net, &mesh)?;
-    let supports = bodies::support_bodies(net, &mut mesh, &mut b);
+    let supports = bodies::support_bodies(net, &mut mesh, &mut b)?;
     let stencils = stencils::stencils(&mesh, &b.attach_at);
-    let u = unknowns::unknowns(&mesh, &b.bodies, &supports.prescribed_mask);
+    let u = unknowns::unknowns(
+        &mesh,
+        &b.bodies,
+        &supports.prescribed_mask,
+        &supports.twist_locked,
+    );
     let constraints = conditions::constraints(net, &mesh, &u.is_free, &supports);
     let loads = conditions::loads(net, &mesh)?;
 
@@ -248,6 +264,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         ..
     } = u;
     let support_info = supports.info;
+    let twist_locked = supports.twist_locked;
     let (n_points, n_edges, n_bodies) = (x.len(), edges.len(), bodies.len());
     let reference_stiffness = net.material.reference_stiffness();
     let mut structure = Structure {
@@ -270,6 +287,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         reference_length,
         reference_stiffness,
         symmetry: None,
+        frozen_reference: (0..n_edges).map(|e| twist_locked.contains(&e)).collect(),
         terms: vec![],
     };
     let n_st = structure.stencils.len();

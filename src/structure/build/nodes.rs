@@ -112,6 +112,12 @@ fn rod_nodes(net: &Network) -> (Vec<Vector3<f64>>, Vec<Rod>) {
                                 _ => None,
                             }),
                     )
+                    .chain(
+                        net.supports
+                            .iter()
+                            .filter(|sp| sp.rod == r)
+                            .filter_map(|sp| sp.s),
+                    )
                     .chain(spec.nodes_at.iter().copied())
                     .collect();
                 let s = node_arc_lengths(len, spec.n_edges, spec.max_edge_length, &cuts);

@@ -68,6 +68,16 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
                 }
             }
         }
+        // a torsion-locked edge: a rigid rotation w turns its material angle by w.t
+        for &r in &group {
+            for &e in &s.rods[r].edges {
+                if s.frozen_reference[e] {
+                    let ed = &s.edges[e];
+                    let t = (st.x[ed.head] - st.x[ed.tail]).normalize();
+                    rows.push([0.0, 0.0, 0.0, t[0], t[1], t[2]]);
+                }
+            }
+        }
         let m = DMatrix::from_fn(rows.len().max(1), 6, |i, j| {
             rows.get(i).map_or(0.0, |r| r[j])
         });

@@ -18,7 +18,12 @@ pub(super) struct Unknowns {
 }
 
 /// Phase 6: the DOF map of the mesh and bodies, with the supports' prescribed coordinates.
-pub(super) fn unknowns(mesh: &Mesh, bodies: &[Body], prescribed_mask: &[Option<f64>]) -> Unknowns {
+pub(super) fn unknowns(
+    mesh: &Mesh,
+    bodies: &[Body],
+    prescribed_mask: &[Option<f64>],
+    twist_locked: &[usize],
+) -> Unknowns {
     let (x, edges, out_rods) = (&mesh.x, &mesh.edges, &mesh.rods);
     let n_points = x.len();
     let n_edges = edges.len();
@@ -56,6 +61,10 @@ pub(super) fn unknowns(mesh: &Mesh, bodies: &[Body], prescribed_mask: &[Option<f
     }
     for (e, ed) in edges.iter().enumerate() {
         weight[dofs.theta(e)] = ed.rest_length / reference_length;
+    }
+    // a torsion-locked end edge: its material angle is held at its initial 0
+    for &e in twist_locked {
+        is_free[dofs.theta(e)] = false;
     }
     for (b, body) in bodies.iter().enumerate() {
         for k in 0..4 {

@@ -1,0 +1,148 @@
+//! Supports anywhere: interior supports (translations at an arc length) and
+//! `torsion_locked` ends (bending free, twist held by a swing-twist split).
+
+mod common;
+use common::*;
+
+/// Two equal spans L_s = 1/2 under a uniform load q (q L_s^3/B1 = 1.25e-5):
+/// the left end pinned (translation fixed, `torsion_locked`: the twist about
+/// the beam's axis is its only rotation the others leave free), the middle and
+/// the right supports rollers (translation fixed across the beam, free along
+/// it). Beam theory: the middle reaction 5 q L_s/4, the end reactions
+/// 3 q L_s/8. Meshed by `edge_length` h = 1/16, 1/32, 1/64 (nested: the
+/// middle support is a node of each), the reactions converge at order 2.
+#[test]
+fn continuous_beam_on_three_supports_gives_its_reactions_at_order_two() {
+    let q = 1e-4;
+    let beam = |h: f64| {
+        format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0,0,0], "to": [1, 0, 0]}}}}}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "torsion_locked"}},
+              {{"rod": "A", "s": 0.5, "translation": ["y", "z"], "rotation": "free"}},
+              {{"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "free"}}],
+ "loads": [{{"rod": "A", "distributed": [0, 0, -{q}]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edge_length": {h}}}, "continuation": {{"steps": 1}}}}"#
+        )
+    };
+    let ls = 0.5;
+    let (mid, end) = (5.0 * q * ls / 4.0, 3.0 * q * ls / 8.0);
+    let mut errs = vec![];
+    for h in [1.0 / 16.0, 1.0 / 32.0, 1.0 / 64.0] {
+        let r = solve(&beam(h));
+        assert_eq!(r.status, "complete", "{:?}", r.failure);
+        let s = r.steps.last().unwrap();
+        assert_eq!(s.negative_eigenvalues, 0);
+        let z: Vec<f64> = s.reactions.iter().map(|x| x.force[2]).collect();
+        assert_eq!(s.reactions[1].end, "interior");
+        assert_eq!(s.reactions[1].s, Some(0.5));
+        // equilibrium: the reactions carry the whole load q L, to the residual
+        assert!((z.iter().sum::<f64>() - q).abs() <= 1e-12, "{z:?}");
+        errs.push([
+            (z[0] - end).abs() / end,
+            (z[1] - mid).abs() / mid,
+            (z[2] - end).abs() / end,
+        ]);
+    }
+    eprintln!(
+        "relative errors of the reactions (start, middle, end) at h = 1/16, 1/32, 1/64: {errs:?}"
+    );
+    for w in errs.windows(2) {
+        for k in 0..3 {
+            let o = order(w[0][k], w[1][k]);
+            assert!((1.9..=2.1).contains(&o), "order {o}: {errs:?}");
+        }
+    }
+    assert!(errs[2].iter().all(|&e| e <= 1e-3), "{errs:?}");
+}
+
+/// A torsion-locked end leaves bending free: a cantilever clamped at s = 0
+/// whose free end is `torsion_locked` (translation free) bends under a tip
+/// force in 3D exactly as the free cantilever (a straight rod under a tip
+/// force does not twist), to round-off; on a quarter-circle arc in the x-y
+/// plane, whose tip force twists it, the locked end carries a reaction twist:
+/// the twist rate in its last cell differs from the free end's (measured
+/// -9.8e-2 against -4.2e-4).
+#[test]
+fn torsion_locked_ends_bend_freely_and_hold_the_twist() {
+    let scene = |rotation: &str, shape: &str| {
+        format!(
+            r#"{{"rods": [{{"name": "A", "shape": {shape}}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+              {{"rod": "A", "end": "end", "translation": [], "rotation": "{rotation}"}}],
+ "loads": [{{"rod": "A", "end": "end", "force": [0.1, 0.3, -0.5]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "initial"}},
+ "mesh": {{"edges": 32}}, "continuation": {{"steps": 4}}}}"#
+        )
+    };
+    let straight = r#"{"straight": {"from": [0,0,0], "to": [1, 0, 0]}}"#;
+    let free = solve(&scene("free", straight));
+    let locked = solve(&scene("torsion_locked", straight));
+    assert_eq!(free.status, "complete", "{:?}", free.failure);
+    assert_eq!(locked.status, "complete", "{:?}", locked.failure);
+    let tip = |r: &rodnet::Results| *r.final_state.rods[0].positions.last().unwrap();
+    let (a, b) = (tip(&free), tip(&locked));
+    for k in 0..3 {
+        assert!((a[k] - b[k]).abs() <= 1e-9, "{a:?} vs {b:?}");
+    }
+    assert!(a[2] < -0.05, "the tip force bends the rod: {a:?}");
+    // a quarter circle of radius 2/pi in the x-y plane (a polyline of 33 points)
+    let pts: Vec<String> = (0..=32)
+        .map(|i| {
+            let t = std::f64::consts::FRAC_PI_2 * i as f64 / 32.0;
+            let r = 2.0 / std::f64::consts::PI;
+            format!("[{}, {}, 0]", r * t.sin(), r * (1.0 - t.cos()))
+        })
+        .collect();
+    let arc = format!(r#"{{"polyline": [{}]}}"#, pts.join(", "));
+    let omega_end = |r: &rodnet::Results| *r.final_state.rods[0].omega.last().unwrap();
+    let free = solve(&scene("free", &arc));
+    let locked = solve(&scene("torsion_locked", &arc));
+    assert_eq!(free.status, "complete", "{:?}", free.failure);
+    assert_eq!(locked.status, "complete", "{:?}", locked.failure);
+    // the twisting moment reaches the free end only through the last cell; a
+    // locked end carries a reaction twist, so the two differ there
+    let (wf, wl) = (omega_end(&free), omega_end(&locked));
+    eprintln!("end twist rate: free {wf:.3e}, torsion_locked {wl:.3e}");
+    assert!((wf - wl).abs() > 1e-3 * wf.abs().max(1e-6), "{wf} vs {wl}");
+}
+
+/// Bad input for interior supports and torsion_locked names its JSON path.
+#[test]
+fn bad_supports_anywhere_are_rejected_with_their_path() {
+    let good = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "torsion_locked"},
+              {"rod": "A", "s": 0.5, "translation": ["y", "z"], "rotation": "free"},
+              {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "free"}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "mesh": {"edges": 8}, "continuation": {"steps": 1}}"#;
+    assert!(rodnet::parse(good.as_bytes()).is_ok());
+    let cases = [
+        (good.replace(r#""s": 0.5"#, r#""s": 1.5"#), "supports[1].s"),
+        (good.replace(r#""s": 0.5"#, r#""s": 0.0"#), "supports[1].s"),
+        (
+            good.replace(r#""s": 0.5"#, r#""s": 0.5, "end": "end""#),
+            "supports[1].s",
+        ),
+        (good.replace(r#""s": 0.5, "#, ""), "supports[1].end"),
+        (
+            good.replace(
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": "clamped""#,
+            ),
+            "supports[1].rotation",
+        ),
+        (
+            good.replace(
+                r#""rotation": "torsion_locked"}"#,
+                r#""rotation": "torsion_locked", "rotate": [1, 0, 0]}"#,
+            ),
+            "supports[0].rotate",
+        ),
+    ];
+    for (text, path) in cases {
+        assert_ne!(text, good, "the case for {path} changed nothing");
+        let e = rodnet::parse(text.as_bytes()).expect_err(path);
+        assert_eq!(e.at, path, "{e}");
+    }
+}
