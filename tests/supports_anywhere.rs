@@ -48,8 +48,8 @@ fn continuous_beam_on_three_supports_gives_its_reactions_at_order_two() {
         "relative errors of the reactions (start, middle, end) at h = 1/16, 1/32, 1/64: {errs:?}"
     );
     for w in errs.windows(2) {
-        for k in 0..3 {
-            let o = order(w[0][k], w[1][k]);
+        for (a, b) in w[0].iter().zip(&w[1]) {
+            let o = order(*a, *b);
             assert!((1.9..=2.1).contains(&o), "order {o}: {errs:?}");
         }
     }
