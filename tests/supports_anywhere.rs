@@ -32,7 +32,9 @@ fn continuous_beam_on_three_supports_gives_its_reactions_at_order_two() {
         let r = solve(&beam(h));
         assert_eq!(r.status, "complete", "{:?}", r.failure);
         let s = r.steps.last().unwrap();
+        // stable, and no free twist about the axis (torsion_locked holds it)
         assert_eq!(s.negative_eigenvalues, 0);
+        assert_eq!(s.zero_eigenvalues, 0);
         let z: Vec<f64> = s.reactions.iter().map(|x| x.force[2]).collect();
         assert_eq!(s.reactions[1].end, "interior");
         assert_eq!(s.reactions[1].s, Some(0.5));
@@ -54,6 +56,29 @@ fn continuous_beam_on_three_supports_gives_its_reactions_at_order_two() {
         }
     }
     assert!(errs[2].iter().all(|&e| e <= 1e-3), "{errs:?}");
+}
+
+/// An interior support where no uniform mesh has a node (s = 0.37 on a rod of
+/// `edges: 8`): the mesh places one, and the supported point keeps its
+/// held coordinates while the rest of the rod moves (a propped cantilever).
+#[test]
+fn an_interior_support_places_its_node_and_holds_it() {
+    let text = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "A", "s": 0.37, "translation": ["z"], "rotation": "free"}],
+ "loads": [{"rod": "A", "end": "end", "force": [0, 0, -1e-3]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "mesh": {"edges": 8}, "continuation": {"steps": 1}}"#;
+    let r = solve(text);
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    let rod = &r.final_state.rods[0];
+    let k = rod
+        .s
+        .iter()
+        .position(|&v| (v - 0.37).abs() < 1e-12)
+        .expect("a node at s = 0.37");
+    assert!(rod.positions[k][2].abs() <= 1e-12, "{:?}", rod.positions[k]);
+    assert!(rod.positions.last().unwrap()[2] < -1e-5);
 }
 
 /// A torsion-locked end leaves bending free: a cantilever clamped at s = 0
