@@ -166,13 +166,9 @@ pub fn solve_problem(
         ));
         if let (Some(dir), Some(f)) = (out, file.as_mut()) {
             // the file written after every step carries that step's final state
-            results.final_state = results::final_out(
-                s,
-                st,
-                &rec.end_forces,
-                &rec.joint_reactions,
-                &rec.internal_forces,
-            );
+            // (without the internal forces and moments: the last write has them)
+            results.final_state =
+                results::final_out(s, st, &rec.end_forces, &rec.joint_reactions, &[]);
             let written = f.write(&mut results).and_then(|_| {
                 if states {
                     crate::vtk::write_step(dir, results.steps.len(), s, st)

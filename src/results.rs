@@ -212,15 +212,21 @@ pub struct RodOut {
     pub end_force: [f64; 3],
     /// Internal force n at each sample (world axes): the force that the part of the rod
     /// beyond the sample exerts on the part before it (the mean of the forces in the
-    /// sample's two edges; empty before the first step).
+    /// sample's two edges). `n`, `m`, `n_material` and `m_material` are written with the
+    /// run's last results.json (finished or interrupted), not in the rewrites after each
+    /// step (their size would make every rewrite dearer).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub n: Vec<[f64; 3]>,
     /// Internal moment m = M1 d1 + M2 d2 + M3 d3 at each sample (world axes), the moment the
     /// part beyond exerts on the part before.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub m: Vec<[f64; 3]>,
     /// n in the material frame at each sample: (n.d1, n.d2, n.d3), n.d3 the axial force
-    /// (tension positive); empty before the first step.
+    /// (tension positive).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub n_material: Vec<[f64; 3]>,
     /// m in the material frame: (M1, M2, M3), the same as `m1`, `m2`, `m3`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub m_material: Vec<[f64; 3]>,
 }
 
@@ -324,14 +330,21 @@ fn sample_forces(
 ) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>) {
     use crate::structure::FrameSource;
     let rod = &s.rods[r];
-    let local = |e: usize| rod.edges.iter().position(|&x| x == e);
+    // each edge's index along the rod (None: another rod's)
+    let mut along = vec![None; s.edges.len()];
+    for (k, &e) in rod.edges.iter().enumerate() {
+        along[e] = Some(k);
+    }
+    let local = |e: usize| along[e];
     let (mut n, mut nm, mut m) = (vec![], vec![], vec![]);
+    let Some(forces) = edge_forces else {
+        return (n, nm, m);
+    };
     for (stc, mom) in s.stencils.iter().filter(|x| x.rod == r).zip(moments) {
         let d = st.frame_data(s, &stc.a).current_frame();
         m.push(std::array::from_fn(|k| {
             (0..3).map(|i| mom[i] * d[i][k]).sum::<f64>()
         }));
-        let Some(forces) = edge_forces else { continue };
         let sides: Vec<[f64; 3]> = [&stc.a, &stc.b]
             .iter()
             .filter_map(|side| match side {
@@ -395,7 +408,11 @@ pub fn final_out(
                 n,
                 m,
                 n_material,
-                m_material: moments.clone(),
+                m_material: if internal_forces.is_empty() {
+                    vec![]
+                } else {
+                    moments.clone()
+                },
             }
         })
         .collect();
