@@ -16,8 +16,13 @@
 
 use std::f64::consts::PI;
 
-/// A cross-section's shape and dimensions (lengths in the scene's unit).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A cross-section's shape and dimensions (lengths in the scene's unit); in a
+/// scene, `{"circle": {"radius": r}}`, `{"tube": {"outer": R, "inner": r}}`,
+/// `{"ellipse": {"a1": a, "a2": b}}` or `{"rectangle": {"width": w, "thickness": t}}`.
+#[derive(
+    Clone, Copy, Debug, PartialEq, serde::Deserialize, serde::Serialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
 pub enum Section {
     /// A solid circle of the given radius.
     Circle {

@@ -428,37 +428,8 @@ pub struct KirchhoffDef {
     pub rest: RestDef,
 }
 
-/// A rod's cross-section (`energy::section`): d1 and d2 are the material directors.
-#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
-#[serde(rename_all = "lowercase", deny_unknown_fields)]
-pub enum SectionDef {
-    /// A solid circle: I1 = I2 = pi r^4/4, J = pi r^4/2.
-    Circle {
-        /// Radius.
-        radius: f64,
-    },
-    /// A circular tube: I1 = I2 = pi (R^4 - r^4)/4, J = 2 I1.
-    Tube {
-        /// Outer radius R.
-        outer: f64,
-        /// Inner radius r, 0 <= r < R.
-        inner: f64,
-    },
-    /// A solid ellipse: I1 = pi a1 a2^3/4, I2 = pi a1^3 a2/4, J = pi a1^3 a2^3/(a1^2 + a2^2).
-    Ellipse {
-        /// Semi-axis along d1.
-        a1: f64,
-        /// Semi-axis along d2.
-        a2: f64,
-    },
-    /// A solid rectangle: I1 = w t^3/12, I2 = t w^3/12, J by Saint-Venant's series.
-    Rectangle {
-        /// Width w along d1.
-        width: f64,
-        /// Thickness t along d2.
-        thickness: f64,
-    },
-}
+/// A rod's cross-section: `energy::section::Section` (d1 and d2 are the material directors).
+pub use crate::energy::section::Section as SectionDef;
 
 /// The rest (stress-free) strains of a Kirchhoff rod.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]

@@ -4,9 +4,9 @@
 //! cross-section (`energy::section`): B1 = E I1, B2 = E I2, B3 = G J; the mass
 //! per length is given or is density x area.
 
-use super::format::{Model, RestDef, RodDef, Scene, SectionDef};
+use super::format::{Model, RestDef, RodDef, Scene};
 use crate::energy::model::Material;
-use crate::energy::section::{shear_modulus, Section};
+use crate::energy::section::shear_modulus;
 use crate::structure::build::Rest;
 
 /// A material of a scene, resolved.
@@ -20,22 +20,12 @@ pub struct Resolved {
     pub mass_per_length: Option<f64>,
 }
 
-/// The section of a scene's section definition.
-pub fn section(d: &SectionDef) -> Section {
-    match *d {
-        SectionDef::Circle { radius } => Section::Circle { radius },
-        SectionDef::Tube { outer, inner } => Section::Tube { outer, inner },
-        SectionDef::Ellipse { a1, a2 } => Section::Ellipse { a1, a2 },
-        SectionDef::Rectangle { width, thickness } => Section::Rectangle { width, thickness },
-    }
-}
-
 /// A validated material definition, resolved (`scene::validate` has checked
 /// that it gives B1, B2, B3 or E, G or poisson and a section).
 pub fn material(m: &Model) -> Resolved {
     match m {
         Model::Kirchhoff(k) => {
-            let props = k.section.as_ref().map(|s| section(s).properties());
+            let props = k.section.as_ref().map(|s| s.properties());
             let (b1, b2, b3) = match (k.b1, k.b2, k.b3, k.e, &props) {
                 (Some(b1), Some(b2), Some(b3), _, _) => (b1, b2, b3),
                 (_, _, _, Some(e), Some(p)) => {
