@@ -14,11 +14,21 @@ use super::error::SceneError;
 use super::format::*;
 use crate::geometry::curves::Curve;
 use crate::structure::build::{
-    build_network, JointKind as BuildJoint, JointSpec, Network, RodSpec, SupportSpec,
+    build_network, JointKind as BuildJoint, JointSpec, Network, RodSpec, RotationBc, SupportSpec,
 };
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
+
+/// A support's rotation condition as the build's.
+pub fn rotation_bc(r: RotationDef) -> RotationBc {
+    match r {
+        RotationDef::Clamped => RotationBc::Clamped,
+        RotationDef::AboutD2 => RotationBc::AboutD2,
+        RotationDef::Free => RotationBc::Free,
+        RotationDef::TorsionLocked => RotationBc::TorsionLocked,
+    }
+}
 
 /// (xy fixed, rotation condition) of a boundary block.
 pub fn end_conditions(b: &Boundary) -> (bool, RotationDef) {
@@ -120,7 +130,7 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
     }
     let (xy_fixed, rotation) = end_conditions(scene.boundary.as_ref().expect("validated"));
     let h1 = target_height(a, &scene.continuation);
-    let rot = super::build::rotation_bc(rotation);
+    let rot = rotation_bc(rotation);
     let mut supports = Vec::new();
     for r in 0..rods.len() {
         for at_end in [false, true] {

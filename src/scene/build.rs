@@ -6,7 +6,7 @@ use crate::geometry::curves::Curve;
 use crate::loads::distributed::EdgeLoad;
 use crate::structure::build::{
     build_network, JointKind as BuildJoint, JointSpec, LoadSpec, Network, RodPoint, RodSpec,
-    RotationBc, SupportSpec,
+    SupportSpec,
 };
 use crate::structure::{State, Structure};
 use nalgebra::Vector3;
@@ -19,16 +19,6 @@ fn v3(a: &[f64; 3]) -> Vector3<f64> {
 /// A distributed load to add: (rod, load per length, interval of arc length;
 /// None: the whole rod).
 type Distributed = (usize, Vector3<f64>, Option<(f64, f64)>);
-
-/// A support's rotation condition as the build's.
-pub fn rotation_bc(r: RotationDef) -> RotationBc {
-    match r {
-        RotationDef::Clamped => RotationBc::Clamped,
-        RotationDef::AboutD2 => RotationBc::AboutD2,
-        RotationDef::Free => RotationBc::Free,
-        RotationDef::TorsionLocked => RotationBc::TorsionLocked,
-    }
-}
 
 /// The centre line of an explicit rod.
 pub fn curve(r: &RodDef) -> Curve {
@@ -131,7 +121,7 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
             at_end: sp.end == Some(End::End),
             s: sp.s,
             fixed: sp.translation.fixed(),
-            rotation: rotation_bc(sp.rotation),
+            rotation: super::assembly::rotation_bc(sp.rotation),
             moves: sp.moves.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
             rotate: sp.rotate.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
         })
