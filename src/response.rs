@@ -107,14 +107,26 @@ fn rod_force_at(
         .iter()
         .filter(|&&e| s.edges[e].tail == p || s.edges[e].head == p);
     for j in at_p.filter_map(|&e| edge_constraint[e]) {
-        let (cev, mu) = (&ev.constraints[j], st.multipliers[j]);
-        for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
-            if d < 3 * s.n_points && d / 3 == p {
-                f[d % 3] += mu * a;
-            }
-        }
+        add_constraint_force(s, st, ev, j, p, &mut f);
     }
     f
+}
+
+/// f += mu_j dc_j/dx_p: constraint j's force term on point p's coordinates.
+fn add_constraint_force(
+    s: &Structure,
+    st: &State,
+    ev: &Evaluation,
+    j: usize,
+    p: usize,
+    f: &mut Vector3<f64>,
+) {
+    let (cev, mu) = (&ev.constraints[j], st.multipliers[j]);
+    for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
+        if d < 3 * s.n_points && d / 3 == p {
+            f[d % 3] += mu * a;
+        }
+    }
 }
 
 /// Internal force of each rod in its last cell: the force its own terms put on
@@ -254,12 +266,8 @@ pub fn internal_forces(
                 let Some(j) = edge_constraint[e] else {
                     continue;
                 };
-                let (cev, mu) = (&ev.constraints[j], st.multipliers[j]);
-                for (&d, &a) in cev.dofs.iter().zip(&cev.grad) {
-                    if d < 3 * s.n_points {
-                        let node = if d / 3 == rod.points[k] { k } else { k + 1 };
-                        f[node][d % 3] += mu * a;
-                    }
+                for node in [k, k + 1] {
+                    add_constraint_force(s, st, ev, j, rod.points[node], &mut f[node]);
                 }
             }
             let mut n = vec![[0.0; 3]; rod.edges.len()];
