@@ -72,6 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             rod: 0,
             at: RodPoint::End,
             force: Vector3::new(0.0, 0.0, -p),
+            moment: Vector3::zeros(),
         }],
         material: material.clone(),
         rest: Rest::Straight,

@@ -14,7 +14,7 @@
 use nalgebra::Vector3;
 use rodnet::continuation;
 use rodnet::energy::model::Material;
-use rodnet::energy::term::{EnergyTerm, TermKind};
+use rodnet::energy::term::{EnergyTerm, TermInput, TermKind};
 use rodnet::geometry::curves::Curve;
 use rodnet::structure::build::{
     build_network, LoadSpec, Network, Rest, RodPoint, RodSpec, RotationBc, SupportSpec,
@@ -41,12 +41,11 @@ impl EnergyTerm for Spring {
 
     fn evaluate(
         &self,
-        q: &[f64],
-        _lambda: f64,
+        input: &TermInput,
         grad: Option<&mut [f64]>,
         hess: Option<&mut [f64]>,
     ) -> f64 {
-        let dz = q[0] - self.z0;
+        let dz = input.q[0] - self.z0;
         if let Some(g) = grad {
             g[0] = self.stiffness * dz;
         }
@@ -91,6 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             rod: 0,
             at: RodPoint::Start,
             force: Vector3::new(0.0, 0.0, -p / 2.0),
+            moment: Vector3::zeros(),
         }],
         material: Material::Kirchhoff {
             b1: b,

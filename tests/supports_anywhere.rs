@@ -132,7 +132,7 @@ fn torsion_locked_ends_bend_freely_and_hold_the_twist() {
     assert!((wf - wl).abs() > 1e-3 * wf.abs().max(1e-6), "{wf} vs {wl}");
 }
 
-/// Bad input for interior supports and torsion_locked names its JSON path.
+/// Bad input for interior supports, hinges and torsion_locked names its JSON path.
 #[test]
 fn bad_supports_anywhere_are_rejected_with_their_path() {
     let good = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
@@ -153,9 +153,30 @@ fn bad_supports_anywhere_are_rejected_with_their_path() {
         (
             good.replace(
                 r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": "clamped""#,
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": "torsion_locked""#,
             ),
             "supports[1].rotation",
+        ),
+        (
+            good.replace(
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": {"about": [0, 0, 0]}"#,
+            ),
+            "supports[1].rotation.about",
+        ),
+        (
+            good.replace(
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": {"about": [0, 1]}"#,
+            ),
+            "supports[1].rotation.about",
+        ),
+        (
+            good.replace(
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
+                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free", "rotate": [0, 1, 0]"#,
+            ),
+            "supports[1].rotate",
         ),
         (
             good.replace(

@@ -28,6 +28,28 @@ use crate::geometry::rotation::{rotate_about, rotate_truncated};
 use crate::geometry::vec3::{transport, V3};
 use nalgebra::{Matrix3, Vector3};
 
+/// Which frame a stencil side uses.
+#[derive(Clone, Debug)]
+pub enum FrameSource {
+    /// The material frame of an edge (index in `structure::Structure::edges`): d3 its tangent, d1 its
+    /// reference d1 turned by theta about d3, d2 = d3 x d1.
+    Edge(usize),
+    /// A body; `attach` is the rod's frame relative to the body frame
+    /// (rod frame = body frame * attach); `pinned`: the pin angle acts on it.
+    Body {
+        /// The body (index in `structure::Structure::bodies`); its frame F has the columns (d1, d2, d3) in
+        /// world axes.
+        body: usize,
+        /// The rod's frame in the body's axes: identity for the first rod of a joint and for a
+        /// support's body, the initial relative rotation F_a^T F_b for the second rod of a pin or
+        /// weld.
+        attach: Matrix3<f64>,
+        /// Whether the body's pin angle beta turns this side about the body's d2, rod frame = F
+        /// R(d2, beta) attach (the second rod of a pin joint); otherwise rod frame = F attach.
+        pinned: bool,
+    },
+}
+
 /// The four local variables of one side of a stencil and where its frame comes from.
 #[derive(Clone, Debug)]
 pub enum FrameData {

@@ -6,7 +6,7 @@
 use super::layout::{Family, FamilyLayout, Layout};
 use super::pool::{Buffer, Pool};
 use crate::energy::jet::FrameJet;
-use crate::energy::term::TermKind;
+use crate::energy::term::{TermInput, TermKind};
 use crate::structure::{constraints, FrameSource, State, Structure};
 use rayon::prelude::*;
 
@@ -281,10 +281,9 @@ fn add_terms(
 ) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let mut grads = Vec::with_capacity(s.terms.len());
     let mut hessians = Vec::with_capacity(s.terms.len());
-    for t in &s.terms {
-        let dofs = t.dofs();
-        let n = dofs.len();
-        let q: Vec<f64> = dofs.iter().map(|&d| st.q(s, d)).collect();
+    for (i, t) in s.terms.iter().enumerate() {
+        let (q, frames) = st.term_variables(s, i);
+        let n = q.len();
         let mut g = vec![0.0; if order == Derivatives::Energy { 0 } else { n }];
         let mut h = vec![
             0.0;
@@ -294,9 +293,14 @@ fn add_terms(
                 0
             }
         ];
+        let input = TermInput {
+            q: &q,
+            frames: &frames,
+            memory: st.term_memory(i),
+            lambda: st.lambda,
+        };
         let v = t.evaluate(
-            &q,
-            st.lambda,
+            &input,
             (order != Derivatives::Energy).then_some(&mut g[..]),
             (order == Derivatives::Hessian).then_some(&mut h[..]),
         );

@@ -10,7 +10,7 @@
 //! - [`Family::Loads`]: the point dead loads, the three coordinates of their
 //!   point (affine: no Hessian);
 //! - [`Family::Terms`]: the plug-in terms (`energy::term::EnergyTerm`), their
-//!   own DOFs in order.
+//!   own DOFs in order, then four per frame they depend on, as a stencil side.
 
 use crate::structure::{FrameSource, Structure};
 
@@ -32,6 +32,41 @@ pub struct TermMap {
 }
 
 impl TermMap {
+    /// Local variable `local` gets `coef` times full DOF `dof` (the DOF listed once).
+    fn add(&mut self, local: usize, dof: usize, coef: f64) {
+        let pos = match self.dofs.iter().position(|&x| x == dof) {
+            Some(p) => p,
+            None => {
+                self.dofs.push(dof);
+                self.dofs.len() - 1
+            }
+        };
+        self.terms.push((local, pos, coef));
+    }
+
+    /// The four local variables from `off` on are a frame's: an edge side's
+    /// e_k = x_head,k - x_tail,k (coefficients +1, -1) and theta, a body
+    /// side's four variables (w, beta).
+    pub fn add_frame(&mut self, s: &Structure, side: &FrameSource, off: usize) {
+        let d = &s.dofs;
+        match side {
+            FrameSource::Edge(e) => {
+                self.vectors.push(off);
+                let ed = &s.edges[*e];
+                for k in 0..3 {
+                    self.add(off + k, d.pos(ed.head, k), 1.0);
+                    self.add(off + k, d.pos(ed.tail, k), -1.0);
+                }
+                self.add(off + 3, d.theta(*e), 1.0);
+            }
+            FrameSource::Body { body, .. } => {
+                for k in 0..4 {
+                    self.add(off + k, d.body(*body, k), 1.0);
+                }
+            }
+        }
+    }
+
     /// The identity map of a term whose local variables are `dofs`, in order.
     pub fn identity(dofs: &[usize]) -> Self {
         TermMap {
@@ -170,34 +205,8 @@ impl Layout {
                     width: 8,
                     vectors: vec![],
                 };
-                let add = |local: usize, dof: usize, coef: f64, m: &mut TermMap| {
-                    let pos = match m.dofs.iter().position(|&x| x == dof) {
-                        Some(p) => p,
-                        None => {
-                            m.dofs.push(dof);
-                            m.dofs.len() - 1
-                        }
-                    };
-                    m.terms.push((local, pos, coef));
-                };
-                for (side, off) in [(&st.a, 0usize), (&st.b, 4usize)] {
-                    match side {
-                        FrameSource::Edge(e) => {
-                            map.vectors.push(off);
-                            let ed = &s.edges[*e];
-                            for k in 0..3 {
-                                add(off + k, d.pos(ed.head, k), 1.0, &mut map);
-                                add(off + k, d.pos(ed.tail, k), -1.0, &mut map);
-                            }
-                            add(off + 3, d.theta(*e), 1.0, &mut map);
-                        }
-                        FrameSource::Body { body, .. } => {
-                            for k in 0..4 {
-                                add(off + k, d.body(*body, k), 1.0, &mut map);
-                            }
-                        }
-                    }
-                }
+                map.add_frame(s, &st.a, 0);
+                map.add_frame(s, &st.b, 4);
                 map
             })
             .collect();
@@ -212,7 +221,14 @@ impl Layout {
         let terms = s
             .terms
             .iter()
-            .map(|t| TermMap::identity(t.dofs()))
+            .map(|t| {
+                let mut map = TermMap::identity(t.dofs());
+                for f in t.frames() {
+                    map.width += 4;
+                    map.add_frame(s, f, map.width - 4);
+                }
+                map
+            })
             .collect();
         Layout {
             stencils: FamilyLayout::new(d.n_full(), stencils),

@@ -509,6 +509,7 @@ mod tests {
             rod: 0,
             at: RodPoint::End,
             force: Vector3::new(0.3, -0.2, 0.5),
+            moment: Vector3::zeros(),
         }];
         let (s, st) = build(
             &rods,
@@ -559,11 +560,11 @@ mod tests {
         }
         fn evaluate(
             &self,
-            q: &[f64],
-            _lambda: f64,
+            input: &crate::energy::term::TermInput,
             grad: Option<&mut [f64]>,
             hess: Option<&mut [f64]>,
         ) -> f64 {
+            let q = input.q;
             let d = [q[0] - q[3], q[1] - q[4], q[2] - q[5]];
             let u = d.iter().map(|v| v * v).sum::<f64>() - self.r * self.r;
             let th = q[6];
@@ -616,12 +617,14 @@ mod tests {
             r: 0.2,
             c: 0.7,
         };
-        let (eg, eh) = crate::energy::term::finite_difference_error(
-            &term,
-            &dofs.map(|f| st.q(&s, f)),
-            0.7,
-            1e-5,
-        );
+        let q = dofs.map(|f| st.q(&s, f));
+        let input = crate::energy::term::TermInput {
+            q: &q,
+            frames: &[],
+            memory: &[],
+            lambda: 0.7,
+        };
+        let (eg, eh) = crate::energy::term::finite_difference_error(&term, &input, 1e-5);
         assert!(eg <= 1e-8 && eh <= 1e-8, "{eg:e} {eh:e}");
         s.add_term(std::sync::Arc::new(term));
         check_assembled_derivatives(&s, &st);

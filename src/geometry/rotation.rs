@@ -43,3 +43,60 @@ pub fn rotate_about<T: Scalar>(k: &V3<T>, a: T, c: &V3<T>) -> V3<T> {
         .add(&k.cross(c).scale(s))
         .add(&k.scale(k.dot(c) * (T::cst(1.0) - co)))
 }
+
+/// The unit quaternion (w, x, y, z) of a rotation matrix r (its entries as
+/// `r[i][j]`), computed from the pivot component `pivot` (0: w, 1..3: x, y, z;
+/// Shepperd's method, well conditioned while that component is not small)
+/// and with the sign that makes the pivot component positive.
+pub fn quaternion<T: Scalar>(r: &[[T; 3]; 3], pivot: usize) -> [T; 4] {
+    let one = T::cst(1.0);
+    let (d0, d1, d2) = (r[0][0], r[1][1], r[2][2]);
+    // 4 q_pivot^2, and the three sums and differences of off-diagonal entries
+    let (a21, a02, a10) = (r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]);
+    let (s01, s02, s12) = (r[0][1] + r[1][0], r[0][2] + r[2][0], r[1][2] + r[2][1]);
+    let (p, rest) = match pivot {
+        0 => (one + d0 + d1 + d2, [a21, a02, a10]),
+        1 => (one + d0 - d1 - d2, [a21, s01, s02]),
+        2 => (one - d0 + d1 - d2, [a02, s01, s12]),
+        _ => (one - d0 - d1 + d2, [a10, s02, s12]),
+    };
+    let q = p.sqrt() * 0.5;
+    let f = one / (q * 4.0);
+    let [u, v, w] = rest.map(|x| x * f);
+    match pivot {
+        0 => [q, u, v, w],
+        1 => [u, q, v, w],
+        2 => [u, v, q, w],
+        _ => [u, v, w, q],
+    }
+}
+
+/// The rotation vector psi = phi n of a rotation matrix r, continued from a
+/// reference unit quaternion (the rotation's last value along a path): the
+/// quaternion q of r is taken with the sign of `reference` (q . reference > 0
+/// as long as the rotation has turned by less than pi since), and
+/// psi = 2 atan2(|v|, w) v/|v| for q = (w, v). So phi runs on continuously
+/// through pi up to 2 pi, where psi is singular (the identity again, its axis
+/// undefined). Near phi = 0 (w > 0, |v| << w) by the series of atan, smooth
+/// to all orders.
+pub fn continued_rotation_vector<T: Scalar>(r: &[[T; 3]; 3], reference: &[f64; 4]) -> V3<T> {
+    let pivot = (0..4)
+        .max_by(|&a, &b| reference[a].abs().total_cmp(&reference[b].abs()))
+        .unwrap_or(0);
+    let mut q = quaternion(r, pivot);
+    if reference[pivot] < 0.0 {
+        q = q.map(|c| -c);
+    }
+    let (w, v) = (q[0], V3([q[1], q[2], q[3]]));
+    let n2 = v.dot(&v);
+    let (wv, n2v) = (w.val(), n2.val());
+    if wv > 0.0 && n2v < 1e-6 * wv * wv {
+        // atan(t)/t = 1 - t^2/3 + t^4/5 - t^6/7 + ..., t = |v|/w (t^8/9 < 1e-24)
+        let x = n2 / (w * w);
+        let f = ((x * (-1.0 / 7.0) + 0.2) * x - 1.0 / 3.0) * x + 1.0;
+        v.scale(f * 2.0 / w)
+    } else {
+        let nv = n2.sqrt();
+        v.scale(nv.atan2(w) * 2.0 / nv)
+    }
+}

@@ -7,7 +7,7 @@
 //!
 //! linear in the positions: gradient -lambda (l/2) (q, q), Hessian zero.
 
-use crate::energy::term::{EnergyTerm, TermKind};
+use crate::energy::term::{EnergyTerm, TermInput, TermKind};
 use crate::structure::Structure;
 use nalgebra::Vector3;
 
@@ -64,12 +64,11 @@ impl EnergyTerm for EdgeLoad {
 
     fn evaluate(
         &self,
-        q: &[f64],
-        lambda: f64,
+        input: &TermInput,
         grad: Option<&mut [f64]>,
         _hess: Option<&mut [f64]>,
     ) -> f64 {
-        let f = self.half * lambda;
+        let (q, f) = (input.q, self.half * input.lambda);
         if let Some(g) = grad {
             for k in 0..3 {
                 g[k] = -f[k];
@@ -92,11 +91,17 @@ mod tests {
             half: Vector3::new(0.3, -1.2, 0.7),
         };
         let q = [0.1, -0.4, 0.9, 1.3, 0.2, -0.6];
-        let (eg, eh) = finite_difference_error(&t, &q, 0.7, 1e-4);
+        let input = TermInput {
+            q: &q,
+            frames: &[],
+            memory: &[],
+            lambda: 0.7,
+        };
+        let (eg, eh) = finite_difference_error(&t, &input, 1e-4);
         // linear in q: central differences are exact up to round-off
         assert!(eg <= 1e-10 && eh <= 1e-10, "{eg:e} {eh:e}");
         // the value: -lambda (l/2) q . (x_t + x_h)
-        let (v, _, _) = crate::energy::term::evaluate_all(&t, &q, 0.7);
+        let (v, _, _) = crate::energy::term::evaluate_all(&t, &input);
         let expect = -0.7 * (0.3 * 1.4 - 1.2 * -0.2 + 0.7 * 0.3);
         assert!((v - expect).abs() <= 1e-14, "{v} vs {expect}");
     }

@@ -1,5 +1,6 @@
-//! Loads beyond the point dead loads at rod ends, as energy terms
-//! (`energy::term::EnergyTerm`) on a built structure: the uniform distributed
-//! dead load ([`distributed`]).
+//! Loads beyond the point dead forces, as energy terms
+//! (`energy::term::EnergyTerm`) on a built structure: the distributed dead
+//! load ([`distributed`]) and the dead couple ([`couple`]).
 
+pub mod couple;
 pub mod distributed;

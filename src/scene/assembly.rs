@@ -27,6 +27,7 @@ pub fn rotation_bc(r: RotationDef) -> RotationBc {
         RotationDef::AboutD2 => RotationBc::AboutD2,
         RotationDef::Free => RotationBc::Free,
         RotationDef::TorsionLocked => RotationBc::TorsionLocked,
+        RotationDef::About(v) => RotationBc::About(Vector3::from(v).normalize()),
     }
 }
 

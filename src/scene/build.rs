@@ -131,6 +131,9 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         .loads
         .iter()
         .filter_map(|l| {
+            if l.force.is_none() && l.moment.is_none() {
+                return None;
+            }
             Some(LoadSpec {
                 rod: index(l.rod.as_ref()?),
                 at: match (l.end, l.s) {
@@ -138,7 +141,8 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
                     (Some(End::Start), _) => RodPoint::Start,
                     (None, s) => RodPoint::At(s?),
                 },
-                force: v3(l.force.as_ref()?),
+                force: l.force.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
+                moment: l.moment.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
             })
         })
         .collect();

@@ -258,8 +258,8 @@ impl Translation {
     }
 }
 
-/// Which rotations of a rod's end frame a support (or an assembly's `boundary`) allows.
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+/// Which rotations of a rod's frame a support (or an assembly's `boundary`) allows.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum RotationDef {
     /// No rotation.
@@ -274,6 +274,10 @@ pub enum RotationDef {
     /// (exact for any swing below pi). At a rod end that is not a joint.
     #[serde(rename = "torsion_locked")]
     TorsionLocked,
+    /// `{"about": [vx, vy, vz]}`: a hinge, rotation only about this fixed world axis (any
+    /// length but zero). At a joint, the axis must lie along one of the joint's axes (the
+    /// first rod's d1, d2 or d3 there).
+    About([f64; 3]),
 }
 
 /// A support at one end of an explicit rod: the translations and rotations it holds and
@@ -289,13 +293,15 @@ pub struct SupportDef {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end: Option<End>,
     /// Instead of `end`: an interior support at this arc length (a node is placed there;
-    /// on a polyline one of its points), holding translations only (`rotation`: `free`).
+    /// on a polyline one of its points). A rotation condition there puts a rigid body at the
+    /// node (the rod meets it through two half-cells); `torsion_locked` is for free ends.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub s: Option<f64>,
     /// World components of the end point that are held, at the initial position plus lambda
     /// times `move` (`move` has no effect on the free ones): `fixed`, `free` or a list.
     pub translation: Translation,
-    /// Rotations of the end frame allowed: `clamped`, `about_d2` or `free`.
+    /// Rotations of the rod's frame there allowed: `clamped`, `about_d2`, `free`,
+    /// `torsion_locked` or `{"about": [vx, vy, vz]}`.
     pub rotation: RotationDef,
     /// Prescribed displacement of the end at lambda = 1.
     #[serde(default, rename = "move", skip_serializing_if = "Option::is_none")]
@@ -306,7 +312,8 @@ pub struct SupportDef {
 }
 
 /// A dead load on an explicit rod (fixed in world axes), applied as lambda times its value:
-/// either a force at a rod end (`end` and `force`) or a distributed load (`distributed`).
+/// a force and/or a couple at a rod end or an arc length (`end` or `s`, with `force`,
+/// `moment`), a distributed load (`distributed`, on `from`..`to`), or `gravity` alone.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LoadDef {
@@ -327,9 +334,16 @@ pub struct LoadDef {
     /// With `distributed`: the end of its interval of arc length (default the rod's length).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub to: Option<f64>,
-    /// Dead force at lambda = 1 (at `end`).
+    /// Dead force at lambda = 1 (at `end` or `s`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub force: Option<[f64; 3]>,
+    /// Dead couple M at lambda = 1 (at `end` or `s`), world axes: potential -lambda M . psi,
+    /// psi the rotation vector of the rod's frame there relative to its initial frame,
+    /// continued along the path (exact work for rotations about a fixed axis; singular at
+    /// |psi| = 2 pi). At a free end it turns the end edge's frame; at an interior node it
+    /// acts on a rigid body placed there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment: Option<[f64; 3]>,
     /// Instead of `end` and `force`: a uniform dead load per unit length at lambda = 1, in
     /// world axes, on the rod's arc lengths `from`..`to` (default: the whole rod).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -623,24 +623,29 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                     );
                 }
                 interior.push((r, sv));
-                if sp.rotation != RotationDef::Free {
+                if sp.rotation == RotationDef::TorsionLocked {
                     return err(
                         format!("{at}.rotation"),
-                        "an interior support holds translations only: rotation must be \"free\"",
-                    );
-                }
-                if sp.rotate.is_some() {
-                    return err(
-                        format!("{at}.rotate"),
-                        "an interior support holds no rotation to turn",
+                        "torsion_locked holds a free rod end; inside a rod use \"clamped\", \"about_d2\", {\"about\": [vx, vy, vz]} or \"free\"",
                     );
                 }
             }
         }
-        if sp.rotation == RotationDef::TorsionLocked && sp.rotate.is_some() {
+        if let RotationDef::About(v) = &sp.rotation {
+            finite3(&format!("{at}.rotation.about"), v)?;
+            if v.iter().map(|c| c * c).sum::<f64>().sqrt() <= 1e-12 {
+                return err(
+                    format!("{at}.rotation.about"),
+                    "the hinge's axis has zero length",
+                );
+            }
+        }
+        if matches!(sp.rotation, RotationDef::Free | RotationDef::TorsionLocked)
+            && sp.rotate.is_some()
+        {
             return err(
                 format!("{at}.rotate"),
-                "a torsion_locked end holds no frame to turn",
+                "this support holds no frame to turn (rotation \"free\" or \"torsion_locked\")",
             );
         }
         if let Some(m) = &sp.moves {
@@ -656,6 +661,7 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             if ld.rod.is_some()
                 || ld.end.is_some()
                 || ld.force.is_some()
+                || ld.moment.is_some()
                 || ld.distributed.is_some()
             {
                 return err(
@@ -695,19 +701,28 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             }
             Ok(())
         };
-        match (&ld.end, &ld.force, &ld.distributed) {
-            (Some(_), Some(_), None) if ld.s.is_some() => {
+        let point = ld.force.is_some() || ld.moment.is_some();
+        match (&ld.end, point, &ld.distributed) {
+            (Some(_), true, None) if ld.s.is_some() => {
                 return err(format!("{at}.s"), "give `end` or `s`, not both")
             }
-            (Some(_), Some(f), None) | (None, Some(f), None) => {
-                finite3(&format!("{at}.force"), f)?;
+            (_, true, None) => {
+                if let Some(f) = &ld.force {
+                    finite3(&format!("{at}.force"), f)?;
+                }
+                if let Some(m) = &ld.moment {
+                    finite3(&format!("{at}.moment"), m)?;
+                }
                 match ld.s {
                     Some(sv) => {
                         within("s", sv)?;
                         on_a_point(&format!("{at}.s"), &rods[r], sv, len)?;
                     }
                     None if ld.end.is_none() => {
-                        return err(format!("{at}.end"), "a force needs its place: `end` or `s`")
+                        return err(
+                            format!("{at}.end"),
+                            "a force or couple needs its place: `end` or `s`",
+                        )
                     }
                     None => {}
                 }
@@ -717,7 +732,7 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                     }
                 }
             }
-            (None, None, Some(q)) => {
+            (None, false, Some(q)) => {
                 finite3(&format!("{at}.distributed"), q)?;
                 if ld.s.is_some() {
                     return err(
@@ -743,17 +758,17 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             (_, _, Some(_)) => {
                 return err(
                     format!("{at}.distributed"),
-                    "a distributed load acts on an interval of a rod (`from`, `to`): give it without `end` and `force`",
+                    "a distributed load acts on an interval of a rod (`from`, `to`): give it without `end`, `force` and `moment`",
                 )
             }
-            (None, None, None) => return err(
+            (None, false, None) => return err(
                 format!("{at}.end"),
-                "give `end` (or `s`) and `force`, or `distributed` (per unit length)",
+                "give `end` (or `s`) with `force` and/or `moment`, or `distributed` (per unit length)",
             ),
-            (Some(_), None, None) => {
+            (Some(_), false, None) => {
                 return err(
                     format!("{at}.force"),
-                    "a load at a rod end needs its `force`",
+                    "a load at a rod end needs its `force` (or `moment`)",
                 )
             }
         }

@@ -16,9 +16,10 @@ pub mod symmetry;
 
 use crate::energy::model::Material;
 use crate::energy::term::EnergyTerm;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use std::sync::Arc;
 
+pub use crate::energy::stencil::FrameSource;
 pub use constraints::Constraint;
 pub use dofs::{DofKind, DofMap};
 pub use state::State;
@@ -51,28 +52,6 @@ pub struct Body {
     pub pin_free: bool,
     /// Prescribed rotation vector at lambda = 1 (applied as lambda times it).
     pub rotate: Vector3<f64>,
-}
-
-/// Which frame a stencil side uses.
-#[derive(Clone, Debug)]
-pub enum FrameSource {
-    /// The material frame of an edge (index in `Structure::edges`): d3 its tangent, d1 its
-    /// reference d1 turned by theta about d3, d2 = d3 x d1.
-    Edge(usize),
-    /// A body; `attach` is the rod's frame relative to the body frame
-    /// (rod frame = body frame * attach); `pinned`: the pin angle acts on it.
-    Body {
-        /// The body (index in `Structure::bodies`); its frame F has the columns (d1, d2, d3) in
-        /// world axes.
-        body: usize,
-        /// The rod's frame in the body's axes: identity for the first rod of a joint and for a
-        /// support's body, the initial relative rotation F_a^T F_b for the second rod of a pin or
-        /// weld.
-        attach: Matrix3<f64>,
-        /// Whether the body's pin angle beta turns this side about the body's d2, rod frame = F
-        /// R(d2, beta) attach (the second rod of a pin joint); otherwise rod frame = F attach.
-        pinned: bool,
-    },
 }
 
 /// A bending-twist sample between two consecutive frames of one rod.

@@ -43,6 +43,9 @@ pub struct State {
     /// A^T mu = 0 at equilibrium. For an inextensibility constraint (dc/dx_head = e/l) mu is the
     /// edge's axial force, positive in tension.
     pub multipliers: Vec<f64>,
+    /// The memory of each energy term that keeps one (`EnergyTerm::advance`, order of
+    /// `Structure::terms`; shorter, or an entry empty, until the term's first update).
+    pub term_memory: Vec<Vec<f64>>,
 }
 
 impl State {
@@ -93,6 +96,47 @@ impl State {
         }
     }
 
+    /// The local variables of energy term i (`Structure::terms`): the values of its
+    /// DOFs, then four per frame it depends on; and the data of those frames.
+    pub fn term_variables(&self, s: &Structure, i: usize) -> (Vec<f64>, Vec<FrameData>) {
+        let t = &s.terms[i];
+        let frames: Vec<FrameData> = t.frames().iter().map(|f| self.frame_data(s, f)).collect();
+        let mut q: Vec<f64> = t.dofs().iter().map(|&d| self.q(s, d)).collect();
+        for f in &frames {
+            q.extend(f.values());
+        }
+        (q, frames)
+    }
+
+    /// The memory of energy term i (empty before its first update).
+    pub fn term_memory(&self, i: usize) -> &[f64] {
+        self.term_memory.get(i).map_or(&[], |m| &m[..])
+    }
+
+    /// Update the memory of every term that keeps one, at this state.
+    pub fn advance_terms(&mut self, s: &Structure) {
+        if !s.terms.iter().any(|t| t.remembers()) {
+            return;
+        }
+        self.term_memory.resize(s.terms.len(), vec![]);
+        for (i, t) in s.terms.iter().enumerate() {
+            if !t.remembers() {
+                continue;
+            }
+            let (q, frames) = self.term_variables(s, i);
+            let old = std::mem::take(&mut self.term_memory[i]);
+            let mut next = old.clone();
+            let input = crate::energy::term::TermInput {
+                q: &q,
+                frames: &frames,
+                memory: &old,
+                lambda: self.lambda,
+            };
+            t.advance(&input, &mut next);
+            self.term_memory[i] = next;
+        }
+    }
+
     /// Strains (kappa1, kappa2, Omega) of stencil i.
     pub fn strains(&self, s: &Structure, i: usize) -> [f64; 3] {
         self.stencil_input(s, i).current_strains()
@@ -132,6 +176,7 @@ impl State {
             n.pin_angles[b] += dq[d.body(b, 3)];
         }
         n.transport_references(s);
+        n.advance_terms(s);
         n
     }
 
@@ -162,5 +207,6 @@ impl State {
         }
         self.lambda = lambda;
         self.transport_references(s);
+        self.advance_terms(s);
     }
 }

@@ -2,12 +2,14 @@
 //! its point with the first rod's frame (a ball: a second body for the second
 //! rod); the second rod attaches through the pin angle about the body's d2
 //! (pin), rigidly (weld) or to its own body (ball), at its initial relative
-//! rotation. A supported end whose rotation is constrained (clamped or
-//! about_d2) gets a body with the curve's exact end frame, or constrains the
-//! joint's body already there.
+//! rotation. A supported node whose rotation is constrained (clamped,
+//! about_d2, a hinge about a world axis) gets a body with the curve's exact
+//! frame there (a hinge's body: d2 along the axis), or constrains the joint's
+//! body already there; so does a dead couple inside a rod (a body with free
+//! rotations).
 
 use super::nodes::Mesh;
-use super::{BuildError, JointKind, Network, RotationBc};
+use super::{BuildError, JointKind, Network, RodPoint, RotationBc};
 use crate::structure::{Body, FrameSource, JointInfo, SupportInfo};
 use nalgebra::{Matrix3, Vector3};
 
@@ -132,23 +134,10 @@ pub(super) fn support_bodies(
     let mut end_bodies = Vec::new();
     let mut twist_locked = Vec::new();
     for (i, sp) in net.supports.iter().enumerate() {
+        let what = format!("support {i}");
         let rod = &out_rods[sp.rod];
         let k_end = match sp.s {
-            Some(s) => {
-                let k = super::nodes::node_at(&rod.s_nodes, s);
-                if (rod.s_nodes[k] - s).abs() > 1e-9 * rod.length {
-                    return Err(BuildError::IllPosed(format!(
-                        "support {i}: rod {:?} has no node at s = {s} (a polyline keeps its points)",
-                        rod.name
-                    )));
-                }
-                if sp.rotation != RotationBc::Free {
-                    return Err(BuildError::IllPosed(format!(
-                        "support {i}: an interior support holds translations only (rotation \"free\")"
-                    )));
-                }
-                k
-            }
+            Some(s) => super::nodes::node_on(rod, s, &what)?,
             None if sp.at_end => rod.points.len() - 1,
             None => 0,
         };
@@ -158,16 +147,12 @@ pub(super) fn support_bodies(
                 prescribed_mask[3 * point + k] = Some(sp.moves[k]);
             }
         }
-        let allowed = match sp.rotation {
-            RotationBc::Clamped => [false; 3],
-            RotationBc::AboutD2 => [false, true, false],
-            RotationBc::Free | RotationBc::TorsionLocked => [true; 3],
-        };
         if sp.rotation == RotationBc::TorsionLocked {
-            if attach_at[sp.rod][k_end].is_some() {
+            if attach_at[sp.rod][k_end].is_some() || sp.s.is_some() {
                 return Err(BuildError::IllPosed(format!(
-                    "support {i}: torsion_locked holds a free rod end; this end of rod {:?} is at a joint",
-                    rod.name
+                    "{what}: torsion_locked holds a free rod end; this node of rod {:?} is {}",
+                    rod.name,
+                    if sp.s.is_some() { "inside the rod" } else { "at a joint" }
                 )));
             }
             let e = if k_end == 0 {
@@ -178,9 +163,26 @@ pub(super) fn support_bodies(
             twist_locked.push(e);
         }
         let body = match &attach_at[sp.rod][k_end] {
-            // an end that is also a joint: the condition acts on the joint's body
+            // a node that is also a joint: the condition acts on the joint's body
             Some(FrameSource::Body { body, pinned, .. }) => {
                 let b = *body;
+                let allowed = match sp.rotation {
+                    RotationBc::About(v) => {
+                        let f = body_frames[b];
+                        let Some(k) = (0..3).find(|&k| f.column(k).dot(&v).abs() > 1.0 - 1e-9)
+                        else {
+                            return Err(BuildError::IllPosed(format!(
+                                "{what}: a hinge at a joint turns about one of the joint's axes (the first rod's d1, d2, d3 there: {:?}, {:?}, {:?}); the axis {:?} is none of them",
+                                f.column(0).as_slice(),
+                                f.column(1).as_slice(),
+                                f.column(2).as_slice(),
+                                v.as_slice()
+                            )));
+                        };
+                        std::array::from_fn(|j| j == k)
+                    }
+                    r => allowed_rotations(r),
+                };
                 for k in 0..3 {
                     bodies[b].rotation_free[k] &= allowed[k];
                 }
@@ -194,23 +196,29 @@ pub(super) fn support_bodies(
             }
             _ if !matches!(sp.rotation, RotationBc::Free | RotationBc::TorsionLocked) => {
                 let b = bodies.len();
+                let f = node_frame(sp.rod, k_end);
+                // a hinge's body has its d2 along the axis; the rod keeps its frame
+                let basis = match sp.rotation {
+                    RotationBc::About(v) => hinge_frame(&f, &v),
+                    _ => f,
+                };
                 bodies.push(Body {
                     point,
-                    rotation_free: allowed,
+                    rotation_free: allowed_rotations(sp.rotation),
                     pin_free: false,
                     rotate: sp.rotate,
                 });
-                body_frames.push(node_frame(sp.rod, k_end));
+                body_frames.push(basis);
                 attach_at[sp.rod][k_end] = Some(FrameSource::Body {
                     body: b,
-                    attach: Matrix3::identity(),
+                    attach: basis.transpose() * f,
                     pinned: false,
                 });
                 Some(b)
             }
             _ => None,
         };
-        if let Some(b) = body {
+        if let (Some(b), None) = (body, sp.s) {
             end_bodies.push((sp.rod, sp.at_end, b));
         }
         // one reaction per point: a linked end shared by two rods reports once
@@ -238,4 +246,70 @@ pub(super) fn support_bodies(
         info: support_info,
         twist_locked,
     })
+}
+
+/// Which rotation components (about the body's own axes) a condition leaves free: none
+/// (clamped), the second (about_d2, and a hinge, whose body has its d2 along the axis), all.
+fn allowed_rotations(r: RotationBc) -> [bool; 3] {
+    match r {
+        RotationBc::Clamped => [false; 3],
+        RotationBc::AboutD2 | RotationBc::About(_) => [false, true, false],
+        RotationBc::Free | RotationBc::TorsionLocked => [true; 3],
+    }
+}
+
+/// A hinge body's frame at a node of frame f: d2 along the unit axis v, d3 the rod's
+/// tangent made normal to v (or its d1, if the tangent lies along v), d1 = d2 x d3.
+fn hinge_frame(f: &Matrix3<f64>, v: &Vector3<f64>) -> Matrix3<f64> {
+    let t: Vector3<f64> = f.column(2).into();
+    let u = if t.cross(v).norm() > 1e-6 {
+        t
+    } else {
+        f.column(0).into()
+    };
+    let d3 = (u - v * v.dot(&u)).normalize();
+    Matrix3::from_columns(&[v.cross(&d3), *v, d3])
+}
+
+/// Phase 4c: the frame each dead couple acts on: the rod's side of the body at
+/// its node (a joint or a support with a rotation condition), else at a free
+/// end the end edge's material frame, else (inside the rod) a new body with
+/// free rotations, which splits the rod there into two half-cells.
+pub(super) fn couple_frames(
+    net: &Network,
+    mesh: &Mesh,
+    b: &mut Bodies,
+) -> Result<Vec<(FrameSource, Vector3<f64>)>, BuildError> {
+    let mut out = Vec::new();
+    for (i, l) in net.loads.iter().enumerate() {
+        if l.moment == Vector3::zeros() {
+            continue;
+        }
+        let rod = &mesh.rods[l.rod];
+        let k = super::nodes::node_of(rod, l.at, &format!("load {i}"))?;
+        let frame = match (&b.attach_at[l.rod][k], l.at) {
+            (Some(side), _) => side.clone(),
+            (None, RodPoint::Start) => FrameSource::Edge(rod.edges[0]),
+            (None, RodPoint::End) => FrameSource::Edge(*rod.edges.last().unwrap()),
+            (None, RodPoint::At(_)) => {
+                let body = b.bodies.len();
+                b.bodies.push(Body {
+                    point: rod.points[k],
+                    rotation_free: [true; 3],
+                    pin_free: false,
+                    rotate: Vector3::zeros(),
+                });
+                b.frames.push(mesh.node_frame(&net.rods, l.rod, k));
+                let side = FrameSource::Body {
+                    body,
+                    attach: Matrix3::identity(),
+                    pinned: false,
+                };
+                b.attach_at[l.rod][k] = Some(side.clone());
+                side
+            }
+        };
+        out.push((frame, l.moment));
+    }
+    Ok(out)
 }

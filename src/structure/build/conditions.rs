@@ -6,7 +6,7 @@
 
 use super::bodies::Supports;
 use super::nodes::Mesh;
-use super::{BuildError, Network, RodPoint};
+use super::{BuildError, Network};
 use crate::structure::constraints::{Inextensibility, LinearConstraint};
 use crate::structure::{Constraint, Load};
 
@@ -64,20 +64,7 @@ pub(super) fn loads(net: &Network, mesh: &Mesh) -> Result<Vec<Load>, BuildError>
         .enumerate()
         .map(|(i, l)| {
             let rod = &out_rods[l.rod];
-            let point = match l.at {
-                RodPoint::Start => rod.points[0],
-                RodPoint::End => *rod.points.last().unwrap(),
-                RodPoint::At(s) => {
-                    let k = super::nodes::node_at(&rod.s_nodes, s);
-                    if (rod.s_nodes[k] - s).abs() > 1e-9 * rod.length {
-                        return Err(BuildError::IllPosed(format!(
-                            "load {i}: rod {:?} has no node at s = {s} (a polyline keeps its points: load it at one of them)",
-                            rod.name
-                        )));
-                    }
-                    rod.points[k]
-                }
-            };
+            let point = rod.points[super::nodes::node_of(rod, l.at, &format!("load {i}"))?];
             Ok(Load {
                 point,
                 force: l.force,

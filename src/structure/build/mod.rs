@@ -34,10 +34,10 @@ pub use rigid::{check_rigid_modes, connected_groups};
 use super::{State, Structure};
 use crate::energy::model::Material;
 use crate::geometry::curves::Curve;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
-/// The rotation condition of a supported rod end.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The rotation condition of a support (at a rod end or an interior node).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RotationBc {
     /// The end frame is fixed (turned only by the support's prescribed `rotate`): a body with no
     /// free rotation.
@@ -54,8 +54,13 @@ pub enum RotationBc {
     /// rotation about the tangent after it, and phi = 0. Implemented as the end edge's material
     /// angle held at 0 with its reference frame frozen at the initial frame (never transported
     /// along the path, so no path-dependent holonomy); exact for any swing below pi (singular
-    /// when the end tangent reverses). Not at a joint.
+    /// when the end tangent reverses). At a free rod end only (not at a joint, not inside a
+    /// rod).
     TorsionLocked,
+    /// A hinge: rotation only about this fixed world axis (unit) v. A body whose frame has
+    /// its d2 along v and one free rotation about it (the rod attached at its initial
+    /// relative rotation); at a joint's body, v must lie along one of the body's axes.
+    About(Vector3<f64>),
 }
 
 /// Where the stencils' rest strains (kappa1, kappa2, Omega) come from.
@@ -142,7 +147,7 @@ pub struct SupportSpec {
     pub rotate: Vector3<f64>,
 }
 
-/// A dead point force on a rod.
+/// A dead point force and couple on a rod.
 #[derive(Clone, Debug)]
 pub struct LoadSpec {
     /// The loaded rod (index in `Network::rods`).
@@ -152,6 +157,11 @@ pub struct LoadSpec {
     /// The force at lambda = 1, in world axes and units of force, applied as lambda times it
     /// (potential -lambda F.x).
     pub force: Vector3<f64>,
+    /// The dead couple M at lambda = 1, world axes (potential -lambda M . psi,
+    /// `loads::couple`): on the end edge's frame at a free end, on the rod's side of
+    /// the body at a support or joint, on a body of its own (free rotations) at an
+    /// interior node. Zero: none.
+    pub moment: Vector3<f64>,
 }
 
 /// An error in the set-up that makes the problem ill-posed.
@@ -234,6 +244,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let mut mesh = nodes::mesh(net)?;
     let mut b = bodies::joint_bodies(net, &mesh)?;
     let supports = bodies::support_bodies(net, &mut mesh, &mut b)?;
+    let couples = bodies::couple_frames(net, &mesh, &mut b)?;
     let stencils = stencils::stencils(&mesh, &b.attach_at);
     let u = unknowns::unknowns(
         &mesh,
@@ -301,6 +312,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         body_frames,
         pin_angles: vec![0.0; n_bodies],
         multipliers: vec![0.0; n_c],
+        term_memory: vec![],
     };
     for i in 0..n_st {
         let rod = structure.stencils[i].rod;
@@ -310,5 +322,12 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     }
     check_rigid_modes(&structure, &state)?;
     super::symmetry::attach(&mut structure, &state);
+    // the couples: terms on frames (their structure is solved whole)
+    for (frame, moment) in couples {
+        let f0 = Matrix3::from_columns(&state.frame_data(&structure, &frame).current_frame());
+        structure.add_term(std::sync::Arc::new(crate::loads::couple::Couple::new(
+            frame, f0, moment,
+        )));
+    }
     Ok((structure, state))
 }

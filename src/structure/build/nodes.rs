@@ -73,6 +73,28 @@ fn node_arc_lengths(len: f64, n_edges: usize, max_edge: Option<f64>, cuts: &[f64
     s
 }
 
+/// The node of `rod` at arc length `s` (the mesh put one there; on a polyline
+/// it must be one of its points), or an error naming `what` ("load 3").
+pub(super) fn node_on(rod: &Rod, s: f64, what: &str) -> Result<usize, BuildError> {
+    let k = node_at(&rod.s_nodes, s);
+    if (rod.s_nodes[k] - s).abs() > 1e-9 * rod.length {
+        return Err(BuildError::IllPosed(format!(
+            "{what}: rod {:?} has no node at s = {s} (a polyline keeps its points: use one of them)",
+            rod.name
+        )));
+    }
+    Ok(k)
+}
+
+/// The node of `rod` at `at` (an end, or an arc length as [`node_on`]).
+pub(super) fn node_of(rod: &Rod, at: RodPoint, what: &str) -> Result<usize, BuildError> {
+    match at {
+        RodPoint::Start => Ok(0),
+        RodPoint::End => Ok(rod.points.len() - 1),
+        RodPoint::At(s) => node_on(rod, s, what),
+    }
+}
+
 /// Index of the node at arc length `s` (nodes include every cut).
 pub(super) fn node_at(s_nodes: &[f64], s: f64) -> usize {
     s_nodes
