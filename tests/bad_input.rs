@@ -151,3 +151,54 @@ fn validate_and_schema_work() {
     let schema: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(schema["properties"]["rods"].is_object());
 }
+
+/// Couples, hinges and interior rotation supports: bad input exits 2 and
+/// names its path (or, for a set-up that is ill-posed only once meshed, says
+/// why): a couple that is not finite or has no place, a couple on a
+/// distributed load, a hinge axis of zero length or at a joint along none of
+/// its axes, torsion_locked inside a rod, a straight piece between two
+/// interior supports that fix it along its chord (redundant with the
+/// inextensibility).
+#[test]
+fn malformed_couples_and_hinges_are_rejected() {
+    let good = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1,0,0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "A", "s": 0.5, "translation": ["z"], "rotation": {"about": [0, 1, 0]}}],
+ "loads": [{"rod": "A", "s": 0.75, "moment": [0, 0.01, 0]}, {"rod": "A", "end": "end", "force": [0, 0, -0.01], "moment": [0.001, 0, 0]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "mesh": {"edges": 8}, "continuation": {"steps": 1}}"#;
+    let (code, msg, _) = run("couples-good", good);
+    assert_eq!(code, 0, "{msg}");
+    let joint = good
+        .replace(
+            "}}}],",
+            "}}}, {\"name\": \"B\", \"shape\": {\"straight\": {\"from\": [0.5,-0.5,0], \"to\": [0.5,0.5,0]}}}],",
+        )
+        .replace(
+            "\"mesh\"",
+            "\"joints\": [{\"rods\": [\"A\", \"B\"], \"s\": [0.5, 0.5], \"kind\": \"weld\"}], \"mesh\"",
+        );
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("couple-overflow", good.replace("[0, 0.01, 0]", "[0, 1e999, 0]"), "line 4"),
+        ("couple-wrong-length", good.replace("[0, 0.01, 0]", "[0, 0.01]"), "loads[0].moment"),
+        ("couple-no-place", good.replace("\"s\": 0.75, ", ""), "loads[0].end"),
+        ("couple-outside", good.replace("\"s\": 0.75", "\"s\": 1.75"), "loads[0].s"),
+        (
+            "couple-on-distributed",
+            good.replace("\"s\": 0.75, \"moment\"", "\"distributed\": [0, 0, -1], \"moment\""),
+            "loads[0].distributed",
+        ),
+        ("hinge-zero-axis", good.replace("[0, 1, 0]}", "[0, 0, 0]}"), "supports[1].rotation.about"),
+        ("hinge-not-finite", good.replace("[0, 1, 0]}", "[0, 1e999, 0]}"), "line 3"),
+        ("hinge-at-joint-off-axis", joint.replace("[0, 1, 0]}", "[0, 1, 1]}"), "none of them"),
+        ("torsion-locked-inside", good.replace("{\"about\": [0, 1, 0]}", "\"torsion_locked\""), "supports[1].rotation"),
+        (
+            "interior-supports-redundant",
+            good.replace("\"translation\": [\"z\"]", "\"translation\": \"fixed\""),
+            "redundant",
+        ),
+    ];
+    let (code, msg, _) = run("hinge-at-joint-good", &joint);
+    assert_eq!(code, 0, "a hinge along the joint's d2: {msg}");
+    assert_rejected(&cases);
+}

@@ -260,17 +260,67 @@ fn bad_materials_and_gravity_are_rejected_with_their_path() {
 /// Four radial cantilevers under the quarter turn about e3 (clamped at r = 1,
 /// free at r = 0.2), of a named material from E and a rectangle, each with a
 /// point force at s = 0.35 (P L^2/B1 = 0.64; a node placed there,
-/// `edge_length` mesh): with
-/// `symmetry: use` the cell is used (two symbolic analyses: the structure's
-/// and the cell's) and the results equal `symmetry: ignore`'s to 1e-10; one
-/// rod of another material breaks the symmetry, and the cell is not used.
+/// `edge_length` mesh): with `symmetry: use` the cell is used (two symbolic
+/// analyses: the structure's and the cell's) and the results equal
+/// `symmetry: ignore`'s to 1e-10. Each new feature of the scene in turn: one
+/// rod of another material breaks the symmetry (the cell is not used); an
+/// interior clamp and an interior hinge (about each rod's own horizontal
+/// normal, turned with it) keep it (the cell is used); gravity, an interval
+/// load, tip couples (each turned with its rod) and a torsion_locked tip are
+/// not in the cell's check, and with them the structure is solved whole. In
+/// every case `use` and `ignore` agree.
 #[test]
-fn the_symmetry_cell_knows_materials_and_interior_loads() {
-    let scene = |symmetry: &str, odd: bool| {
+fn the_symmetry_cell_knows_materials_interior_supports_and_loads() {
+    // (feature, extra loads per rod i, extra supports per rod i, odd material, cell used)
+    type Extra = fn(usize, f64, f64) -> String;
+    let none: Extra = |_, _, _| String::new();
+    let variants: [(&str, Extra, Extra, bool, bool); 7] = [
+        ("interior loads", none, none, false, true),
+        ("another material", none, none, true, false),
+        (
+            "interior clamp",
+            none,
+            |i, _, _| format!(r#", {{"rod": "R{i}", "s": 0.1, "translation": ["z"], "rotation": "clamped"}}"#),
+            false,
+            true,
+        ),
+        (
+            "interior hinge",
+            none,
+            |i, c, s| format!(r#", {{"rod": "R{i}", "s": 0.1, "translation": ["z"], "rotation": {{"about": [{}, {}, 0]}}}}"#, -s, c),
+            false,
+            true,
+        ),
+        (
+            "gravity and an interval load",
+            |i, _, _| format!(r#", {{"gravity": [0, 0, -0.02]}}, {{"rod": "R{i}", "distributed": [0, 0, -0.01], "from": 0.2, "to": 0.5}}"#),
+            none,
+            false,
+            false,
+        ),
+        (
+            "tip couples",
+            |i, c, s| format!(r#", {{"rod": "R{i}", "end": "end", "moment": [{}, {}, 0.001]}}"#, 0.003 * s, -0.003 * c),
+            none,
+            false,
+            false,
+        ),
+        (
+            "torsion_locked tips",
+            none,
+            |i, _, _| format!(r#", {{"rod": "R{i}", "end": "end", "translation": "free", "rotation": "torsion_locked"}}"#),
+            false,
+            false,
+        ),
+    ];
+    let scene = |symmetry: &str, loads: Extra, supports: Extra, odd: bool| {
+        let dir = |i: usize| {
+            let a = std::f64::consts::FRAC_PI_2 * i as f64;
+            (a.cos(), a.sin())
+        };
         let rods: Vec<String> = (0..4)
             .map(|i| {
-                let a = std::f64::consts::FRAC_PI_2 * i as f64;
-                let (c, s) = (a.cos(), a.sin());
+                let (c, s) = dir(i);
                 let m = if odd && i == 3 { "brass" } else { "steel" };
                 format!(
                     r#"{{"name": "R{i}", "material": "{m}", "shape": {{"straight": {{"from": [{}, {}, 0], "to": [{}, {}, 0]}}}}}}"#,
@@ -278,38 +328,44 @@ fn the_symmetry_cell_knows_materials_and_interior_loads() {
                 )
             })
             .collect();
-        let supports: Vec<String> = (0..4)
-            .map(|i| format!(r#"{{"rod": "R{i}", "end": "start", "translation": "fixed", "rotation": "clamped"}}"#))
+        let sup: Vec<String> = (0..4)
+            .map(|i| {
+                let (c, s) = dir(i);
+                format!(r#"{{"rod": "R{i}", "end": "start", "translation": "fixed", "rotation": "clamped"}}{}"#, supports(i, c, s))
+            })
             .collect();
-        let loads: Vec<String> = (0..4)
-            .map(|i| format!(r#"{{"rod": "R{i}", "s": 0.35, "force": [0, 0, -0.005]}}"#))
+        let lds: Vec<String> = (0..4)
+            .map(|i| {
+                let (c, s) = dir(i);
+                format!(r#"{{"rod": "R{i}", "s": 0.35, "force": [0, 0, -0.005]}}{}"#, loads(i, c, s))
+            })
             .collect();
         format!(
             r#"{{"materials": {{
-      "steel": {{"kind": "kirchhoff", "E": 200, "poisson": 0.3, "section": {{"rectangle": {{"width": 0.3, "thickness": 0.1}}}}, "rest": "straight"}},
-      "brass": {{"kind": "kirchhoff", "E": 100, "poisson": 0.34, "section": {{"rectangle": {{"width": 0.3, "thickness": 0.1}}}}, "rest": "straight"}}}},
+      "steel": {{"kind": "kirchhoff", "E": 200, "poisson": 0.3, "section": {{"rectangle": {{"width": 0.3, "thickness": 0.1}}}}, "density": 1.0, "rest": "straight"}},
+      "brass": {{"kind": "kirchhoff", "E": 100, "poisson": 0.34, "section": {{"rectangle": {{"width": 0.3, "thickness": 0.1}}}}, "density": 1.0, "rest": "straight"}}}},
   "rods": [{}], "supports": [{}], "loads": [{}],
   "mesh": {{"edge_length": 0.05}}, "continuation": {{"steps": 4}}, "solver": {{"symmetry": "{symmetry}"}}}}"#,
             rods.join(", "),
-            supports.join(", "),
-            loads.join(", ")
+            sup.join(", "),
+            lds.join(", ")
         )
     };
-    for odd in [false, true] {
-        let used = solve(&scene("use", odd));
-        let whole = solve(&scene("ignore", odd));
-        assert_eq!(used.status, "complete", "{:?}", used.failure);
-        assert_eq!(whole.status, "complete", "{:?}", whole.failure);
-        let analyses = if odd { 1 } else { 2 };
+    for (feature, loads, supports, odd, cell) in variants {
+        let used = solve(&scene("use", loads, supports, odd));
+        let whole = solve(&scene("ignore", loads, supports, odd));
+        assert_eq!(used.status, "complete", "{feature}: {:?}", used.failure);
+        assert_eq!(whole.status, "complete", "{feature}: {:?}", whole.failure);
+        let analyses = if cell { 2 } else { 1 };
         assert_eq!(
             used.statistics.symbolic_factorizations, analyses,
-            "odd = {odd}"
+            "{feature}"
         );
         assert_eq!(whole.statistics.symbolic_factorizations, 1);
         for (a, b) in used.steps.iter().zip(&whole.steps) {
             assert!(
                 (a.energy - b.energy).abs() <= 1e-10 * b.energy,
-                "{} vs {}",
+                "{feature}: {} vs {}",
                 a.energy,
                 b.energy
             );
@@ -318,14 +374,14 @@ fn the_symmetry_cell_knows_materials_and_interior_loads() {
         for (ra, rb) in used.final_state.rods.iter().zip(&whole.final_state.rods) {
             for (p, q) in ra.positions.iter().zip(&rb.positions) {
                 for k in 0..3 {
-                    assert!((p[k] - q[k]).abs() <= 1e-10, "{} {p:?} vs {q:?}", ra.name);
+                    assert!((p[k] - q[k]).abs() <= 1e-10, "{feature}: {} {p:?} vs {q:?}", ra.name);
                 }
             }
         }
         // the tips sink (the load bends the rods), brass more than steel
         let sink =
             |r: &rodnet::Results, i: usize| -r.final_state.rods[i].positions.last().unwrap()[2];
-        assert!(sink(&used, 0) > 1e-3);
+        assert!(sink(&used, 0) > 1e-4, "{feature}: {}", sink(&used, 0));
         if odd {
             assert!(sink(&used, 3) > 1.5 * sink(&used, 0));
         }

@@ -1,5 +1,6 @@
-//! Supports anywhere: interior supports (translations at an arc length) and
-//! `torsion_locked` ends (bending free, twist held by a swing-twist split).
+//! Supports anywhere: interior supports (translations and rotations at an arc
+//! length), hinges about a world axis, and `torsion_locked` ends (bending
+//! free, twist held by a swing-twist split).
 
 mod common;
 use common::*;
@@ -130,6 +131,98 @@ fn torsion_locked_ends_bend_freely_and_hold_the_twist() {
     let (wf, wl) = (omega_end(&free), omega_end(&locked));
     eprintln!("end twist rate: free {wf:.3e}, torsion_locked {wl:.3e}");
     assert!((wf - wl).abs() > 1e-3 * wf.abs().max(1e-6), "{wf} vs {wl}");
+}
+
+/// An interior clamp at s = 1/2 of a free-free rod, a tip force P along -e3
+/// (P L^2/B = 1e-4): the outer half is a cantilever of length a = 1/2 (tip
+/// deflection P a^3/(3B)), the inner half carries nothing and does not move.
+/// The clamp is a body at the node the rod meets through two half-cells; its
+/// reaction is the force P e3 and the moment -P a e2 (on the rod, world
+/// axes: it balances the load's moment about the clamp). Tip deflection at 8, 16, 32 edges: order 2.
+#[test]
+fn an_interior_clamp_holds_the_rod_like_a_wall() {
+    let p = 1e-4;
+    let rod = |n: usize| {
+        format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0,0,0], "to": [1, 0, 0]}}}}}}],
+ "supports": [{{"rod": "A", "s": 0.5, "translation": "fixed", "rotation": "clamped"}}],
+ "loads": [{{"rod": "A", "end": "end", "force": [0, 0, -{p}]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": {n}}}, "continuation": {{"steps": 1}}}}"#
+        )
+    };
+    let exact = p * 0.125 / 3.0;
+    let mut errs = vec![];
+    for n in [8, 16, 32] {
+        let r = solve(&rod(n));
+        assert_eq!(r.status, "complete", "{:?}", r.failure);
+        let x = &r.final_state.rods[0].positions;
+        // the unloaded half: the initial positions (s = k/n along e1)
+        for (k, q) in x.iter().enumerate().take(n / 2 + 1) {
+            let d = (q[0] - k as f64 / n as f64).abs() + q[1].abs() + q[2].abs();
+            assert!(d <= 1e-14, "node {k} moved by {d:e}");
+        }
+        let s = r.steps.last().unwrap();
+        assert_eq!(s.reactions.len(), 1);
+        let re = &s.reactions[0];
+        assert!((re.force[2] - p).abs() <= 1e-12 && re.force[0].abs() <= 1e-12);
+        let m = re.moment;
+        // it balances the load's moment about the clamp, (a e1) x (-P e3) = P a e2
+        assert!((m[1] + p * 0.5).abs() <= 1e-9 * p, "{m:?}");
+        errs.push((-x[n][2] - exact).abs() / exact);
+    }
+    eprintln!("interior clamp: relative tip errors at 8, 16, 32 edges: {errs:?}");
+    for w in errs.windows(2) {
+        let o = order(w[0], w[1]);
+        assert!((1.9..=2.1).contains(&o), "order {o}: {errs:?}");
+    }
+}
+
+/// A hinge about e3 at the start of a rod along e1 (translation fixed), and
+/// at the end a roller that holds only y. Loads at s = 1/2: V along -e3 and
+/// H along e2 (V L^2/B = H L^2/B = 1e-4). In the vertical plane the hinge
+/// holds the rotation (a cantilever: tip deflection V a^2 (3L - a)/(6B),
+/// a = 1/2); in the horizontal plane it turns freely (simply supported:
+/// midspan deflection H L^3/(48B)); the twist about e1 is held (no free
+/// rigid motion). Order 2 in both over 16, 32, 64 edges. A clamp would hold
+/// the horizontal rotation too, a free end would leave the twist free.
+#[test]
+fn a_hinge_turns_about_its_world_axis_only() {
+    let (v, h) = (1e-4, 1e-4);
+    let rod = |n: usize| {
+        format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0,0,0], "to": [1, 0, 0]}}}}}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": {{"about": [0, 0, 2]}}}},
+              {{"rod": "A", "end": "end", "translation": ["y"], "rotation": "free"}}],
+ "loads": [{{"rod": "A", "s": 0.5, "force": [0, {h}, -{v}]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": {n}}}, "continuation": {{"steps": 1}}}}"#
+        )
+    };
+    let vertical = v * 0.25 * 2.5 / 6.0;
+    let horizontal = h / 48.0;
+    let mut errs = vec![];
+    for n in [16, 32, 64] {
+        let r = solve(&rod(n));
+        assert_eq!(r.status, "complete", "{:?}", r.failure);
+        let s = r.steps.last().unwrap();
+        assert_eq!((s.negative_eigenvalues, s.zero_eigenvalues), (0, 0));
+        let x = &r.final_state.rods[0].positions;
+        errs.push((
+            (-x[n][2] - vertical).abs() / vertical,
+            (x[n / 2][1] - horizontal).abs() / horizontal,
+        ));
+        // the hinge's reaction moment has no component along its axis
+        let m = s.reactions[0].moment;
+        assert!(m[2].abs() <= 1e-12 && m[1].abs() > 1e-6, "{m:?}");
+    }
+    eprintln!("hinge: relative errors (vertical tip, horizontal midspan) at 16, 32, 64 edges: {errs:?}");
+    for w in errs.windows(2) {
+        for (a, b) in [(w[0].0, w[1].0), (w[0].1, w[1].1)] {
+            let o = order(a, b);
+            assert!((1.9..=2.1).contains(&o), "order {o}: {errs:?}");
+        }
+    }
 }
 
 /// Bad input for interior supports, hinges and torsion_locked names its JSON path.

@@ -213,41 +213,54 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
 /// redundant with the supports (a singular system), so that is rejected too.
 fn check_end_distances(rods: &[RodSpec], sup: &[SupportSpec]) -> Result<(), SceneError> {
     for (r, spec) in rods.iter().enumerate() {
-        let at = |end: bool| {
-            sup.iter()
-                .position(|s| s.rod == r && s.s.is_none() && s.at_end == end)
-        };
-        let (Some(i0), Some(i1)) = (at(false), at(true)) else {
-            continue;
-        };
-        let (a, b) = (&sup[i0], &sup[i1]);
-        let common: Vec<usize> = (0..3).filter(|&k| a.fixed[k] && b.fixed[k]).collect();
-        if common.is_empty() {
-            continue;
-        }
         let len = spec.curve.length();
-        let ends = spec.curve.sample(&[0.0, len]);
-        let (p0, p1) = (ends[0], *ends.last().unwrap());
-        let dist = |lambda: f64| {
-            let d = (p1 + b.moves * lambda) - (p0 + a.moves * lambda);
-            common.iter().map(|&k| d[k] * d[k]).sum::<f64>().sqrt()
-        };
-        let d1 = dist(1.0);
-        let mover = if b.moves.norm() > 0.0 { i1 } else { i0 };
-        if d1 > len * (1.0 + 1e-9) {
-            return Err(SceneError::new(
-                format!("supports[{mover}].move"),
-                format!("the final distance between rod {:?}'s fixed ends, {d1}, exceeds its length {len}", spec.name),
-            ));
-        }
-        if d1 >= len * (1.0 - 1e-9) {
-            return Err(SceneError::new(
-                format!("supports[{mover}]"),
-                format!(
-                    "rod {:?} would be straight between fixed ends at distance equal to its length {len}: the supports and the inextensibility are redundant; leave the axial translation of one end free",
-                    spec.name
-                ),
-            ));
+        // the rod's supports and their arc lengths
+        let on: Vec<(usize, f64)> = sup
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.rod == r)
+            .map(|(i, s)| (i, s.s.unwrap_or(if s.at_end { len } else { 0.0 })))
+            .collect();
+        for (x, &(i0, s0)) in on.iter().enumerate() {
+            for &(i1, s1) in &on[x + 1..] {
+                let (a, b) = (&sup[i0], &sup[i1]);
+                let common: Vec<usize> = (0..3).filter(|&k| a.fixed[k] && b.fixed[k]).collect();
+                if common.is_empty() {
+                    continue;
+                }
+                let piece = (s1 - s0).abs();
+                let ends = spec.curve.sample(&[s0, s1]);
+                let (p0, p1) = (ends[0], *ends.last().unwrap());
+                let dist = |lambda: f64| {
+                    let d = (p1 + b.moves * lambda) - (p0 + a.moves * lambda);
+                    common.iter().map(|&k| d[k] * d[k]).sum::<f64>().sqrt()
+                };
+                let d1 = dist(1.0);
+                let mover = if b.moves.norm() > 0.0 { i1 } else { i0 };
+                let between = if a.s.is_none() && b.s.is_none() {
+                    "fixed ends".to_string()
+                } else {
+                    format!("its supports at s = {s0} and s = {s1}")
+                };
+                if d1 > piece * (1.0 + 1e-9) {
+                    return Err(SceneError::new(
+                        format!("supports[{mover}].move"),
+                        format!(
+                            "the final distance between rod {:?}'s {between}, {d1}, exceeds the length between them {piece}",
+                            spec.name
+                        ),
+                    ));
+                }
+                if d1 >= piece * (1.0 - 1e-9) {
+                    return Err(SceneError::new(
+                        format!("supports[{mover}]"),
+                        format!(
+                            "rod {:?} would be straight between {between} at distance equal to its length {piece}: the supports and the inextensibility are redundant; leave the translation along the rod free at one of them",
+                            spec.name
+                        ),
+                    ));
+                }
+            }
         }
     }
     Ok(())
