@@ -150,6 +150,25 @@ fn validate_and_schema_work() {
     assert_eq!(o.status.code(), Some(0));
     let schema: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(schema["properties"]["rods"].is_object());
+    // the network vocabulary is in it: materials and sections, loads anywhere
+    // (couples, intervals, gravity), supports anywhere (hinges, torsion_locked),
+    // the mesh by edge length
+    let text = String::from_utf8_lossy(&o.stdout);
+    for key in [
+        "\"materials\"",
+        "\"section\"",
+        "\"rectangle\"",
+        "\"density\"",
+        "\"moment\"",
+        "\"distributed\"",
+        "\"from\"",
+        "\"gravity\"",
+        "\"about\"",
+        "\"torsion_locked\"",
+        "\"edge_length\"",
+    ] {
+        assert!(text.contains(key), "the schema has no {key}");
+    }
 }
 
 /// Couples, hinges and interior rotation supports: bad input exits 2 and
