@@ -85,8 +85,9 @@ pub struct StepOut {
     pub force_error_estimate: Option<f64>,
     /// Stored elastic energy of the whole structure (the dead loads' potential excluded).
     pub energy: f64,
-    /// Total potential: `energy` minus the work of the dead loads (point loads, distributed
-    /// loads, gravity), the quantity an equilibrium makes stationary.
+    /// Total potential: `energy` minus the work of the dead loads (point forces and couples,
+    /// distributed loads, gravity) on the displacement from the initial state (lambda
+    /// F . (x - x0), lambda M . psi), the quantity an equilibrium makes stationary.
     pub potential: f64,
     /// Iterations of the solve that converged (Newton, a descent under `on_saddle: leave`, or
     /// L-BFGS iterations), plus one when a saddle was left; failed attempts not counted.

@@ -102,6 +102,49 @@ fn potential_is_energy_minus_the_work_of_the_loads() {
     );
 }
 
+/// The potential is the loads' work on the displacement, not on the position:
+/// the same cantilever (a tip force along e1 and e3, an interval load, a
+/// couple at s = 0.6) built at the origin and moved by (3, -2, 5) has the
+/// same energy and potential at every step (to round-off, 1e-12 relative);
+/// a potential -lambda F . x would differ by lambda F . (3, -2, 5) and the
+/// interval load's share.
+#[test]
+fn the_potential_does_not_depend_on_the_origin() {
+    let scene = |o: [f64; 3]| {
+        format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [{}, {}, {}], "to": [{}, {}, {}]}}}}}}],
+  "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}}],
+  "loads": [{{"rod": "A", "end": "end", "force": [-0.2, 0, -0.5]}},
+            {{"rod": "A", "distributed": [0, 0.3, -0.4], "from": 0.2, "to": 0.7}},
+            {{"rod": "A", "s": 0.6, "moment": [0.1, 0.2, 0]}}],
+  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+  "mesh": {{"edge_length": 0.05}}, "continuation": {{"steps": 3}}}}"#,
+            o[0],
+            o[1],
+            o[2],
+            o[0] + 1.0,
+            o[1],
+            o[2]
+        )
+    };
+    let (a, b) = (solve(&scene([0.0; 3])), solve(&scene([3.0, -2.0, 5.0])));
+    assert_eq!(a.status, "complete", "{:?}", a.failure);
+    assert_eq!(b.status, "complete", "{:?}", b.failure);
+    for (x, y) in a.steps.iter().zip(&b.steps) {
+        let scale = x.energy.abs().max(x.potential.abs());
+        assert!((x.energy - y.energy).abs() <= 1e-12 * scale, "{} {}", x.energy, y.energy);
+        assert!(
+            (x.potential - y.potential).abs() <= 1e-12 * scale,
+            "lambda {}: {} vs {}",
+            x.lambda,
+            x.potential,
+            y.potential
+        );
+        // the loads do positive work on the way to equilibrium: potential < 0 < energy
+        assert!(x.potential < 0.0 && x.energy > 0.0);
+    }
+}
+
 /// Bad input for the new keys names its JSON path.
 #[test]
 fn bad_loads_at_arc_lengths_are_rejected_with_their_path() {

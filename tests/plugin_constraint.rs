@@ -64,7 +64,7 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
         remove_free_translations: false,
     };
     let (mut s, mut st) = build_network(&net).unwrap();
-    for t in EdgeLoad::on_rod(&s, 0, Vector3::new(0.0, 0.0, -q), None) {
+    for t in EdgeLoad::on_rod(&s, &st, 0, Vector3::new(0.0, 0.0, -q), None) {
         s.add_term(Arc::new(t));
     }
     let tip = *s.rods[0].points.last().unwrap();

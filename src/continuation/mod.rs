@@ -126,9 +126,10 @@ pub struct StepRecord {
     /// Elastic energy: the sum of l W(kappa1, kappa2, Omega) over the stencils plus
     /// the energy terms' elastic part, without the dead loads' potential.
     pub energy: f64,
-    /// Total potential: `energy` minus the work of the dead loads (lambda F . x for
-    /// point loads, and the distributed loads' and gravity's), the quantity an
-    /// equilibrium makes stationary.
+    /// Total potential: `energy` minus the work of the dead loads on the
+    /// displacement from the initial state (lambda F . (x - x0) for point loads,
+    /// the distributed loads' and gravity's likewise, lambda M . psi for couples),
+    /// the quantity an equilibrium makes stationary.
     pub potential: f64,
     /// Solver iterations of the step's last attempt (Newton or L-BFGS), plus one
     /// when a saddle was left.

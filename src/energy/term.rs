@@ -35,7 +35,7 @@ use crate::energy::stencil::{FrameData, FrameSource};
 pub enum TermKind {
     /// Stored elastic energy (a foundation, a spring, a barrier).
     Elastic,
-    /// The potential of an external load, -work (a dead load: -lambda F.x).
+    /// The potential of an external load, -work (a dead load: -lambda F.(x - x0), zero at the initial positions).
     Load,
 }
 

@@ -1,4 +1,4 @@
-//! Evaluation of the total potential Pi = sum_stencils l W - lambda sum_loads F.x,
+//! Evaluation of the total potential Pi = sum_stencils l W - lambda sum_loads F.(x - x0),
 //! its gradient on the full DOFs and, on request, each stencil's dense Hessian in
 //! its eight local variables (scattered later into the sparse system in a fixed
 //! order, so the result does not depend on the number of threads).
@@ -20,7 +20,7 @@ pub struct Evaluation {
     pub order: Derivatives,
     /// Elastic energy (without the loads' potential).
     pub energy: f64,
-    /// Potential of the dead loads, -lambda F.x.
+    /// Potential of the dead loads, -lambda F.(x - x0) (x0 the initial positions).
     pub load_potential: f64,
     /// Gradient of energy + load potential on the full DOFs.
     pub grad: Buffer<f64>,
@@ -233,7 +233,8 @@ pub fn evaluate(
     }
 }
 
-/// The point dead loads at `st`: their potential -lambda sum F.x and each
+/// The point dead loads at `st`: their potential -lambda sum F.(x - x0) (zero
+/// at the initial positions x0) and each
 /// one's local gradient -lambda F on its point's coordinates.
 pub fn loads(s: &Structure, st: &State) -> (f64, Vec<[f64; 3]>) {
     let mut load_potential = 0.0;
@@ -242,7 +243,7 @@ pub fn loads(s: &Structure, st: &State) -> (f64, Vec<[f64; 3]>) {
         let mut g = [0.0; 3];
         for k in 0..3 {
             let f = st.lambda * ld.force[k];
-            load_potential -= f * st.x[ld.point][k];
+            load_potential -= f * (st.x[ld.point][k] - ld.origin[k]);
             g[k] = -f;
         }
         grads.push(g);

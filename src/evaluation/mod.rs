@@ -1,7 +1,7 @@
 //! Assembly of the discrete system: energy, gradient and Hessian of every
 //! stencil (exact: closed-form frame jets composed with the energy's derivatives
 //! in the invariants of the relative rotation), the dead
-//! loads' potential -lambda F.x, and the constraints with their Jacobian.
+//! loads' potential -lambda F.(x - x0), and the constraints with their Jacobian.
 
 pub mod evaluate;
 pub mod layout;

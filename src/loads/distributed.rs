@@ -3,12 +3,14 @@
 //! (l the edge's rest length: the consistent load of linear interpolation,
 //! and the rod is inextensible). On edge e = (tail, head) the potential is
 //!
-//!   V_e = -lambda (l/2) q . (x_tail + x_head),
+//!   V_e = -lambda (l/2) q . (x_tail + x_head - x0_tail - x0_head),
 //!
-//! linear in the positions: gradient -lambda (l/2) (q, q), Hessian zero.
+//! the negative of the load's work on the displacement from the initial
+//! positions x0; linear in the positions: gradient -lambda (l/2) (q, q),
+//! Hessian zero.
 
 use crate::energy::term::{EnergyTerm, TermInput, TermKind};
-use crate::structure::Structure;
+use crate::structure::{State, Structure};
 use nalgebra::Vector3;
 
 /// The distributed load on one edge (a term of six position DOFs).
@@ -17,15 +19,19 @@ pub struct EdgeLoad {
     dofs: [usize; 6],
     /// (l/2) q: the force on each end at lambda = 1.
     half: Vector3<f64>,
+    /// x0_tail + x0_head: where the potential is zero.
+    origin: Vector3<f64>,
 }
 
 impl EdgeLoad {
-    /// The load q (per unit length) on edge `e` of `s`.
-    pub fn new(s: &Structure, e: usize, q: Vector3<f64>) -> Self {
+    /// The load q (per unit length) on edge `e` of `s`, its potential zero at
+    /// the positions of `initial`.
+    pub fn new(s: &Structure, initial: &State, e: usize, q: Vector3<f64>) -> Self {
         let ed = &s.edges[e];
         EdgeLoad {
             dofs: s.dofs.edge_positions(ed.tail, ed.head),
             half: q * (0.5 * ed.rest_length),
+            origin: initial.x[ed.tail] + initial.x[ed.head],
         }
     }
 
@@ -34,6 +40,7 @@ impl EdgeLoad {
     /// mesh has nodes there: an edge is loaded when its midpoint lies inside).
     pub fn on_rod(
         s: &Structure,
+        initial: &State,
         r: usize,
         q: Vector3<f64>,
         interval: Option<(f64, f64)>,
@@ -48,7 +55,7 @@ impl EdgeLoad {
                     mid > a && mid < b
                 })
             })
-            .map(|(_, &e)| Self::new(s, e, q))
+            .map(|(_, &e)| Self::new(s, initial, e, q))
             .collect()
     }
 }
@@ -75,7 +82,9 @@ impl EnergyTerm for EdgeLoad {
                 g[3 + k] = -f[k];
             }
         }
-        -(0..3).map(|k| f[k] * (q[k] + q[3 + k])).sum::<f64>()
+        -(0..3)
+            .map(|k| f[k] * (q[k] + q[3 + k] - self.origin[k]))
+            .sum::<f64>()
     }
 }
 
@@ -89,6 +98,7 @@ mod tests {
         let t = EdgeLoad {
             dofs: [0, 1, 2, 3, 4, 5],
             half: Vector3::new(0.3, -1.2, 0.7),
+            origin: Vector3::new(0.5, 0.1, -0.2),
         };
         let q = [0.1, -0.4, 0.9, 1.3, 0.2, -0.6];
         let input = TermInput {
@@ -100,9 +110,9 @@ mod tests {
         let (eg, eh) = finite_difference_error(&t, &input, 1e-4);
         // linear in q: central differences are exact up to round-off
         assert!(eg <= 1e-10 && eh <= 1e-10, "{eg:e} {eh:e}");
-        // the value: -lambda (l/2) q . (x_t + x_h)
+        // the value: -lambda (l/2) q . (x_t + x_h - x0_t - x0_h)
         let (v, _, _) = crate::energy::term::evaluate_all(&t, &input);
-        let expect = -0.7 * (0.3 * 1.4 - 1.2 * -0.2 + 0.7 * 0.3);
+        let expect = -0.7 * (0.3 * (1.4 - 0.5) - 1.2 * (-0.2 - 0.1) + 0.7 * (0.3 + 0.2));
         assert!((v - expect).abs() <= 1e-14, "{v} vs {expect}");
     }
 }

@@ -200,7 +200,7 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
     })
     .map_err(|e| SceneError::new(at, e.to_string()))?;
     for (r, q, interval) in distributed {
-        for term in EdgeLoad::on_rod(&s, r, q, interval) {
+        for term in EdgeLoad::on_rod(&s, &st, r, q, interval) {
             s.add_term(std::sync::Arc::new(term));
         }
     }

@@ -114,8 +114,11 @@ pub struct Prescribed {
 pub struct Load {
     /// The point the force acts at (a rod end's point).
     pub point: usize,
-    /// The force at lambda = 1, in world axes and units of force: its potential is -lambda force.x.
+    /// The force at lambda = 1, in world axes and units of force: its potential is
+    /// -lambda force.(x - origin), the negative of its work on the displacement.
     pub force: Vector3<f64>,
+    /// The point's initial position (where the load's potential is zero).
+    pub origin: Vector3<f64>,
 }
 
 /// A support whose reaction is reported (`reactions` of results.json).
@@ -153,7 +156,7 @@ pub struct JointInfo {
 
 /// A built rod network: points, edges, bodies, stencils, constraints, prescribed coordinates,
 /// loads, its DOF map and its scales. With a [`State`] it defines the total potential Pi =
-/// sum_stencils l W(kappa1, kappa2, Omega) - lambda sum_loads F.x (plus `terms`) and the
+/// sum_stencils l W(kappa1, kappa2, Omega) - lambda sum_loads F.(x - x0) (plus `terms`) and the
 /// constraints c(q) = 0 whose KKT conditions Newton solves.
 #[derive(Clone, Debug)]
 pub struct Structure {

@@ -68,6 +68,7 @@ pub(super) fn loads(net: &Network, mesh: &Mesh) -> Result<Vec<Load>, BuildError>
             Ok(Load {
                 point,
                 force: l.force,
+                origin: mesh.x[point],
             })
         })
         .collect()

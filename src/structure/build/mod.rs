@@ -155,7 +155,7 @@ pub struct LoadSpec {
     /// Where on the rod: an end or an arc length.
     pub at: RodPoint,
     /// The force at lambda = 1, in world axes and units of force, applied as lambda times it
-    /// (potential -lambda F.x).
+    /// (potential -lambda F.(x - x0), x0 the initial position).
     pub force: Vector3<f64>,
     /// The dead couple M at lambda = 1, world axes (potential -lambda M . psi,
     /// `loads::couple`): on the end edge's frame at a free end, on the rod's side of
