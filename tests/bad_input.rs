@@ -198,19 +198,54 @@ fn malformed_couples_and_hinges_are_rejected() {
             "\"joints\": [{\"rods\": [\"A\", \"B\"], \"s\": [0.5, 0.5], \"kind\": \"weld\"}], \"mesh\"",
         );
     let cases: Vec<(&str, String, &str)> = vec![
-        ("couple-overflow", good.replace("[0, 0.01, 0]", "[0, 1e999, 0]"), "line 4"),
-        ("couple-wrong-length", good.replace("[0, 0.01, 0]", "[0, 0.01]"), "loads[0].moment"),
-        ("couple-no-place", good.replace("\"s\": 0.75, ", ""), "loads[0].end"),
-        ("couple-outside", good.replace("\"s\": 0.75", "\"s\": 1.75"), "loads[0].s"),
+        (
+            "couple-overflow",
+            good.replace("[0, 0.01, 0]", "[0, 1e999, 0]"),
+            "line 4",
+        ),
+        (
+            "couple-wrong-length",
+            good.replace("[0, 0.01, 0]", "[0, 0.01]"),
+            "loads[0].moment",
+        ),
+        (
+            "couple-no-place",
+            good.replace("\"s\": 0.75, ", ""),
+            "loads[0].end",
+        ),
+        (
+            "couple-outside",
+            good.replace("\"s\": 0.75", "\"s\": 1.75"),
+            "loads[0].s",
+        ),
         (
             "couple-on-distributed",
-            good.replace("\"s\": 0.75, \"moment\"", "\"distributed\": [0, 0, -1], \"moment\""),
+            good.replace(
+                "\"s\": 0.75, \"moment\"",
+                "\"distributed\": [0, 0, -1], \"moment\"",
+            ),
             "loads[0].distributed",
         ),
-        ("hinge-zero-axis", good.replace("[0, 1, 0]}", "[0, 0, 0]}"), "supports[1].rotation.about"),
-        ("hinge-not-finite", good.replace("[0, 1, 0]}", "[0, 1e999, 0]}"), "line 3"),
-        ("hinge-at-joint-off-axis", joint.replace("[0, 1, 0]}", "[0, 1, 1]}"), "none of them"),
-        ("torsion-locked-inside", good.replace("{\"about\": [0, 1, 0]}", "\"torsion_locked\""), "supports[1].rotation"),
+        (
+            "hinge-zero-axis",
+            good.replace("[0, 1, 0]}", "[0, 0, 0]}"),
+            "supports[1].rotation.about",
+        ),
+        (
+            "hinge-not-finite",
+            good.replace("[0, 1, 0]}", "[0, 1e999, 0]}"),
+            "line 3",
+        ),
+        (
+            "hinge-at-joint-off-axis",
+            joint.replace("[0, 1, 0]}", "[0, 1, 1]}"),
+            "none of them",
+        ),
+        (
+            "torsion-locked-inside",
+            good.replace("{\"about\": [0, 1, 0]}", "\"torsion_locked\""),
+            "supports[1].rotation",
+        ),
         (
             "interior-supports-redundant",
             good.replace("\"translation\": [\"z\"]", "\"translation\": \"fixed\""),

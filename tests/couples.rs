@@ -55,24 +55,26 @@ fn an_end_couple_bends_a_rod_into_an_arc_past_half_a_turn() {
             "{n} edges: max |kappa1 L - M L/B1| = {worst:e}, max |kappa2|, |Omega| = {off:e}, residual {:e}, floor {:?}",
             last.residual, last.residual_floor
         );
-        assert!(worst <= bound && off <= bound, "{worst:e} {off:e} > {bound:e}");
-        assert_eq!(rod.kappa1.len(), n, "one sample per interior node and the clamp's half cell");
+        assert!(
+            worst <= bound && off <= bound,
+            "{worst:e} {off:e} > {bound:e}"
+        );
+        assert_eq!(
+            rod.kappa1.len(),
+            n,
+            "one sample per interior node and the clamp's half cell"
+        );
         // the work of the couple: potential = E - M psi with psi the end edge's
         // rotation, kappa (L - h/2): E = M^2 (L - h/2)/(2 B1), so potential = -E
         let e = m * m * (1.0 - 0.5 / n as f64) / 2.0;
         let (energy, potential) = (last.energy, last.potential);
         assert!((energy - e).abs() <= 1e-9 * e, "energy {energy} vs {e}");
-        assert!((potential + e).abs() <= 1e-9 * e, "potential {potential} vs {}", -e);
+        assert!(
+            (potential + e).abs() <= 1e-9 * e,
+            "potential {potential} vs {}",
+            -e
+        );
     }
-}
-
-/// (tip deflection along -e3, tip rotation about e2) of a solved cantilever.
-fn tip(text: &str) -> (f64, f64) {
-    let r = solve(text);
-    assert_eq!(r.status, "complete", "{:?}", r.failure);
-    let p = &r.final_state.rods[0].positions;
-    let (a, b) = (p[p.len() - 2], p[p.len() - 1]);
-    (-b[2], (a[2] - b[2]).atan2(b[0] - a[0]))
 }
 
 /// A cantilever (L = 1, B = 1) with a point force P along -e3 at s = 3/8 and a
@@ -96,7 +98,11 @@ fn an_interior_couple_and_force_follow_beam_theory_at_order_two() {
     let rot = p * a * a / 2.0 + c * cc;
     let mut errs = vec![];
     for h in [1.0 / 16.0, 1.0 / 32.0, 1.0 / 64.0] {
-        let (d, t) = tip(&cantilever(&loads, &format!(r#"{{"edge_length": {h}}}"#), 1));
+        let (d, t) = tip(&cantilever(
+            &loads,
+            &format!(r#"{{"edge_length": {h}}}"#),
+            1,
+        ));
         errs.push(((d - defl).abs() / defl, (t - rot).abs() / rot));
     }
     eprintln!("relative errors (deflection, rotation) at h = 1/16, 1/32, 1/64: {errs:?}");

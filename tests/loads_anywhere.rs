@@ -17,15 +17,6 @@ fn cantilever(loads: &str, h: f64, steps: usize) -> String {
     )
 }
 
-/// (tip deflection along -e3, tip rotation) of a solved cantilever.
-fn tip(text: &str) -> (f64, f64) {
-    let r = solve(text);
-    assert_eq!(r.status, "complete", "{:?}", r.failure);
-    let p = &r.final_state.rods[0].positions;
-    let (a, b) = (p[p.len() - 2], p[p.len() - 1]);
-    (-b[2], (a[2] - b[2]).atan2(b[0] - a[0]))
-}
-
 /// A point force P at s = 0.3 and a uniform q on s in [0.25, 0.75] (both
 /// along -e3, P L^2/B = q L^3/B = 1e-3): beam theory superposes the point
 /// loads P s^2 (3L - s)/(6B) (deflection) and P s^2/(2B) (rotation) over the
@@ -132,7 +123,12 @@ fn the_potential_does_not_depend_on_the_origin() {
     assert_eq!(b.status, "complete", "{:?}", b.failure);
     for (x, y) in a.steps.iter().zip(&b.steps) {
         let scale = x.energy.abs().max(x.potential.abs());
-        assert!((x.energy - y.energy).abs() <= 1e-12 * scale, "{} {}", x.energy, y.energy);
+        assert!(
+            (x.energy - y.energy).abs() <= 1e-12 * scale,
+            "{} {}",
+            x.energy,
+            y.energy
+        );
         assert!(
             (x.potential - y.potential).abs() <= 1e-12 * scale,
             "lambda {}: {} vs {}",

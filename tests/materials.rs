@@ -280,27 +280,46 @@ fn the_symmetry_cell_knows_materials_interior_supports_and_loads() {
         (
             "interior clamp",
             none,
-            |i, _, _| format!(r#", {{"rod": "R{i}", "s": 0.1, "translation": ["z"], "rotation": "clamped"}}"#),
+            |i, _, _| {
+                format!(
+                    r#", {{"rod": "R{i}", "s": 0.1, "translation": ["z"], "rotation": "clamped"}}"#
+                )
+            },
             false,
             true,
         ),
         (
             "interior hinge",
             none,
-            |i, c, s| format!(r#", {{"rod": "R{i}", "s": 0.1, "translation": ["z"], "rotation": {{"about": [{}, {}, 0]}}}}"#, -s, c),
+            |i, c, s| {
+                format!(
+                    r#", {{"rod": "R{i}", "s": 0.1, "translation": ["z"], "rotation": {{"about": [{}, {}, 0]}}}}"#,
+                    -s, c
+                )
+            },
             false,
             true,
         ),
         (
             "gravity and an interval load",
-            |i, _, _| format!(r#", {{"gravity": [0, 0, -0.02]}}, {{"rod": "R{i}", "distributed": [0, 0, -0.01], "from": 0.2, "to": 0.5}}"#),
+            |i, _, _| {
+                format!(
+                    r#", {{"gravity": [0, 0, -0.02]}}, {{"rod": "R{i}", "distributed": [0, 0, -0.01], "from": 0.2, "to": 0.5}}"#
+                )
+            },
             none,
             false,
             false,
         ),
         (
             "tip couples",
-            |i, c, s| format!(r#", {{"rod": "R{i}", "end": "end", "moment": [{}, {}, 0.001]}}"#, 0.003 * s, -0.003 * c),
+            |i, c, s| {
+                format!(
+                    r#", {{"rod": "R{i}", "end": "end", "moment": [{}, {}, 0.001]}}"#,
+                    0.003 * s,
+                    -0.003 * c
+                )
+            },
             none,
             false,
             false,
@@ -308,7 +327,11 @@ fn the_symmetry_cell_knows_materials_interior_supports_and_loads() {
         (
             "torsion_locked tips",
             none,
-            |i, _, _| format!(r#", {{"rod": "R{i}", "end": "end", "translation": "free", "rotation": "torsion_locked"}}"#),
+            |i, _, _| {
+                format!(
+                    r#", {{"rod": "R{i}", "end": "end", "translation": "free", "rotation": "torsion_locked"}}"#
+                )
+            },
             false,
             false,
         ),
@@ -337,7 +360,10 @@ fn the_symmetry_cell_knows_materials_interior_supports_and_loads() {
         let lds: Vec<String> = (0..4)
             .map(|i| {
                 let (c, s) = dir(i);
-                format!(r#"{{"rod": "R{i}", "s": 0.35, "force": [0, 0, -0.005]}}{}"#, loads(i, c, s))
+                format!(
+                    r#"{{"rod": "R{i}", "s": 0.35, "force": [0, 0, -0.005]}}{}"#,
+                    loads(i, c, s)
+                )
             })
             .collect();
         format!(
@@ -374,7 +400,11 @@ fn the_symmetry_cell_knows_materials_interior_supports_and_loads() {
         for (ra, rb) in used.final_state.rods.iter().zip(&whole.final_state.rods) {
             for (p, q) in ra.positions.iter().zip(&rb.positions) {
                 for k in 0..3 {
-                    assert!((p[k] - q[k]).abs() <= 1e-10, "{feature}: {} {p:?} vs {q:?}", ra.name);
+                    assert!(
+                        (p[k] - q[k]).abs() <= 1e-10,
+                        "{feature}: {} {p:?} vs {q:?}",
+                        ra.name
+                    );
                 }
             }
         }

@@ -216,7 +216,9 @@ fn a_hinge_turns_about_its_world_axis_only() {
         let m = s.reactions[0].moment;
         assert!(m[2].abs() <= 1e-12 && m[1].abs() > 1e-6, "{m:?}");
     }
-    eprintln!("hinge: relative errors (vertical tip, horizontal midspan) at 16, 32, 64 edges: {errs:?}");
+    eprintln!(
+        "hinge: relative errors (vertical tip, horizontal midspan) at 16, 32, 64 edges: {errs:?}"
+    );
     for w in errs.windows(2) {
         for (a, b) in [(w[0].0, w[1].0), (w[0].1, w[1].1)] {
             let o = order(a, b);
@@ -235,6 +237,13 @@ fn bad_supports_anywhere_are_rejected_with_their_path() {
  "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
  "mesh": {"edges": 8}, "continuation": {"steps": 1}}"#;
     assert!(rodnet::parse(good.as_bytes()).is_ok());
+    // the interior support with another rotation condition (and `rotate`)
+    let interior = |rotation: &str| {
+        good.replace(
+            r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
+            &format!(r#""s": 0.5, "translation": ["y", "z"], {rotation}"#),
+        )
+    };
     let cases = [
         (good.replace(r#""s": 0.5"#, r#""s": 1.5"#), "supports[1].s"),
         (good.replace(r#""s": 0.5"#, r#""s": 0.0"#), "supports[1].s"),
@@ -244,31 +253,19 @@ fn bad_supports_anywhere_are_rejected_with_their_path() {
         ),
         (good.replace(r#""s": 0.5, "#, ""), "supports[1].end"),
         (
-            good.replace(
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": "torsion_locked""#,
-            ),
+            interior(r#""rotation": "torsion_locked""#),
             "supports[1].rotation",
         ),
         (
-            good.replace(
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": {"about": [0, 0, 0]}"#,
-            ),
+            interior(r#""rotation": {"about": [0, 0, 0]}"#),
             "supports[1].rotation.about",
         ),
         (
-            good.replace(
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": {"about": [0, 1]}"#,
-            ),
+            interior(r#""rotation": {"about": [0, 1]}"#),
             "supports[1].rotation.about",
         ),
         (
-            good.replace(
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free""#,
-                r#""s": 0.5, "translation": ["y", "z"], "rotation": "free", "rotate": [0, 1, 0]"#,
-            ),
+            interior(r#""rotation": "free", "rotate": [0, 1, 0]"#),
             "supports[1].rotate",
         ),
         (

@@ -225,7 +225,7 @@ mod tests {
                     e,
                     theta: 0.3,
                     t_ref: f.column(2).into(),
-                    u_ref: (f.column(0) * 0.3f64.cos() - f.column(1) * 0.3f64.sin()).into(),
+                    u_ref: f.column(0) * 0.3f64.cos() - f.column(1) * 0.3f64.sin(),
                 }
             } else {
                 FrameData::Body {
@@ -243,9 +243,15 @@ mod tests {
             };
             // the frame is the rotated one at these variables
             let fr = data.current_frame();
-            assert!((Matrix3::from_columns(&fr) - f).norm() <= 1e-12, "case {case}");
+            assert!(
+                (Matrix3::from_columns(&fr) - f).norm() <= 1e-12,
+                "case {case}"
+            );
             let (eg, eh) = finite_difference_error(&c, &input, 1e-5);
-            assert!(eg <= 1e-8 && eh <= 1e-6, "case {case} phi {phi}: {eg:e} {eh:e}");
+            assert!(
+                eg <= 1e-8 && eh <= 1e-6,
+                "case {case} phi {phi}: {eg:e} {eh:e}"
+            );
         }
     }
 }

@@ -54,3 +54,13 @@ pub fn run_cli(
         .map(|b| serde_json::from_slice(&b).unwrap());
     (status.code(), results, dir)
 }
+
+/// (tip deflection along -e3, tip rotation about e2, positive downwards) of a
+/// solved rod along e1, from its last edge; the run must be complete.
+pub fn tip(text: &str) -> (f64, f64) {
+    let r = solve(text);
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    let p = &r.final_state.rods[0].positions;
+    let (a, b) = (p[p.len() - 2], p[p.len() - 1]);
+    (-b[2], (a[2] - b[2]).atan2(b[0] - a[0]))
+}

@@ -152,7 +152,11 @@ pub(super) fn support_bodies(
                 return Err(BuildError::IllPosed(format!(
                     "{what}: torsion_locked holds a free rod end; this node of rod {:?} is {}",
                     rod.name,
-                    if sp.s.is_some() { "inside the rod" } else { "at a joint" }
+                    if sp.s.is_some() {
+                        "inside the rod"
+                    } else {
+                        "at a joint"
+                    }
                 )));
             }
             let e = if k_end == 0 {
