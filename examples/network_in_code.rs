@@ -31,6 +31,8 @@ fn straight(name: &str, from: [f64; 3], to: [f64; 3], n_edges: usize) -> RodSpec
         rest: None,
         nodes_at: vec![],
         max_edge_length: None,
+        closed: false,
+        twist: (0.0, 0),
     }
 }
 
@@ -99,9 +101,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             straight("Y", [0.0, -0.5, 0.0], [0.0, 0.5, 0.0], 32),
         ],
         joints: vec![JointSpec {
-            rods: [0, 1],
-            s: [0.5, 0.5],
+            rods: vec![0, 1],
+            s: vec![0.5, 0.5],
             kind: JointKind::Pin,
+            axis: None,
         }],
         supports: vec![
             clamp(0, false, [0.0; 3]),

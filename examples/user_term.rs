@@ -79,6 +79,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             rest: None,
             nodes_at: vec![],
             max_edge_length: None,
+            closed: false,
+            twist: (0.0, 0),
         }],
         joints: vec![],
         // the loaded end slides freely along and across the beam: only y is fixed there

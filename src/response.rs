@@ -143,32 +143,37 @@ pub fn end_forces(s: &Structure, st: &State, ev: &Evaluation, grads: &[Vec<f64>]
         .collect()
 }
 
-/// What each joint exerts on each of its rods, in global coordinates: the force
-/// F_on_r = d(E_r + mu.c_r)/dx_p at the shared point ([`rod_force_at`]), and the
-/// moment M_on_r = sum_k dE_r/dw_k f_k from the rotation variables of the body
-/// the rod meets (f_k the body axes). By equilibrium of the joint, the two rods'
-/// forces (and moments) are opposite.
+/// What each joint exerts on each of its members, in global coordinates: the
+/// force F_on_r = d(E_r + mu.c_r)/dx_p at the shared point ([`rod_force_at`]),
+/// and the moment M_on_r = sum_k dE_r/dw_k f_k from the rotation variables of
+/// the body the member meets (f_k the body axes). By equilibrium of the joint
+/// the members' forces (and moments) sum to zero (with a support there, to its
+/// reaction). A rod joined to itself reports the sum of its two members at
+/// the first of them, and zero at the second.
 pub fn joint_reactions(
     s: &Structure,
     st: &State,
     ev: &Evaluation,
     grads: &[Vec<f64>],
-) -> Vec<[[f64; 6]; 2]> {
+) -> Vec<Vec<[f64; 6]>> {
     let ec = crate::structure::constraints::of_edges(s);
     s.joints
         .iter()
         .map(|j| {
-            let mut out = [[0.0; 6]; 2];
-            for side in 0..2 {
-                let r = j.rods[side];
-                let f = rod_force_at(s, st, ev, &ec, &grads[r], r, j.point);
-                let b = j.bodies[side];
-                let fr = st.body_frames[b];
-                let mut m = Vector3::zeros();
-                for k in 0..3 {
-                    m += fr.column(k) * grads[r][s.dofs.body(b, k)];
+            let mut out = vec![[0.0; 6]; j.rods.len()];
+            let mut seen: Vec<(usize, usize)> = Vec::new();
+            for (m, (&r, &b)) in j.rods.iter().zip(&j.bodies).enumerate() {
+                if seen.contains(&(r, b)) {
+                    continue;
                 }
-                out[side] = [f[0], f[1], f[2], m[0], m[1], m[2]];
+                seen.push((r, b));
+                let f = rod_force_at(s, st, ev, &ec, &grads[r], r, j.point);
+                let fr = st.body_frames[b];
+                let mut mo = Vector3::zeros();
+                for k in 0..3 {
+                    mo += fr.column(k) * grads[r][s.dofs.body(b, k)];
+                }
+                out[m] = [f[0], f[1], f[2], mo[0], mo[1], mo[2]];
             }
             out
         })
@@ -212,7 +217,7 @@ pub fn joint_strains(s: &Structure, st: &State, r: usize) -> Vec<(f64, f64, f64)
     let mut at: Vec<f64> = s
         .joints
         .iter()
-        .flat_map(|j| (0..2).filter(move |&k| j.rods[k] == r).map(move |k| j.s[k]))
+        .flat_map(|j| j.rods.iter().zip(&j.s).filter(move |m| *m.0 == r).map(|m| *m.1))
         .collect();
     at.sort_by(f64::total_cmp);
     at.dedup_by(|a, b| (*a - *b).abs() <= tol);

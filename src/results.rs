@@ -369,7 +369,7 @@ pub fn final_out(
     s: &Structure,
     st: &State,
     end_forces: &[[f64; 3]],
-    joint_reactions: &[[[f64; 6]; 2]],
+    joint_reactions: &[Vec<[f64; 6]>],
     internal_forces: &[Vec<[f64; 3]>],
 ) -> FinalOut {
     let rods = s
@@ -422,13 +422,16 @@ pub fn final_out(
         .iter()
         .zip(joint_reactions)
         .map(|(j, re)| {
-            let names = [s.rods[j.rods[0]].name.clone(), s.rods[j.rods[1]].name.clone()];
+            let names: Vec<String> = j.rods.iter().map(|&r| s.rods[r].name.clone()).collect();
             let vec3 = |v: &[f64]| serde_json::json!([v[0], v[1], v[2]]);
             let mut force_on = serde_json::Map::new();
             let mut moment_on = serde_json::Map::new();
-            for k in 0..2 {
-                force_on.insert(names[k].clone(), vec3(&re[k][0..3]));
-                moment_on.insert(names[k].clone(), vec3(&re[k][3..6]));
+            for (name, r) in names.iter().zip(re.iter()) {
+                // a rod joined to itself: one entry, the sum of its members
+                if !force_on.contains_key(name) {
+                    force_on.insert(name.clone(), vec3(&r[0..3]));
+                    moment_on.insert(name.clone(), vec3(&r[3..6]));
+                }
             }
             serde_json::json!({"rods": names, "s": j.s, "force_on": force_on, "moment_on": moment_on})
         })

@@ -43,6 +43,8 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
             rest: None,
             nodes_at: vec![],
             max_edge_length: None,
+            closed: false,
+            twist: (0.0, 0),
         }],
         joints: vec![],
         supports: vec![SupportSpec {

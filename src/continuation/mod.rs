@@ -168,7 +168,7 @@ pub struct StepRecord {
     /// d(E_r + mu.c_r)/dx_p (global frame): its internal force in the last cell.
     pub end_forces: Vec<[f64; 3]>,
     /// Per joint, per rod: force and moment the joint exerts on the rod.
-    pub joint_reactions: Vec<[[f64; 6]; 2]>,
+    pub joint_reactions: Vec<Vec<[f64; 6]>>,
     /// Per rod, per edge: the internal force n (world axes) that the part beyond
     /// the edge exerts on the part before it (`response::internal_forces`).
     pub internal_forces: Vec<Vec<[f64; 3]>>,

@@ -44,9 +44,13 @@ pub enum FrameSource {
         /// support's body, the initial relative rotation F_a^T F_b for the second rod of a pin or
         /// weld.
         attach: Matrix3<f64>,
-        /// Whether the body's pin angle beta turns this side about the body's d2, rod frame = F
-        /// R(d2, beta) attach (the second rod of a pin joint); otherwise rod frame = F attach.
+        /// Whether a pin angle beta turns this side about the body's d2, rod frame = F
+        /// R(d2, beta) attach (a pin joint's members after the first); otherwise rod frame =
+        /// F attach.
         pinned: bool,
+        /// The body whose fourth variable is this side's pin angle: `body` itself, or for the
+        /// third and later members of a pin, a body that holds only that angle.
+        pin_of: usize,
     },
 }
 

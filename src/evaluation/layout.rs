@@ -46,7 +46,8 @@ impl TermMap {
 
     /// The four local variables from `off` on are a frame's: an edge side's
     /// e_k = x_head,k - x_tail,k (coefficients +1, -1) and theta, a body
-    /// side's four variables (w, beta).
+    /// side's rotation w and its pin angle beta (the fourth variable of the
+    /// body `pin_of`).
     pub fn add_frame(&mut self, s: &Structure, side: &FrameSource, off: usize) {
         let d = &s.dofs;
         match side {
@@ -59,10 +60,11 @@ impl TermMap {
                 }
                 self.add(off + 3, d.theta(*e), 1.0);
             }
-            FrameSource::Body { body, .. } => {
-                for k in 0..4 {
+            FrameSource::Body { body, pin_of, .. } => {
+                for k in 0..3 {
                     self.add(off + k, d.body(*body, k), 1.0);
                 }
+                self.add(off + 3, d.body(*pin_of, 3), 1.0);
             }
         }
     }

@@ -484,6 +484,8 @@ mod tests {
             rest: None,
             nodes_at: vec![],
             max_edge_length: None,
+            closed: false,
+            twist: (0.0, 0),
         }];
         let sup = vec![
             SupportSpec {

@@ -1,6 +1,7 @@
 //! Rod centre lines with their material frames: circular helices (paper Eq. 1,
-//! directors Eq. 6: d3 tangent, d2 = -e_r, d1 = d2 x d3), straight segments and
-//! polylines. A curve is sampled at arc lengths to give node positions, and
+//! directors Eq. 6: d3 tangent, d2 = -e_r, d1 = d2 x d3), circular arcs and
+//! circles (the same directors: d2 = -e_r, so in-plane bending is about d1,
+//! with B1), straight segments and polylines. A curve is sampled at arc lengths to give node positions, and
 //! gives the director d2 (and tangent) at any arc length for edge and end frames.
 
 use nalgebra::{Matrix3, Vector3};
@@ -35,6 +36,22 @@ pub enum Curve {
         /// The end point, s = |to - from|.
         to: Vector3<f64>,
     },
+    /// Circular arc (a whole circle for a closed rod): centre c, radius R, unit normal n,
+    /// unit start direction u (normal to n), opening angle: gamma(s) = c + R (cos phi u +
+    /// sin phi (n x u)), phi = s/R, counterclockwise about n; d3 the tangent, d2 = -e_r
+    /// (towards the centre), d1 = d2 x d3 = -n.
+    Arc {
+        /// The centre.
+        center: Vector3<f64>,
+        /// The radius R.
+        radius: f64,
+        /// The unit normal of the plane; the arc turns counterclockwise about it.
+        normal: Vector3<f64>,
+        /// The unit direction from the centre to the point s = 0 (normal to `normal`).
+        start: Vector3<f64>,
+        /// The opening angle (radians; 2 pi for a circle): length R angle.
+        angle: f64,
+    },
     /// Polyline through the points with, per edge, a d2 (projected normal to the edge)
     /// or, when absent, the twist-free (parallel transported) frame of the first edge.
     Polyline {
@@ -68,6 +85,7 @@ impl Curve {
         match self {
             Curve::Helix { length, .. } => *length,
             Curve::Straight { from, to } => (to - from).norm(),
+            Curve::Arc { radius, angle, .. } => radius * angle,
             Curve::Polyline { points, .. } => points.windows(2).map(|w| (w[1] - w[0]).norm()).sum(),
         }
     }
@@ -95,6 +113,21 @@ impl Curve {
                 let l = (to - from).norm();
                 s.iter().map(|&s| from + (to - from) * (s / l)).collect()
             }
+            Curve::Arc {
+                center,
+                radius,
+                normal,
+                start,
+                ..
+            } => {
+                let v = normal.cross(start);
+                s.iter()
+                    .map(|&s| {
+                        let ph = s / radius;
+                        center + (start * ph.cos() + v * ph.sin()) * *radius
+                    })
+                    .collect()
+            }
             Curve::Polyline { points, .. } => points.clone(),
         }
     }
@@ -115,6 +148,17 @@ impl Curve {
             Curve::Straight { from, to } => {
                 let t = (to - from).normalize();
                 (t, default_d2(&t))
+            }
+            Curve::Arc {
+                radius,
+                normal,
+                start,
+                ..
+            } => {
+                let v = normal.cross(start);
+                let ph = s / radius;
+                let er = start * ph.cos() + v * ph.sin();
+                (v * ph.cos() - start * ph.sin(), -er)
             }
             Curve::Polyline { .. } => {
                 let f = self.polyline_frames();

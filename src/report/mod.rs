@@ -60,7 +60,12 @@ fn summary_row(name: &str, r: &Results) -> String {
 fn run_scene(name: &str, scene: &Scene, dir: &Path) -> Result<figures::Run, String> {
     use std::io::IsTerminal;
     let pb = driver::problem(scene).map_err(|e| e.to_string())?;
-    let no_reactions = vec![[[0.0; 6]; 2]; pb.structure.joints.len()];
+    let no_reactions: Vec<Vec<[f64; 6]>> = pb
+        .structure
+        .joints
+        .iter()
+        .map(|j| vec![[0.0; 6]; j.rods.len()])
+        .collect();
     let initial = crate::results::final_out(&pb.structure, &pb.state, &[], &no_reactions, &[]);
     let terminal = std::io::stderr().is_terminal();
     let bar = indicatif::ProgressBar::new(scene.continuation.steps as u64);

@@ -122,9 +122,10 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
             let j = (i + k) % p;
             if let (Some(ra), Some(rb)) = (index_of(&format!("R{i}")), index_of(&format!("L{j}"))) {
                 joints.push(JointSpec {
-                    rods: [ra, rb],
-                    s: [s, s],
+                    rods: vec![ra, rb],
+                    s: vec![s, s],
                     kind,
+                    axis: None,
                 });
             }
         }

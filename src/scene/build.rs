@@ -43,10 +43,44 @@ pub fn curve(r: &RodDef) -> Curve {
             from: v3(&s.from),
             to: v3(&s.to),
         },
-        Shape::Polyline(p) => Curve::Polyline {
-            points: p.iter().map(v3).collect(),
-            d2: r.d2.as_ref().map(|d| d.iter().map(v3).collect()),
-        },
+        Shape::Polyline(p) => {
+            let mut points: Vec<Vector3<f64>> = p.iter().map(v3).collect();
+            if r.closed {
+                points.push(points[0]);
+            }
+            Curve::Polyline {
+                points,
+                d2: r.d2.as_ref().map(|d| d.iter().map(v3).collect()),
+            }
+        }
+        Shape::Circle(c) => arc(c.center, c.radius, c.normal, c.start, 2.0 * PI),
+        Shape::Arc(a) => arc(a.center, a.radius, a.normal, a.start, a.angle),
+    }
+}
+
+/// A circular arc: its unit normal, and its start direction made normal to it (default
+/// e1, or e2 when the normal is along e1).
+fn arc(
+    center: [f64; 3],
+    radius: f64,
+    normal: [f64; 3],
+    start: Option<[f64; 3]>,
+    angle: f64,
+) -> Curve {
+    let n = v3(&normal).normalize();
+    let u = start.as_ref().map(v3).unwrap_or_else(|| {
+        if n.x.abs() > 0.9 {
+            Vector3::y()
+        } else {
+            Vector3::x()
+        }
+    });
+    Curve::Arc {
+        center: v3(&center),
+        radius,
+        normal: n,
+        start: (u - n * n.dot(&u)).normalize(),
+        angle,
     }
 }
 
@@ -109,6 +143,8 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
                 rest: Some(m.rest),
                 nodes_at,
                 max_edge_length: scene.mesh.edge_length,
+                closed: r.closed,
+                twist: r.twist.map_or((0.0, 0), |t| t.parts()),
                 ..RodSpec::new(r.name.clone(), curve(r), n_edges)
             }
         })
@@ -173,13 +209,14 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         .joints
         .iter()
         .map(|j| JointSpec {
-            rods: [index(&j.rods[0]), index(&j.rods[1])],
-            s: j.s,
+            rods: j.rods.iter().map(|r| index(r)).collect(),
+            s: j.s.clone(),
             kind: match j.kind {
                 JointKind::Pin => BuildJoint::Pin,
                 JointKind::Ball => BuildJoint::Ball,
                 JointKind::Weld => BuildJoint::Weld,
             },
+            axis: j.axis.as_ref().map(v3),
         })
         .collect();
     let default = super::material::default_material(scene);

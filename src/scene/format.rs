@@ -102,8 +102,8 @@ pub struct RodDef {
     /// Name of the rod, non-empty and unique; `joints`, `supports` and `loads` refer to the rod
     /// by it, and results.json reports by it.
     pub name: String,
-    /// Initial centre line: `{"helix": {...}}`, `{"straight": {...}}` or
-    /// `{"polyline": [[x, y, z], ...]}`.
+    /// Initial centre line: `{"helix": {...}}`, `{"straight": {...}}`,
+    /// `{"polyline": [[x, y, z], ...]}`, `{"circle": {...}}` or `{"arc": {...}}`.
     pub shape: Shape,
     /// Polyline only: one d2 vector per edge (projected normal to the edge).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -111,6 +111,15 @@ pub struct RodDef {
     /// The rod's material, a key of `materials`; default: `model`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
+    /// A closed rod (a `circle`, or a `polyline` whose last point joins its first): no
+    /// ends, the cell across the seam (s = 0 = L) like any other.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub closed: bool,
+    /// Closed rods only: the rotation of the material frame about the tangent across the
+    /// seam, ramped by lambda (for a ring that starts planar, 2 pi times its excess link
+    /// Tw + Wr): a number (radians) or `{"angle": a, "stage": k}`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub twist: Option<TwistDef>,
 }
 
 /// The initial centre line of an explicit rod, with its d2 director.
@@ -123,8 +132,78 @@ pub enum Shape {
     /// A straight segment, with d2 = e3 made normal to it (e2 when it lies along e3); meshed
     /// with `mesh.edges` equal edges.
     Straight(StraightDef),
-    /// Points of the centre line; the mesh keeps them as nodes.
+    /// Points of the centre line; the mesh keeps them as nodes. With `closed`, the first
+    /// point is not repeated: the last edge runs from the last point back to the first.
     Polyline(Vec<[f64; 3]>),
+    /// A whole circle (a closed rod: give `"closed": true`), with d2 = -e_r (towards the
+    /// centre), so that in-plane bending is about d1, with B1; meshed with `mesh.edges`.
+    Circle(CircleDef),
+    /// An open circular arc, with the circle's frames.
+    Arc(ArcDef),
+}
+
+/// A circle: s = 0 at center + radius start, s increasing counterclockwise about the
+/// normal; its length is 2 pi radius.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CircleDef {
+    /// The centre, world coordinates.
+    pub center: [f64; 3],
+    /// The radius (> 0).
+    pub radius: f64,
+    /// The normal of its plane (any length but zero).
+    pub normal: [f64; 3],
+    /// The direction from the centre to the point s = 0 (made normal to `normal`; default:
+    /// e1, or e2 if the normal is along e1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<[f64; 3]>,
+}
+
+/// An open circular arc of the circle `center`, `radius`, `normal`, from `start` over the
+/// opening `angle` (radians, in (0, 2 pi)) counterclockwise about the normal; its length
+/// is radius times angle.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ArcDef {
+    /// The centre, world coordinates.
+    pub center: [f64; 3],
+    /// The radius (> 0).
+    pub radius: f64,
+    /// The normal of its plane (any length but zero).
+    pub normal: [f64; 3],
+    /// The direction from the centre to the point s = 0 (made normal to `normal`; default:
+    /// e1, or e2 if the normal is along e1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<[f64; 3]>,
+    /// The opening angle, radians (0 < angle < 2 pi).
+    pub angle: f64,
+}
+
+/// The twist of a closed rod's material frame at its seam: an angle, or an angle with the
+/// stage that ramps it.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum TwistDef {
+    /// The angle (radians), ramped in stage 0.
+    Angle(f64),
+    /// The angle (radians) and its stage.
+    Staged {
+        /// The angle, radians.
+        angle: f64,
+        /// The stage that ramps it (default 0).
+        #[serde(default)]
+        stage: usize,
+    },
+}
+
+impl TwistDef {
+    /// (angle, stage).
+    pub fn parts(&self) -> (f64, usize) {
+        match *self {
+            TwistDef::Angle(a) => (a, 0),
+            TwistDef::Staged { angle, stage } => (angle, stage),
+        }
+    }
 }
 
 /// A helix of radius r, rise p per turn and n turns: at arc length s, the point
@@ -173,27 +252,32 @@ pub struct StraightDef {
     pub to: [f64; 3],
 }
 
-/// A joint between two explicit rods: they share one node and a rigid body there (exact,
-/// no penalty), the mesh placing a node at `s` on each. The first rod takes the body's
-/// frame; the second is attached at its initial orientation relative to it.
+/// A joint between two to six explicit rods (or one rod at two arc lengths): they share
+/// one node and a rigid body there (exact, no penalty), the mesh placing a node at `s` on
+/// each. Each rod keeps its own material frame and meets the body at its initial relative
+/// rotation (the body has the first rod's frame; a pin's body has its d2 along the axis).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct JointDef {
-    /// Names of the two (different) rods joined.
-    pub rods: [String; 2],
-    /// Arc length of the joint on each rod.
-    pub s: [f64; 2],
+    /// Names of the rods joined, two to six; a rod may appear twice, at different `s`.
+    pub rods: Vec<String>,
+    /// Arc length of the joint on each rod, one per name.
+    pub s: Vec<f64>,
     /// Relative rotation allowed: `pin` (default), `ball` or `weld`.
     #[serde(default)]
     pub kind: JointKind,
+    /// A pin's axis (world axes, any length but zero); default: the normal of the first two
+    /// rods' tangents, or the first rod's d2 where they are parallel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<[f64; 3]>,
 }
 
-/// The relative rotation a joint allows between its two rods.
+/// The relative rotation a joint allows between its rods.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum JointKind {
-    /// Only about the shared d2 axis (the paper's joints); the rods' d2 directors must be
-    /// parallel at the joint. The default.
+    /// Only about the joint's axis (the paper's joints, about the shared d2): k rods have
+    /// k - 1 free angles. The default.
     #[default]
     Pin,
     /// Any: each rod meets its own rigid body at the shared point.

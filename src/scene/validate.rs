@@ -7,6 +7,9 @@ use super::error::SceneError;
 use super::format::*;
 use std::collections::HashSet;
 
+/// Largest number of rods at one joint.
+pub const MAX_JOINT_RODS: usize = 6;
+
 /// Largest number of edges of one rod (and of m, edges between joints).
 pub const MAX_EDGES_PER_ROD: usize = 1_000_000;
 /// Largest number of continuation steps.
@@ -212,6 +215,28 @@ fn validate_section(at: &str, s: &SectionDef) -> R {
             positive(&key("rectangle.thickness"), thickness)
         }
     }
+}
+
+/// A circle's or an arc's centre, radius, normal and start direction.
+fn plane(key: &str, center: [f64; 3], radius: f64, normal: [f64; 3], start: Option<[f64; 3]>) -> R {
+    finite3(&format!("{key}.center"), &center)?;
+    positive(&format!("{key}.radius"), radius)?;
+    finite3(&format!("{key}.normal"), &normal)?;
+    let norm = |v: &[f64; 3]| v.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if norm(&normal) <= 1e-12 {
+        return err(format!("{key}.normal"), "the normal has zero length");
+    }
+    if let Some(u) = &start {
+        finite3(&format!("{key}.start"), u)?;
+        let along = (0..3).map(|k| u[k] * normal[k]).sum::<f64>() / (norm(u) * norm(&normal));
+        if norm(u) <= 1e-12 || along.abs() > 1.0 - 1e-9 {
+            return err(
+                format!("{key}.start"),
+                "is zero or along the normal: no direction in the plane",
+            );
+        }
+    }
+    Ok(())
 }
 
 /// A polyline keeps its points: a load or support at arc length s on one
@@ -485,9 +510,66 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                         l += d;
                     }
                 }
+                if r.closed {
+                    if p.len() < 3 {
+                        return err(
+                            format!("{at}.shape.polyline"),
+                            format!("a closed polyline needs at least 3 points, got {}", p.len()),
+                        );
+                    }
+                    let (a, b) = (p[p.len() - 1], p[0]);
+                    let d = (0..3).map(|j| (a[j] - b[j]).powi(2)).sum::<f64>().sqrt();
+                    if d.is_nan() || d <= 0.0 {
+                        return err(
+                            format!("{at}.shape.polyline[{}]", p.len() - 1),
+                            "repeats the first point: a closed polyline does not repeat it",
+                        );
+                    }
+                    l += d;
+                }
                 l
             }
+            Shape::Circle(c) => {
+                let key = format!("{at}.shape.circle");
+                plane(&key, c.center, c.radius, c.normal, c.start)?;
+                if !r.closed {
+                    return err(
+                        format!("{at}.closed"),
+                        "a circle is a closed rod: give \"closed\": true (an open one is an `arc`)",
+                    );
+                }
+                needs_mesh = true;
+                2.0 * std::f64::consts::PI * c.radius
+            }
+            Shape::Arc(a) => {
+                let key = format!("{at}.shape.arc");
+                plane(&key, a.center, a.radius, a.normal, a.start)?;
+                finite(&format!("{key}.angle"), a.angle)?;
+                if a.angle <= 0.0 || a.angle >= 2.0 * std::f64::consts::PI {
+                    return err(
+                        format!("{key}.angle"),
+                        format!("expected an opening angle in (0, 2 pi), got {} (a whole circle is a `circle`)", a.angle),
+                    );
+                }
+                needs_mesh = true;
+                a.radius * a.angle
+            }
         };
+        if r.closed && !matches!(r.shape, Shape::Circle(_) | Shape::Polyline(_)) {
+            return err(
+                format!("{at}.closed"),
+                "only a circle or a polyline can be closed",
+            );
+        }
+        if let Some(tw) = &r.twist {
+            if !r.closed {
+                return err(
+                    format!("{at}.twist"),
+                    "a twist across the seam needs a closed rod (`\"closed\": true`)",
+                );
+            }
+            finite(&format!("{at}.twist"), tw.parts().0)?;
+        }
         if let Some(d2) = &r.d2 {
             let Shape::Polyline(p) = &r.shape else {
                 return err(
@@ -495,19 +577,17 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
                     "only a polyline takes per-edge d2 vectors",
                 );
             };
-            if d2.len() != p.len() - 1 {
+            let n_edges = if r.closed { p.len() } else { p.len() - 1 };
+            if d2.len() != n_edges {
                 return err(
                     format!("{at}.d2"),
-                    format!(
-                        "expected one vector per edge ({}), got {}",
-                        p.len() - 1,
-                        d2.len()
-                    ),
+                    format!("expected one vector per edge ({n_edges}), got {}", d2.len()),
                 );
             }
             for (k, v) in d2.iter().enumerate() {
                 finite3(&format!("{at}.d2[{k}]"), v)?;
-                let e: Vec<f64> = (0..3).map(|j| p[k + 1][j] - p[k][j]).collect();
+                let next = p[(k + 1) % p.len()];
+                let e: Vec<f64> = (0..3).map(|j| next[j] - p[k][j]).collect();
                 let en = e.iter().map(|x| x * x).sum::<f64>().sqrt();
                 let vn = v.iter().map(|x| x * x).sum::<f64>().sqrt();
                 let along = (0..3).map(|j| e[j] * v[j]).sum::<f64>() / (en * vn);
@@ -587,6 +667,12 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
     for (i, sp) in s.supports.iter().enumerate() {
         let at = format!("supports[{i}]");
         let r = find(format!("{at}.rod"), &sp.rod)?;
+        if rods[r].closed && sp.end.is_some() {
+            return err(
+                format!("{at}.end"),
+                format!("rod {:?} is closed and has no ends: give `s`", sp.rod),
+            );
+        }
         match (sp.end, sp.s) {
             (Some(_), Some(_)) => return err(format!("{at}.s"), "give `end` or `s`, not both"),
             (None, None) => {
@@ -690,6 +776,12 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             );
         };
         let r = find(format!("{at}.rod"), rod)?;
+        if rods[r].closed && ld.end.is_some() {
+            return err(
+                format!("{at}.end"),
+                format!("rod {rod:?} is closed and has no ends: give `s`"),
+            );
+        }
         let len = lengths[r];
         let within = |key: &str, v: f64| -> R {
             finite(&format!("{at}.{key}"), v)?;
@@ -775,18 +867,56 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
     }
     for (i, j) in s.joints.iter().enumerate() {
         let at = format!("joints[{i}]");
-        let a = find(format!("{at}.rods[0]"), &j.rods[0])?;
-        let b = find(format!("{at}.rods[1]"), &j.rods[1])?;
-        if a == b {
-            return err(format!("{at}.rods"), "a joint ties two different rods");
+        if !(2..=MAX_JOINT_RODS).contains(&j.rods.len()) {
+            return err(
+                format!("{at}.rods"),
+                format!(
+                    "a joint ties 2 to {MAX_JOINT_RODS} rods, got {}",
+                    j.rods.len()
+                ),
+            );
         }
-        for (k, (&r, &sv)) in [a, b].iter().zip(&j.s).enumerate() {
+        if j.s.len() != j.rods.len() {
+            return err(
+                format!("{at}.s"),
+                format!(
+                    "expected one arc length per rod ({}), got {}",
+                    j.rods.len(),
+                    j.s.len()
+                ),
+            );
+        }
+        let mut members: Vec<(usize, f64)> = Vec::new();
+        for (k, (name, &sv)) in j.rods.iter().zip(&j.s).enumerate() {
+            let r = find(format!("{at}.rods[{k}]"), name)?;
             finite(&format!("{at}.s[{k}]"), sv)?;
-            if sv < 0.0 || sv > lengths[r] * (1.0 + 1e-12) {
+            let len = lengths[r];
+            if sv < 0.0 || sv > len * (1.0 + 1e-12) {
                 return err(
                     format!("{at}.s[{k}]"),
-                    format!("expected s in [0, L] = [0, {}], got {sv}", lengths[r]),
+                    format!("expected s in [0, L] = [0, {len}], got {sv}"),
                 );
+            }
+            // the same point of a rod twice (a closed rod's s = 0 and s = L too)
+            let same = |q: f64| {
+                let d = (q - sv).abs();
+                d <= 1e-9 * len || (rods[r].closed && (d - len).abs() <= 1e-9 * len)
+            };
+            if members.iter().any(|&(q, t)| q == r && same(t)) {
+                return err(
+                    format!("{at}.s[{k}]"),
+                    format!("rod {name:?} is already a member at this point: a rod joined to itself needs two different s"),
+                );
+            }
+            members.push((r, sv));
+        }
+        if let Some(v) = &j.axis {
+            finite3(&format!("{at}.axis"), v)?;
+            if j.kind != JointKind::Pin {
+                return err(format!("{at}.axis"), "only a pin has an axis");
+            }
+            if v.iter().map(|c| c * c).sum::<f64>().sqrt() <= 1e-12 {
+                return err(format!("{at}.axis"), "the pin's axis has zero length");
             }
         }
     }

@@ -72,6 +72,9 @@ pub struct Stencil {
     pub rod: usize,
     /// Arc length of the sample on its rod.
     pub s: f64,
+    /// The cell across a closed rod's seam: side B is turned about its d3 by the twist
+    /// (radians at the end of its ramp; the stage that ramps it). None elsewhere.
+    pub seam_twist: Option<(f64, usize)>,
 }
 
 /// One rod: its points (nodes in order), edges, arc lengths, end bodies.
@@ -96,6 +99,19 @@ pub struct Rod {
     /// The body at its end (s = `length`) whose rotation a support constrains (possibly a joint's
     /// body), if any.
     pub end_body: Option<usize>,
+    /// A closed rod: its last node is its first (`points` repeats the first point last).
+    pub closed: bool,
+}
+
+impl Rod {
+    /// Node index k of the rod as a position on it: a closed rod's last node is its first.
+    pub fn node(&self, k: usize) -> usize {
+        if self.closed && k + 1 == self.points.len() {
+            0
+        } else {
+            k
+        }
+    }
 }
 
 /// A prescribed coordinate: value(lambda) = base + lambda * delta.
@@ -140,18 +156,19 @@ pub struct SupportInfo {
 }
 
 /// A joint: the rods it ties, their arc lengths there, the shared point and
-/// the body each rod meets (the same body for pin and weld, two for ball).
+/// the body each rod meets (the same body for pin and weld, one each for ball).
 #[derive(Clone, Debug)]
 pub struct JointInfo {
-    /// The two rods, in the scene's order (the first gives the joint's body its frame).
-    pub rods: [usize; 2],
-    /// Arc length of the joint on each of the two rods.
-    pub s: [f64; 2],
-    /// The point the two rods share there (no relative translation).
+    /// The members' rods, in the scene's order (the first gives the joint's body its frame; a
+    /// rod joined to itself appears twice).
+    pub rods: Vec<usize>,
+    /// Arc length of the joint on each member.
+    pub s: Vec<f64>,
+    /// The point the rods share there (no relative translation).
     pub point: usize,
-    /// The body each rod meets: the same one for pin and weld, the second rod's own body for a
-    /// ball.
-    pub bodies: [usize; 2],
+    /// The body each member meets: the joint's body for pin and weld, the member's own body
+    /// for a ball.
+    pub bodies: Vec<usize>,
 }
 
 /// A built rod network: points, edges, bodies, stencils, constraints, prescribed coordinates,
@@ -203,9 +220,29 @@ pub struct Structure {
     /// Energy terms added to the built structure ([`Structure::add_term`]),
     /// beyond its stencils and point loads.
     pub terms: Vec<Arc<dyn EnergyTerm>>,
+    /// The number of load stages (at least 1): the continuation parameter lambda runs from
+    /// 0 to `stages`, stage k ramping its moves, rotations, twists and loads while lambda
+    /// goes from k to k + 1 ([`Structure::ramp`]).
+    pub stages: usize,
 }
 
 impl Structure {
+    /// The ramp of stage k at continuation parameter lambda: stage k runs while lambda goes
+    /// from k to k + 1, lambda - k clamped to [0, 1] (not below for the first stage and not
+    /// above for the last, so that derivatives in lambda at 0 and at the end are one
+    /// stage's). One stage: lambda itself.
+    #[inline]
+    pub fn ramp(&self, stage: usize, lambda: f64) -> f64 {
+        let mut r = lambda - stage as f64;
+        if stage > 0 {
+            r = r.max(0.0);
+        }
+        if stage + 1 < self.stages {
+            r = r.min(1.0);
+        }
+        r
+    }
+
     /// The material of stencil i (its rod's).
     #[inline]
     pub fn stencil_material(&self, i: usize) -> &Material {

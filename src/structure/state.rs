@@ -65,10 +65,11 @@ impl State {
                 body,
                 attach,
                 pinned,
+                pin_of,
             } => {
                 let f = self.body_frames[*body];
                 let frame = if *pinned {
-                    f * Rotation3::from_axis_angle(&Vector3::y_axis(), self.pin_angles[*body])
+                    f * Rotation3::from_axis_angle(&Vector3::y_axis(), self.pin_angles[*pin_of])
                         .matrix()
                         * attach
                 } else {
@@ -83,13 +84,25 @@ impl State {
         }
     }
 
-    /// The input of stencil i's energy: the frame data of its two sides (`frame_data`), its Voronoi
-    /// length, rest strains and the material.
+    /// The input of stencil i's energy: the frame data of its two sides (`frame_data`; across a
+    /// closed rod's seam side B turned about its d3 by the ramped twist), its Voronoi length, rest
+    /// strains and the material.
     pub fn stencil_input<'a>(&self, s: &'a Structure, i: usize) -> StencilInput<'a> {
         let st = &s.stencils[i];
+        let mut b = self.frame_data(s, &st.b);
+        if let Some((angle, stage)) = st.seam_twist {
+            // across a closed rod's seam: side B turned about its own d3
+            let a = angle * s.ramp(stage, self.lambda);
+            match &mut b {
+                FrameData::Edge { theta, .. } => *theta += a,
+                FrameData::Body { frame, .. } => {
+                    *frame *= *Rotation3::from_axis_angle(&Vector3::z_axis(), a).matrix()
+                }
+            }
+        }
         StencilInput {
             a: self.frame_data(s, &st.a),
-            b: self.frame_data(s, &st.b),
+            b,
             l: st.length,
             rest: st.rest,
             material: s.stencil_material(i),

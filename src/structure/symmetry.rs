@@ -218,13 +218,15 @@ impl Symmetry {
                                 body: x,
                                 attach: ax,
                                 pinned: px,
+                                pin_of: qx,
                             },
                             FrameSource::Body {
                                 body: y,
                                 attach: ay,
                                 pinned: py,
+                                pin_of: qy,
                             },
-                        ) if px == py && close_m(ax, ay) => {
+                        ) if px == py && close_m(ax, ay) && qx == x && qy == y => {
                             if body[*x] != usize::MAX && body[*x] != *y {
                                 return None;
                             }
@@ -356,8 +358,12 @@ impl SymmetryCell {
     /// size), so that the cell and the whole
     /// structure pose the same problem.
     pub fn new(s: &mut Structure, sym: Symmetry) -> Option<SymmetryCell> {
-        // a torsion-locked end's frozen reference is not part of the check: no cell
-        if s.frozen_reference.iter().any(|&f| f) {
+        // not part of the check, so no cell: a torsion-locked end's frozen
+        // reference, a closed rod's seam twist, load stages
+        if s.frozen_reference.iter().any(|&f| f)
+            || s.rods.iter().any(|r| r.closed)
+            || s.stages > 1
+        {
             return None;
         }
         let k = sym.order;

@@ -33,77 +33,107 @@ pub(super) struct Supports {
     pub twist_locked: Vec<usize>,
 }
 
-/// Phase 4a: the joints' bodies.
+/// Phase 4a: the joints' bodies. A pin's body has its d2 along the pin's
+/// axis: the first member's frame when its d2 lies along the axis (then the
+/// first member is attached with the identity), else the axis frame of
+/// [`hinge_frame`]; each later member turns about it by a pin angle of its
+/// own (the second member's is the body's fourth variable, the others' those
+/// of bodies that hold only a pin angle). A weld's body has the first
+/// member's frame; a ball gives every member a body of its own.
 pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildError> {
     let out_rods = &mesh.rods;
-    let joint_nodes = &mesh.joint_nodes;
     let node_frame = |r: usize, k: usize| mesh.node_frame(&net.rods, r, k);
     let mut bodies: Vec<Body> = Vec::new();
     let mut body_frames: Vec<Matrix3<f64>> = Vec::new();
-    // per rod, per node: the body side the rod meets there
     let mut joint_info: Vec<JointInfo> = Vec::new();
+    // per rod, per node: the body side the rod meets there
     let mut attach_at: Vec<Vec<Option<FrameSource>>> = out_rods
         .iter()
         .map(|r| vec![None; r.points.len()])
         .collect();
-    for (ji, (j, &(ka, kb))) in net.joints.iter().zip(joint_nodes).enumerate() {
-        let [ra, rb] = j.rods;
-        let (fa, fb) = (node_frame(ra, ka), node_frame(rb, kb));
-        let point = out_rods[ra].points[ka];
+    let body = |point: usize| Body {
+        point,
+        rotation_free: [true; 3],
+        pin_free: false,
+        rotate: Vector3::zeros(),
+    };
+    for (j, nodes) in net.joints.iter().zip(&mesh.joint_nodes) {
+        let frames: Vec<Matrix3<f64>> = j
+            .rods
+            .iter()
+            .zip(nodes)
+            .map(|(&r, &k)| node_frame(r, k))
+            .collect();
+        let point = out_rods[j.rods[0]].points[nodes[0]];
         let b = bodies.len();
-        bodies.push(Body {
-            point,
-            rotation_free: [true; 3],
-            pin_free: j.kind == JointKind::Pin,
-            rotate: Vector3::zeros(),
-        });
-        body_frames.push(fa);
-        attach_at[ra][ka] = Some(FrameSource::Body {
-            body: b,
-            attach: Matrix3::identity(),
-            pinned: false,
-        });
-        let second_body = if j.kind == JointKind::Ball { b + 1 } else { b };
-        joint_info.push(JointInfo {
-            rods: [ra, rb],
-            s: j.s,
-            point,
-            bodies: [b, second_body],
-        });
-        match j.kind {
-            JointKind::Pin | JointKind::Weld => {
-                if j.kind == JointKind::Pin {
-                    let (da, db): (Vector3<f64>, Vector3<f64>) =
-                        (fa.column(1).into(), fb.column(1).into());
-                    if da.dot(&db).abs() < 1.0 - 1e-6 {
-                        return Err(BuildError::IllPosed(format!(
-                            "joint {ji}: a pin needs the two rods' d2 directors to be parallel at the joint (angle {:.3} rad)",
-                            da.dot(&db).clamp(-1.0, 1.0).acos()
-                        )));
+        let basis = match j.kind {
+            JointKind::Pin => {
+                let axis = pin_axis(j.axis, &frames);
+                let d2: Vector3<f64> = frames[0].column(1).into();
+                if d2.dot(&axis).abs() > 1.0 - 1e-9 {
+                    frames[0]
+                } else {
+                    hinge_frame(&frames[0], &axis)
+                }
+            }
+            _ => frames[0],
+        };
+        let mut member_bodies = Vec::new();
+        for (m, ((&r, &k), f)) in j.rods.iter().zip(nodes).zip(&frames).enumerate() {
+            let side = match j.kind {
+                JointKind::Ball => {
+                    let own = bodies.len();
+                    bodies.push(body(point));
+                    body_frames.push(*f);
+                    member_bodies.push(own);
+                    FrameSource::Body {
+                        body: own,
+                        attach: Matrix3::identity(),
+                        pinned: false,
+                        pin_of: own,
                     }
                 }
-                attach_at[rb][kb] = Some(FrameSource::Body {
-                    body: b,
-                    attach: fa.transpose() * fb,
-                    pinned: j.kind == JointKind::Pin,
-                });
-            }
-            JointKind::Ball => {
-                let b2 = bodies.len();
-                bodies.push(Body {
-                    point,
-                    rotation_free: [true; 3],
-                    pin_free: false,
-                    rotate: Vector3::zeros(),
-                });
-                body_frames.push(fb);
-                attach_at[rb][kb] = Some(FrameSource::Body {
-                    body: b2,
-                    attach: Matrix3::identity(),
-                    pinned: false,
-                });
-            }
+                kind => {
+                    if m == 0 {
+                        bodies.push(Body {
+                            pin_free: kind == JointKind::Pin && j.rods.len() > 1,
+                            ..body(point)
+                        });
+                        body_frames.push(basis);
+                    }
+                    // a pin's third and later members: a body holding only their angle
+                    let pin_of = if kind == JointKind::Pin && m >= 2 {
+                        bodies.push(Body {
+                            rotation_free: [false; 3],
+                            pin_free: true,
+                            ..body(point)
+                        });
+                        body_frames.push(basis);
+                        bodies.len() - 1
+                    } else {
+                        b
+                    };
+                    member_bodies.push(b);
+                    FrameSource::Body {
+                        body: b,
+                        attach: if m == 0 && basis == frames[0] {
+                            Matrix3::identity()
+                        } else {
+                            basis.transpose() * f
+                        },
+                        pinned: kind == JointKind::Pin && m >= 1,
+                        pin_of,
+                    }
+                }
+            };
+            attach_at[r][k] = Some(side);
         }
+        joint_info.push(JointInfo {
+            rods: j.rods.clone(),
+            s: j.s.clone(),
+            point,
+            bodies: member_bodies,
+        });
     }
     Ok(Bodies {
         bodies,
@@ -111,6 +141,21 @@ pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildEr
         attach_at,
         joints: joint_info,
     })
+}
+
+/// A pin's axis: the given one, else the unit normal of the first two members'
+/// tangents, or the first member's d2 where they are parallel.
+fn pin_axis(given: Option<Vector3<f64>>, frames: &[Matrix3<f64>]) -> Vector3<f64> {
+    if let Some(v) = given {
+        return v.normalize();
+    }
+    let t = |i: usize| -> Vector3<f64> { frames[i].column(2).into() };
+    let n = t(0).cross(&t(1));
+    if n.norm() > 1e-6 {
+        n.normalize()
+    } else {
+        frames[0].column(1).into()
+    }
 }
 
 /// Phase 4b: the supports: prescribed coordinates, and bodies at the ends
@@ -168,15 +213,20 @@ pub(super) fn support_bodies(
         }
         let body = match &attach_at[sp.rod][k_end] {
             // a node that is also a joint: the condition acts on the joint's body
-            Some(FrameSource::Body { body, pinned, .. }) => {
-                let b = *body;
+            Some(FrameSource::Body {
+                body,
+                pinned,
+                pin_of,
+                ..
+            }) => {
+                let (b, pin_of) = (*body, *pin_of);
                 let allowed = match sp.rotation {
                     RotationBc::About(v) => {
                         let f = body_frames[b];
                         let Some(k) = (0..3).find(|&k| f.column(k).dot(&v).abs() > 1.0 - 1e-9)
                         else {
                             return Err(BuildError::IllPosed(format!(
-                                "{what}: a hinge at a joint turns about one of the joint's axes (the first rod's d1, d2, d3 there: {:?}, {:?}, {:?}); the axis {:?} is none of them",
+                                "{what}: a hinge at a joint turns about one of the joint's axes (the body's d1, d2, d3 there: {:?}, {:?}, {:?}); the axis {:?} is none of them",
                                 f.column(0).as_slice(),
                                 f.column(1).as_slice(),
                                 f.column(2).as_slice(),
@@ -191,7 +241,7 @@ pub(super) fn support_bodies(
                     bodies[b].rotation_free[k] &= allowed[k];
                 }
                 if sp.rotation == RotationBc::Clamped && *pinned {
-                    bodies[b].pin_free = false;
+                    bodies[pin_of].pin_free = false;
                 }
                 if sp.rotate.norm() > 0.0 {
                     bodies[b].rotate = sp.rotate;
@@ -217,6 +267,7 @@ pub(super) fn support_bodies(
                     body: b,
                     attach: basis.transpose() * f,
                     pinned: false,
+                    pin_of: b,
                 });
                 Some(b)
             }
@@ -308,6 +359,7 @@ pub(super) fn couple_frames(
                     body,
                     attach: Matrix3::identity(),
                     pinned: false,
+                    pin_of: body,
                 };
                 b.attach_at[l.rod][k] = Some(side.clone());
                 side

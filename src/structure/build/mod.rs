@@ -95,6 +95,13 @@ pub struct RodSpec {
     /// The largest edge length h: each piece between nodes that must be there gets
     /// ceil(length / h) equal edges, and `n_edges` is ignored; None: `n_edges`.
     pub max_edge_length: Option<f64>,
+    /// A closed rod: its last node is its first (the same point), the cell across the seam
+    /// s = 0 = L joins its last edge to its first; it has no ends. A closed polyline repeats
+    /// its first point as its last.
+    pub closed: bool,
+    /// Closed rods: the rotation of the material frame about the tangent across the seam
+    /// at the end of its ramp (radians), and the stage that ramps it.
+    pub twist: (f64, usize),
 }
 
 impl RodSpec {
@@ -108,6 +115,8 @@ impl RodSpec {
             rest: None,
             nodes_at: vec![],
             max_edge_length: None,
+            closed: false,
+            twist: (0.0, 0),
         }
     }
 }
@@ -173,27 +182,32 @@ pub enum BuildError {
     IllPosed(String),
 }
 
-/// A joint between two rods at arc lengths `s`.
+/// A joint between two to six rods (or one rod at two arc lengths), at arc lengths `s`.
 #[derive(Clone, Debug)]
 pub struct JointSpec {
-    /// The two rods (indices in `Network::rods`); the first gives the joint's body its frame.
-    pub rods: [usize; 2],
-    /// The joint's arc length on each rod (their nodes there must coincide).
-    pub s: [f64; 2],
-    /// How the joint ties the two rods.
+    /// The rods (indices in `Network::rods`), one per member; the first gives the joint's body
+    /// its frame. A rod may appear twice, at two different arc lengths.
+    pub rods: Vec<usize>,
+    /// The joint's arc length on each member (their nodes there must coincide).
+    pub s: Vec<f64>,
+    /// How the joint ties the rods.
     pub kind: JointKind,
+    /// A pin's axis (world axes, unit); None: the normal of the first two members' tangents,
+    /// or the first member's d2 where they are parallel.
+    pub axis: Option<Vector3<f64>>,
 }
 
-/// How a joint ties two rods. Every kind merges their nodes into one point (no relative
-/// translation).
+/// How a joint ties its rods. Every kind merges their nodes into one point (no relative
+/// translation); each rod keeps its own material frame and meets the joint's rigid body at
+/// its initial relative rotation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {
-    /// A hinge about the common d2 (the two rods' d2 must be parallel there): the second rod turns
-    /// relative to the body by its pin angle.
+    /// A hinge about the joint's axis: every member after the first turns relative to the
+    /// body by its own pin angle about the axis (k - 1 free angles for k members).
     Pin,
     /// No relative rotation is constrained: each rod meets a body of its own at the shared point.
     Ball,
-    /// Rigid: both rods meet the same body, at their initial relative rotation.
+    /// Rigid: every rod meets the same body, at its initial relative rotation.
     Weld,
 }
 
@@ -245,7 +259,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let mut b = bodies::joint_bodies(net, &mesh)?;
     let supports = bodies::support_bodies(net, &mut mesh, &mut b)?;
     let couples = bodies::couple_frames(net, &mesh, &mut b)?;
-    let stencils = stencils::stencils(&mesh, &b.attach_at);
+    let stencils = stencils::stencils(&mesh, &net.rods, &b.attach_at);
     let u = unknowns::unknowns(
         &mesh,
         &b.bodies,
@@ -300,6 +314,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         symmetry: None,
         frozen_reference: (0..n_edges).map(|e| twist_locked.contains(&e)).collect(),
         terms: vec![],
+        stages: 1,
     };
     let n_st = structure.stencils.len();
     let n_c = structure.constraints.len();

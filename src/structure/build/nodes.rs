@@ -16,8 +16,8 @@ pub(super) struct Mesh {
     pub rods: Vec<Rod>,
     pub edges: Vec<Edge>,
     pub frames: Vec<Matrix3<f64>>,
-    /// Per joint: its node on each of its two rods.
-    pub joint_nodes: Vec<(usize, usize)>,
+    /// Per joint: its node on the rod of each member.
+    pub joint_nodes: Vec<Vec<usize>>,
 }
 
 /// Phases 1-3: nodes, merged joints, edges and frames.
@@ -76,7 +76,7 @@ fn node_arc_lengths(len: f64, n_edges: usize, max_edge: Option<f64>, cuts: &[f64
 /// The node of `rod` at arc length `s` (the mesh put one there; on a polyline
 /// it must be one of its points), or an error naming `what` ("load 3").
 pub(super) fn node_on(rod: &Rod, s: f64, what: &str) -> Result<usize, BuildError> {
-    let k = node_at(&rod.s_nodes, s);
+    let k = rod.node(node_at(&rod.s_nodes, s));
     if (rod.s_nodes[k] - s).abs() > 1e-9 * rod.length {
         return Err(BuildError::IllPosed(format!(
             "{what}: rod {:?} has no node at s = {s} (a polyline keeps its points: use one of them)",
@@ -124,7 +124,7 @@ fn rod_nodes(net: &Network) -> (Vec<Vector3<f64>>, Vec<Rod>) {
                 let cuts: Vec<f64> = net
                     .joints
                     .iter()
-                    .flat_map(|j| (0..2).filter(move |&k| j.rods[k] == r).map(move |k| j.s[k]))
+                    .flat_map(|j| j.rods.iter().zip(&j.s).filter(move |m| *m.0 == r).map(|m| *m.1))
                     .chain(
                         net.loads
                             .iter()
@@ -148,15 +148,22 @@ fn rod_nodes(net: &Network) -> (Vec<Vector3<f64>>, Vec<Rod>) {
             }
         };
         let first = x.len();
-        x.extend(pts.iter().copied());
+        // a closed rod's last node is its first point again
+        let own = if spec.closed { pts.len() - 1 } else { pts.len() };
+        x.extend(pts[..own].iter().copied());
+        let mut points: Vec<usize> = (first..first + own).collect();
+        if spec.closed {
+            points.push(first);
+        }
         out_rods.push(Rod {
             name: spec.name.clone(),
-            points: (first..first + pts.len()).collect(),
+            points,
             edges: vec![],
             s_nodes,
             length: len,
             start_body: None,
             end_body: None,
+            closed: spec.closed,
         });
     }
     (x, out_rods)
@@ -169,7 +176,7 @@ fn merge_joint_nodes(
     net: &Network,
     x: Vec<Vector3<f64>>,
     out_rods: &mut [Rod],
-) -> Result<(Vec<Vector3<f64>>, Vec<(usize, usize)>), BuildError> {
+) -> Result<(Vec<Vector3<f64>>, Vec<Vec<usize>>), BuildError> {
     let mut alias: Vec<usize> = (0..x.len()).collect();
     fn root(a: &mut [usize], mut i: usize) -> usize {
         while a[i] != i {
@@ -179,23 +186,30 @@ fn merge_joint_nodes(
     }
     let mut joint_nodes = Vec::new();
     for (ji, j) in net.joints.iter().enumerate() {
-        let [ra, rb] = j.rods;
-        let ka = node_at(&out_rods[ra].s_nodes, j.s[0]);
-        let kb = node_at(&out_rods[rb].s_nodes, j.s[1]);
-        let (pa, pb) = (out_rods[ra].points[ka], out_rods[rb].points[kb]);
-        let gap = (x[pa] - x[pb]).norm();
-        let scale = out_rods[ra].length.max(out_rods[rb].length);
-        if gap > 1e-9 * scale {
-            return Err(BuildError::IllPosed(format!(
-                "joint {ji}: rods {:?} and {:?} are {gap:e} apart at s = {:?}; a joint ties points that coincide",
-                out_rods[ra].name, out_rods[rb].name, j.s
-            )));
+        let nodes: Vec<usize> = j
+            .rods
+            .iter()
+            .zip(&j.s)
+            .map(|(&r, &s)| out_rods[r].node(node_at(&out_rods[r].s_nodes, s)))
+            .collect();
+        let (ra, ka) = (j.rods[0], nodes[0]);
+        let pa = out_rods[ra].points[ka];
+        for (&rb, &kb) in j.rods.iter().zip(&nodes).skip(1) {
+            let pb = out_rods[rb].points[kb];
+            let gap = (x[pa] - x[pb]).norm();
+            let scale = out_rods[ra].length.max(out_rods[rb].length);
+            if gap > 1e-9 * scale {
+                return Err(BuildError::IllPosed(format!(
+                    "joint {ji}: rods {:?} and {:?} are {gap:e} apart at s = {:?}; a joint ties points that coincide",
+                    out_rods[ra].name, out_rods[rb].name, j.s
+                )));
+            }
+            let (a, b) = (root(&mut alias, pa), root(&mut alias, pb));
+            if a != b {
+                alias[b] = a;
+            }
         }
-        let (a, b) = (root(&mut alias, pa), root(&mut alias, pb));
-        if a != b {
-            alias[b] = a;
-        }
-        joint_nodes.push((ka, kb));
+        joint_nodes.push(nodes);
     }
     let roots: Vec<usize> = (0..x.len()).map(|i| root(&mut alias, i)).collect();
     let mut renumber = vec![usize::MAX; x.len()];
