@@ -692,7 +692,14 @@ fn validate_rods(s: &Scene, rods: &[RodDef]) -> R {
             (None, Some(sv)) => {
                 let len = lengths[r];
                 finite(&format!("{at}.s"), sv)?;
-                if sv <= 1e-12 * len || sv >= len * (1.0 - 1e-12) {
+                let closed = rods[r].closed;
+                if closed && (sv < 0.0 || sv > len * (1.0 + 1e-12)) {
+                    return err(
+                        format!("{at}.s"),
+                        format!("expected an arc length in [0, L] = [0, {len}] of the closed rod, got {sv}"),
+                    );
+                }
+                if !closed && (sv <= 1e-12 * len || sv >= len * (1.0 - 1e-12)) {
                     return err(
                         format!("{at}.s"),
                         format!("expected an interior arc length in (0, L) = (0, {len}), got {sv} (use `end` at an end)"),

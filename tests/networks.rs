@@ -1,0 +1,253 @@
+//! Networks, part 2: closed rods (circles, closed polylines, the seam's
+//! twist), arcs, joints of any valence, and their bad input.
+
+mod common;
+use common::*;
+use std::f64::consts::PI;
+
+/// A ring of radius 1 in the x-z plane (normal e2, s = 0 at the bottom),
+/// B1 = B2 = 1, clamped at the bottom, a dead force P = 1e-4 down at the top.
+fn pinched_ring(edges: usize) -> String {
+    format!(
+        r#"{{"rods": [{{"name": "ring", "closed": true, "shape": {{"circle": {{"center": [0,0,0], "radius": 1.0, "normal": [0,1,0], "start": [0,0,-1]}}}}}}],
+ "supports": [{{"rod": "ring", "s": 0.0, "translation": "fixed", "rotation": "clamped"}}],
+ "loads": [{{"rod": "ring", "s": {PI}, "force": [0, 0, -1e-4]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "initial"}},
+ "mesh": {{"edges": {edges}}}, "continuation": {{"steps": 1}}}}"#
+    )
+}
+
+/// The pinched ring: the top point moves down by (pi/4 - 2/pi) P R^3/B1
+/// (inextensible ring, bending alone). Order 2 over 16, 32, 64 edges (the
+/// circle's nodes are at equal arc length; the top is a node of each).
+#[test]
+fn a_pinched_ring_closes_by_the_classical_amount_at_order_two() {
+    let exact = (PI / 4.0 - 2.0 / PI) * 1e-4;
+    let mut errs = vec![];
+    for n in [16, 32, 64] {
+        let r = solve(&pinched_ring(n));
+        assert_eq!(r.status, "complete", "{:?}", r.failure);
+        let rod = &r.final_state.rods[0];
+        // a closed rod lists its first node again at s = L
+        assert_eq!(rod.positions.len(), n + 1);
+        assert_eq!(rod.positions[0], rod.positions[n]);
+        let top = rod.positions[n / 2];
+        errs.push(((1.0 - top[2]) - exact).abs() / exact);
+        let s = r.steps.last().unwrap();
+        assert_eq!((s.negative_eigenvalues, s.zero_eigenvalues), (0, 0));
+        assert!((s.reactions[0].force[2] - 1e-4).abs() <= 1e-12);
+    }
+    eprintln!("pinched ring: relative errors at 16, 32, 64 edges: {errs:?}");
+    for w in errs.windows(2) {
+        let o = order(w[0], w[1]);
+        assert!((1.9..=2.1).contains(&o), "order {o}: {errs:?}");
+    }
+}
+
+/// A ring pulled open: clamped at the bottom, the top point (translation
+/// fixed) moved up by 0.1 R. A closed polyline through the 64 nodes of the
+/// circle, with d2 = -e_r at its edges' midpoints, is the same discrete rod as
+/// the `circle` shape: the same state and reactions to round-off (1e-12).
+#[test]
+fn a_closed_polyline_on_a_circle_is_the_circle() {
+    let n = 64;
+    let rest = r#"
+ "supports": [{"rod": "ring", "s": 0.0, "translation": "fixed", "rotation": "clamped"},
+              {"rod": "ring", "s": SHALF, "translation": "fixed", "rotation": "free", "move": [0, 0, 0.1]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.5, "B3": 0.77, "rest": "initial"},
+ "mesh": {"edges": 64}, "continuation": {"steps": 4}}"#;
+    // counterclockwise about e2 from the bottom: towards -e1 first
+    let point = |phi: f64| [-phi.sin(), 0.0, -phi.cos()];
+    let pts: Vec<String> = (0..n)
+        .map(|k| {
+            let p = point(2.0 * PI * k as f64 / n as f64);
+            format!("[{:e}, {:e}, {:e}]", p[0], p[1], p[2])
+        })
+        .collect();
+    let d2: Vec<String> = (0..n)
+        .map(|k| {
+            let p = point(2.0 * PI * (k as f64 + 0.5) / n as f64);
+            format!("[{:e}, {:e}, {:e}]", -p[0], -p[1], -p[2])
+        })
+        .collect();
+    let chord = 2.0 * (PI / n as f64).sin();
+    let circle = format!(
+        r#"{{"rods": [{{"name": "ring", "closed": true, "shape": {{"circle": {{"center": [0,0,0], "radius": 1.0, "normal": [0,1,0], "start": [0,0,-1]}}}}}}],{}"#,
+        rest.replace("SHALF", &PI.to_string())
+    );
+    let polyline = format!(
+        r#"{{"rods": [{{"name": "ring", "closed": true, "shape": {{"polyline": [{}]}}, "d2": [{}]}}],{}"#,
+        pts.join(", "),
+        d2.join(", "),
+        rest.replace("SHALF", &(chord * (n / 2) as f64).to_string())
+    );
+    let (a, b) = (solve(&circle), solve(&polyline));
+    assert_eq!(a.status, "complete", "{:?}", a.failure);
+    assert_eq!(b.status, "complete", "{:?}", b.failure);
+    let (ra, rb) = (&a.final_state.rods[0], &b.final_state.rods[0]);
+    let mut worst = 0.0f64;
+    for (p, q) in ra.positions.iter().zip(&rb.positions) {
+        for k in 0..3 {
+            worst = worst.max((p[k] - q[k]).abs());
+        }
+    }
+    let (fa, fb) = (a.steps.last().unwrap(), b.steps.last().unwrap());
+    let dr = (0..3)
+        .map(|k| (fa.reactions[1].force[k] - fb.reactions[1].force[k]).abs())
+        .fold(0.0, f64::max);
+    eprintln!("closed polyline against circle: positions {worst:e}, top reaction {dr:e}");
+    assert!(worst <= 1e-12, "{worst:e}");
+    assert!(dr <= 1e-12 * fa.reactions[1].force[2].abs(), "{dr:e}");
+    // the ring opened: the top point rose by the move
+    assert!((ra.positions[n / 2][2] - 1.1).abs() <= 1e-12);
+}
+
+/// Four straight arms of length 1 along +-e1, +-e2, meeting at the origin,
+/// each clamped at its outer end (rotation held, free to slide along its own
+/// axis: clamped outer ends fixed in all directions would lock the
+/// inextensible cross), a dead load P = 1e-4 at the centre along -e3.
+fn star(kind: &str, edges: usize) -> String {
+    let arms = [(1, 0), (0, 1), (-1, 0), (0, -1)];
+    let rods: Vec<String> = arms
+        .iter()
+        .enumerate()
+        .map(|(i, (c, s))| {
+            format!(r#"{{"name": "A{i}", "shape": {{"straight": {{"from": [{c}, {s}, 0], "to": [0, 0, 0]}}}}}}"#)
+        })
+        .collect();
+    let supports: Vec<String> = arms
+        .iter()
+        .enumerate()
+        .map(|(i, (c, _))| {
+            let across = if *c != 0 { r#"["y", "z"]"# } else { r#"["x", "z"]"# };
+            format!(r#"{{"rod": "A{i}", "end": "start", "translation": {across}, "rotation": "clamped"}}"#)
+        })
+        .collect();
+    let axis = if kind == "pin" { r#", "axis": [0, 0, 3]"# } else { "" };
+    format!(
+        r#"{{"rods": [{}], "supports": [{}],
+ "joints": [{{"rods": ["A0", "A1", "A2", "A3"], "s": [1, 1, 1, 1], "kind": "{kind}"{axis}}}],
+ "loads": [{{"rod": "A0", "end": "end", "force": [0, 0, -1e-4]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": {edges}}}, "continuation": {{"steps": 1}}}}"#,
+        rods.join(", "),
+        supports.join(", ")
+    )
+}
+
+/// The valence-4 weld: by symmetry each arm is clamped at both ends with its
+/// centre end free to move across, under P/4: deflection P L^3/(48 B1), order
+/// 2 over 8, 16, 32 edges; the four members' forces sum to the load and their
+/// moments to zero (1e-8 of P and P L). The valence-4 pin about e3 gives the
+/// same deflection (the arms' rotations about the axis are not loaded), and
+/// its moments on the members about the axis vanish.
+#[test]
+fn joints_of_valence_four_carry_a_central_load() {
+    let (p, exact) = (1e-4, 1e-4 / 48.0);
+    for kind in ["weld", "pin"] {
+        let mut errs = vec![];
+        for n in [8, 16, 32] {
+            let r = solve(&star(kind, n));
+            assert_eq!(r.status, "complete", "{kind}: {:?}", r.failure);
+            let s = r.steps.last().unwrap();
+            assert_eq!((s.negative_eigenvalues, s.zero_eigenvalues), (0, 0), "{kind}");
+            let centre = *r.final_state.rods[0].positions.last().unwrap();
+            errs.push((-centre[2] - exact).abs() / exact);
+            let j = &r.final_state.joints[0];
+            let sum = |key: &str, k: usize| -> f64 {
+                j[key]
+                    .as_object()
+                    .unwrap()
+                    .values()
+                    .map(|v| v[k].as_f64().unwrap())
+                    .sum()
+            };
+            assert_eq!(j["force_on"].as_object().unwrap().len(), 4);
+            for k in 0..3 {
+                let load = if k == 2 { -p } else { 0.0 };
+                assert!((sum("force_on", k) - load).abs() <= 1e-8 * p, "{kind}");
+                assert!(sum("moment_on", k).abs() <= 1e-8 * p, "{kind}");
+            }
+            if kind == "pin" {
+                for v in j["moment_on"].as_object().unwrap().values() {
+                    assert!(v[2].as_f64().unwrap().abs() <= 1e-12 * p, "{v}");
+                }
+            }
+        }
+        eprintln!("valence-4 {kind}: relative errors at 8, 16, 32 edges: {errs:?}");
+        for w in errs.windows(2) {
+            let o = order(w[0], w[1]);
+            assert!((1.9..=2.1).contains(&o), "{kind}: order {o}: {errs:?}");
+        }
+    }
+}
+
+/// Two polylines of 32 edges along e1 and e2 crossing at their midpoints,
+/// each with a bump (1 - cos)/2 of amplitude 0.01 L; the second one's d2 are
+/// tilted by 0.01 rad about its axis (so the d2 differ at the joint), ends
+/// clamped and moved in by 0.05 L, pinned at the crossing (axis: the normal of
+/// the tangents). It solves, is stable, and its energy is within 2% of twice a
+/// single clamped rod's under the same shortening (the dome: both rods buckle
+/// up together, the pin carries nothing); measured 0.015%.
+#[test]
+fn a_pinned_x_of_bumped_polylines_with_misaligned_d2_buckles_into_a_dome() {
+    let n = 32;
+    let rod = |name: &str, axis: usize, tilt: f64| {
+        let pts: Vec<String> = (0..=n)
+            .map(|k| {
+                let s = k as f64 / n as f64;
+                let mut p = [0.0, 0.0, 0.005 * (1.0 - (2.0 * PI * s).cos())];
+                p[axis] = s - 0.5;
+                format!("[{}, {}, {}]", p[0], p[1], p[2])
+            })
+            .collect();
+        let mut d2 = [0.0, 0.0, tilt.cos()];
+        d2[1 - axis] = tilt.sin();
+        let d2s = vec![format!("[{}, {}, {}]", d2[0], d2[1], d2[2]); n];
+        format!(
+            r#"{{"name": "{name}", "shape": {{"polyline": [{}]}}, "d2": [{}]}}"#,
+            pts.join(", "),
+            d2s.join(", ")
+        )
+    };
+    let supports = |name: &str, axis: usize| {
+        let mut mv = [0.0; 3];
+        mv[axis] = -0.05;
+        format!(
+            r#"{{"rod": "{name}", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+               {{"rod": "{name}", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [{}, {}, {}]}}"#,
+            mv[0], mv[1], mv[2]
+        )
+    };
+    let scene = |rods: &[String], sup: &[String], joints: &str| {
+        format!(
+            r#"{{"rods": [{}], "supports": [{}], "joints": [{joints}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": {n}}}, "continuation": {{"steps": 10}}}}"#,
+            rods.join(", "),
+            sup.join(", ")
+        )
+    };
+    let (x, y) = (rod("X", 0, 0.0), rod("Y", 1, 0.01));
+    let (sx, sy) = (supports("X", 0), supports("Y", 1));
+    let pinned = solve(&scene(
+        &[x.clone(), y],
+        &[sx.clone(), sy],
+        r#"{"rods": ["X", "Y"], "s": [0.5, 0.5], "kind": "pin"}"#,
+    ));
+    let single = solve(&scene(&[x], &[sx], ""));
+    assert_eq!(pinned.status, "complete", "{:?}", pinned.failure);
+    assert_eq!(single.status, "complete", "{:?}", single.failure);
+    let (a, b) = (pinned.steps.last().unwrap(), single.steps.last().unwrap());
+    assert_eq!(a.negative_eigenvalues, 0);
+    let rel = (a.energy - 2.0 * b.energy).abs() / (2.0 * b.energy);
+    eprintln!(
+        "pinned X: energy {} against twice the single rod's {} (relative {rel:e})",
+        a.energy,
+        2.0 * b.energy
+    );
+    assert!(rel <= 0.02, "{rel}");
+    // the dome: the crossing rose
+    let mid = pinned.final_state.rods[0].positions[n / 2];
+    assert!(mid[2] > 0.05, "{mid:?}");
+}
