@@ -245,43 +245,36 @@ pub fn inextensibility_violation(s: &Structure, st: &State) -> f64 {
 /// The internal force of every rod along every edge, in world axes: n_k, the
 /// force that the part beyond edge k (larger arc length) exerts on the part
 /// before it, so that n' + f = 0 for an external load f per length and a tip
-/// force P gives n = P. The rod's own terms (its stencils, its edges'
-/// inextensibility with their multipliers) put the force F_j = -(g_j + sum
-/// mu dc/dx_j) on node j; internal forces among the nodes beyond the cut
-/// cancel, so n_k = sum_(j > k) (g_j + sum mu dc/dx_j), the suffix sums of
-/// the rod's own gradient (`rod_gradients`) with its constraint forces.
+/// force P gives n = P. The rod's own terms put the force -(g_j + sum mu
+/// dc/dx_j) on node j; the terms entirely beyond the cut put no net force on
+/// it (they are invariant under translation), so n_k is what the terms that
+/// straddle edge k put on its head: the gradient in e_k of the cells on either
+/// side of it (e_k = x_head - x_tail) and its inextensibility's mu dc/dx_head.
+/// Local, so a closed rod's is found like an open one's (a suffix sum from an
+/// end would need the force across its seam).
 pub fn internal_forces(
     s: &Structure,
     st: &State,
     ev: &Evaluation,
-    grads: &[Vec<f64>],
+    _grads: &[Vec<f64>],
 ) -> Vec<Vec<[f64; 3]>> {
     let edge_constraint = crate::structure::constraints::of_edges(s);
+    let mut n: Vec<Vector3<f64>> = vec![Vector3::zeros(); s.edges.len()];
+    for (i, stc) in s.stencils.iter().enumerate() {
+        let local = ev.local_gradient(crate::evaluation::layout::Family::Stencils, i);
+        for (side, off) in [(&stc.a, 0), (&stc.b, 4)] {
+            if let crate::structure::FrameSource::Edge(e) = side {
+                n[*e] += Vector3::new(local[off], local[off + 1], local[off + 2]);
+            }
+        }
+    }
+    for (e, ed) in s.edges.iter().enumerate() {
+        if let Some(j) = edge_constraint[e] {
+            add_constraint_force(s, st, ev, j, ed.head, &mut n[e]);
+        }
+    }
     s.rods
         .iter()
-        .enumerate()
-        .map(|(r, rod)| {
-            let g = &grads[r];
-            let mut f: Vec<Vector3<f64>> = rod
-                .points
-                .iter()
-                .map(|&p| Vector3::from_fn(|k, _| g[s.dofs.pos(p, k)]))
-                .collect();
-            for (k, &e) in rod.edges.iter().enumerate() {
-                let Some(j) = edge_constraint[e] else {
-                    continue;
-                };
-                for node in [k, k + 1] {
-                    add_constraint_force(s, st, ev, j, rod.points[node], &mut f[node]);
-                }
-            }
-            let mut n = vec![[0.0; 3]; rod.edges.len()];
-            let mut acc = Vector3::zeros();
-            for k in (0..rod.edges.len()).rev() {
-                acc += f[k + 1];
-                n[k] = [acc[0], acc[1], acc[2]];
-            }
-            n
-        })
+        .map(|rod| rod.edges.iter().map(|&e| [n[e][0], n[e][1], n[e][2]]).collect())
         .collect()
 }

@@ -36,6 +36,16 @@ fn a_pinched_ring_closes_by_the_classical_amount_at_order_two() {
         let s = r.steps.last().unwrap();
         assert_eq!((s.negative_eigenvalues, s.zero_eigenvalues), (0, 0));
         assert!((s.reactions[0].force[2] - 1e-4).abs() <= 1e-12);
+        // each side of the ring carries half the load: the internal force at
+        // s = pi R/2 (local in the cells on either side of an edge, so a
+        // closed rod's is found like an open one's)
+        let side = rod
+            .s_curv
+            .iter()
+            .position(|&x| (x - PI / 2.0).abs() <= 1e-9)
+            .expect("a sample at pi/2");
+        let nz = rod.n[side][2];
+        assert!((nz.abs() - 0.5e-4).abs() <= 1e-3 * 0.5e-4, "{nz:e}");
     }
     eprintln!("pinched ring: relative errors at 16, 32, 64 edges: {errs:?}");
     for w in errs.windows(2) {
