@@ -261,3 +261,84 @@ fn a_pinned_x_of_bumped_polylines_with_misaligned_d2_buckles_into_a_dome() {
     let mid = pinned.final_state.rods[0].positions[n / 2];
     assert!(mid[2] > 0.05, "{mid:?}");
 }
+
+/// A naturally straight rod closed into a ring (Michell's ring, B1 = B2 = 1,
+/// B3 = 0.77, R = 1), clamped at s = pi R, with a twist of 1 rad across its
+/// seam: the ring stays planar and the twist spreads uniformly, Omega L = 1,
+/// with the energy pi B1/R + B3 alpha^2/(2 L) (bending plus twist). All three
+/// converge at order 2 over 16, 32, 64 edges (the discrete ring leaves its
+/// plane by 2.4e-3, 5.9e-4, 1.5e-4 R; Omega L errs by 6.6e-3, 1.6e-3, 4.0e-4). (With `rest: initial` the ring
+/// is naturally curved and a twist turns its curvature in the material
+/// frame: not Michell's problem.)
+#[test]
+fn a_twist_across_the_seam_spreads_uniformly_round_a_ring() {
+    let scene = |n: usize| {
+        format!(
+            r#"{{"rods": [{{"name": "ring", "closed": true, "twist": {{"angle": 1.0, "stage": 0}}, "shape": {{"circle": {{"center": [0,0,0], "radius": 1.0, "normal": [0,0,1]}}}}}}],
+ "supports": [{{"rod": "ring", "s": {PI}, "translation": "fixed", "rotation": "clamped"}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": {n}}}, "continuation": {{"steps": 2}}}}"#
+        )
+    };
+    let l = 2.0 * PI;
+    let energy = PI + 0.77 / (2.0 * l);
+    let (mut errs, mut heights) = (vec![], vec![]);
+    for n in [16, 32, 64] {
+        let r = solve(&scene(n));
+        assert_eq!(r.status, "complete", "{:?}", r.failure);
+        let s = r.steps.last().unwrap();
+        assert_eq!(s.negative_eigenvalues, 0);
+        let rod = &r.final_state.rods[0];
+        let twist = rod.omega.iter().map(|o| (o * l - 1.0).abs()).fold(0.0, f64::max);
+        let planar = rod.positions.iter().map(|p| p[2].abs()).fold(0.0, f64::max);
+        heights.push(planar);
+        errs.push((twist, (s.energy - energy).abs() / energy));
+    }
+    eprintln!("twisted ring: (max |Omega L - 1|, energy error) at 16, 32, 64 edges: {errs:?}, largest height out of the plane {heights:?}");
+    for (w, h) in errs.windows(2).zip(heights.windows(2)) {
+        for (a, b) in [(w[0].0, w[1].0), (w[0].1, w[1].1), (h[0], h[1])] {
+            let o = order(a, b);
+            assert!((1.9..=2.1).contains(&o), "order {o}: {errs:?}");
+        }
+    }
+}
+
+/// Bad input for closed rods, circles, arcs and joints of any valence: exit 2
+/// with the JSON path.
+#[test]
+fn bad_networks_are_rejected_with_their_path() {
+    let good = r#"{"rods": [{"name": "ring", "closed": true, "shape": {"circle": {"center": [0,0,0], "radius": 1.0, "normal": [0,0,1]}}},
+          {"name": "arch", "shape": {"arc": {"center": [0,0,0], "radius": 1.0, "normal": [0,1,0], "start": [1,0,0], "angle": 3.0}}},
+          {"name": "B", "shape": {"straight": {"from": [1,0,0], "to": [2,0,0]}}}],
+ "supports": [{"rod": "ring", "s": 0.0, "translation": "fixed", "rotation": "clamped"},
+              {"rod": "arch", "end": "end", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "B", "end": "end", "translation": "fixed", "rotation": "clamped"}],
+ "joints": [{"rods": ["ring", "arch", "B"], "s": [0.0, 0.0, 0.0], "kind": "pin", "axis": [0, 0, 1]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "initial"},
+ "mesh": {"edges": 24}, "continuation": {"steps": 1}}"#;
+    let r = solve(good);
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    let seven = r#"["ring", "ring", "ring", "ring", "ring", "ring", "ring"]"#;
+    let cases = [
+        (good.replace(r#""s": 0.0, "translation": "fixed", "rotation": "clamped"}"#, r#""end": "start", "translation": "fixed", "rotation": "clamped"}"#), "supports[0].end"),
+        (good.replace(r#""angle": 3.0"#, r#""angle": 0.0"#), "rods[1].shape.arc.angle"),
+        (good.replace(r#""angle": 3.0"#, r#""angle": 6.3"#), "rods[1].shape.arc.angle"),
+        (good.replace(r#""radius": 1.0, "normal": [0,0,1]"#, r#""radius": -1.0, "normal": [0,0,1]"#), "rods[0].shape.circle.radius"),
+        (good.replace(r#""normal": [0,0,1]}"#, r#""normal": [0,0,0]}"#), "rods[0].shape.circle.normal"),
+        (good.replace(r#""start": [1,0,0]"#, r#""start": [0,2,0]"#), "rods[1].shape.arc.start"),
+        (good.replace(r#""closed": true, "shape": {"circle""#, r#""shape": {"circle""#), "rods[0].closed"),
+        (good.replace(r#""name": "B", "shape""#, r#""name": "B", "closed": true, "shape""#), "rods[2].closed"),
+        (good.replace(r#""name": "B", "shape""#, r#""name": "B", "twist": 1.0, "shape""#), "rods[2].twist"),
+        (good.replace(r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#, r#"["ring"], "s": [0.0]"#), "joints[0].rods"),
+        (good.replace(r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#, &format!(r#"{seven}, "s": [0, 1, 2, 3, 4, 5, 6]"#)), "joints[0].rods"),
+        (good.replace(r#""s": [0.0, 0.0, 0.0]"#, r#""s": [0.0, 0.0]"#), "joints[0].s"),
+        (good.replace(r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#, r#"["ring", "ring", "B"], "s": [0.0, 6.283185307179586, 0.0]"#), "joints[0].s[1]"),
+        (good.replace(r#""axis": [0, 0, 1]"#, r#""axis": [0, 0, 0]"#), "joints[0].axis"),
+        (good.replace(r#""kind": "pin", "axis""#, r#""kind": "weld", "axis""#), "joints[0].axis"),
+    ];
+    for (text, path) in cases {
+        assert_ne!(text, good, "the case for {path} changed nothing");
+        let e = rodnet::parse(text.as_bytes()).expect_err(path);
+        assert_eq!(e.at, path, "{e}");
+    }
+}
