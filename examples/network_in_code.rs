@@ -45,6 +45,7 @@ fn clamp(rod: usize, at_end: bool, moves: [f64; 3]) -> SupportSpec {
         rotation: RotationBc::Clamped,
         moves: Vector3::from(moves),
         rotate: Vector3::zeros(),
+        stage: 0,
     }
 }
 
@@ -75,6 +76,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             at: RodPoint::End,
             force: Vector3::new(0.0, 0.0, -p),
             moment: Vector3::zeros(),
+            stage: 0,
         }],
         material: material.clone(),
         rest: Rest::Straight,

@@ -66,6 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rotation: RotationBc::Clamped,
         moves: Vector3::zeros(),
         rotate: Vector3::zeros(),
+        stage: 0,
     };
     let net = Network {
         rods: vec![RodSpec {
@@ -93,6 +94,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             at: RodPoint::Start,
             force: Vector3::new(0.0, 0.0, -p / 2.0),
             moment: Vector3::zeros(),
+            stage: 0,
         }],
         material: Material::Kirchhoff {
             b1: b,

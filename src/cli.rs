@@ -1,6 +1,7 @@
 //! The `rodnet` command line (README, "Command line"): run, reproduce, bench, validate, schema.
 //! Exit codes: 0 complete, 2 invalid input, 3 solved only part of the way, 1 anything else.
 
+use crate::scene::format::Steps;
 use crate::driver::{self, RunError};
 use crate::results::StepOut;
 use clap::{Parser, Subcommand};
@@ -76,16 +77,20 @@ pub use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 pub struct Progress {
     bar: Option<indicatif::ProgressBar>,
     plain: bool,
+    /// The grid steps of each load stage.
+    stages: Vec<usize>,
     steps: usize,
 }
 
 impl Progress {
-    /// Progress over `steps` grid steps of lambda (none when `quiet`).
-    pub fn new(steps: usize, quiet: bool) -> Self {
+    /// Progress over the grid steps of lambda of every stage, `stages` (none when `quiet`).
+    pub fn new(stages: Vec<usize>, quiet: bool) -> Self {
+        let steps = stages.iter().sum();
         if quiet {
             return Progress {
                 bar: None,
                 plain: false,
+                stages,
                 steps,
             };
         }
@@ -98,12 +103,14 @@ impl Progress {
             Progress {
                 bar: Some(bar),
                 plain: false,
+                stages,
                 steps,
             }
         } else {
             Progress {
                 bar: None,
                 plain: true,
+                stages,
                 steps,
             }
         }
@@ -112,7 +119,9 @@ impl Progress {
     /// Report an accepted step: its grid index k (lambda = k/steps, rounded down
     /// for halved steps), lambda, height when defined and scaled residual.
     pub fn step(&self, so: &StepOut) {
-        let k = (so.lambda * self.steps as f64 + 1e-9).floor() as u64;
+        let before: usize = self.stages.iter().take(so.stage).sum();
+        let count = self.stages.get(so.stage).copied().unwrap_or(0);
+        let k = before as u64 + (so.lambda * count as f64 + 1e-9).floor() as u64;
         let h = so
             .height
             .map(|h| format!(" height {h:.6}"))
@@ -164,7 +173,13 @@ pub fn run_scene(
             return EXIT_INVALID;
         }
     };
-    let progress = Progress::new(scene.continuation.steps, quiet);
+    let progress = Progress::new(
+        match &scene.continuation.steps {
+            Steps::Count(n) => vec![*n; scene.stages()],
+            Steps::PerStage(v) => v.clone(),
+        },
+        quiet,
+    );
     let mut r = driver::solve_problem(&scene, pb, Some(out), states, |so| {
         progress.step(so);
         std::ops::ControlFlow::Continue(())

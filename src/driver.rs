@@ -4,7 +4,7 @@
 use crate::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
 use crate::evaluation::System;
 use crate::results::{self, Drive, Results, Statistics, StepOut};
-use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SolverDef, SymmetryDef};
+use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SolverDef, Steps, SymmetryDef};
 use crate::scene::{Scene, SceneError};
 use crate::solver::NewtonOptions;
 use crate::structure::{State, Structure};
@@ -60,7 +60,14 @@ pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
 
 /// Continuation options from the scene's `continuation` and `solver` blocks.
 pub fn options(scene: &Scene) -> ContinuationOptions {
-    solver_options(&scene.solver, scene.continuation.steps)
+    let counts = match &scene.continuation.steps {
+        Steps::Count(n) => vec![*n],
+        Steps::PerStage(v) => v.clone(),
+    };
+    ContinuationOptions {
+        later_stages: counts[1..].to_vec(),
+        ..solver_options(&scene.solver, counts[0])
+    }
 }
 
 /// Continuation options of `steps` equal steps with the settings of a scene's
@@ -70,6 +77,7 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
 pub fn solver_options(sv: &SolverDef, steps: usize) -> ContinuationOptions {
     ContinuationOptions {
         steps,
+        later_stages: vec![],
         newton: NewtonOptions {
             tolerance: sv.tolerance,
             max_iterations: sv.max_iterations,

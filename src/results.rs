@@ -61,9 +61,13 @@ pub struct Statistics {
 /// parameter, the force, the energy, the solver's convergence and the state's stability.
 #[derive(Clone, Debug, Serialize)]
 pub struct StepOut {
-    /// The continuation parameter, in (0, 1]: every prescribed motion and load is lambda
-    /// times its value.
+    /// The continuation parameter, in (0, 1]: every prescribed motion and load (of the
+    /// step's stage) is lambda times its value.
     pub lambda: f64,
+    /// The load stage of the step (0 without stages): the earlier stages' motions and loads
+    /// are at their full values, the later ones' at zero.
+    #[serde(default)]
+    pub stage: usize,
     /// Assemblies: the prescribed height h = h0 + lambda (h1 - h0); null for explicit rods.
     pub height: Option<f64>,
     /// Assemblies: the axial strain h/h0 - 1; null for explicit rods.
@@ -285,6 +289,7 @@ pub fn step_out(s: &Structure, st: &State, drive: Drive, rec: &StepRecord) -> St
     };
     StepOut {
         lambda: rec.lambda,
+        stage: rec.stage,
         height,
         strain,
         force,

@@ -55,6 +55,7 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
             rotation: RotationBc::Clamped,
             moves: Vector3::zeros(),
             rotate: Vector3::zeros(),
+            stage: 0,
         }],
         loads: vec![],
         material: Material::Kirchhoff {
@@ -66,7 +67,7 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
         remove_free_translations: false,
     };
     let (mut s, mut st) = build_network(&net).unwrap();
-    for t in EdgeLoad::on_rod(&s, &st, 0, Vector3::new(0.0, 0.0, -q), None) {
+    for t in EdgeLoad::on_rod(&s, &st, 0, Vector3::new(0.0, 0.0, -q), None, 0) {
         s.add_term(Arc::new(t));
     }
     let tip = *s.rods[0].points.last().unwrap();

@@ -83,8 +83,12 @@ pub enum Method {
 /// The options of a continuation run from lambda = 0 to 1.
 #[derive(Clone, Debug)]
 pub struct ContinuationOptions {
-    /// Number of equal increments of lambda (the grid k/steps every run lands on).
+    /// Number of equal increments of lambda (the grid k/steps every run lands on), in the
+    /// first load stage (the only one, without stages).
     pub steps: usize,
+    /// The counts of the later load stages 1, 2, ... (`Structure::stages`); a stage
+    /// without one takes `steps`.
+    pub later_stages: Vec<usize>,
     /// Tolerance on the scaled residual (max norm), iteration limit and chord
     /// steps of each solve (L-BFGS uses the tolerance and the limit too).
     pub newton: NewtonOptions,
@@ -120,9 +124,12 @@ pub struct LeftSaddle {
 /// from it.
 #[derive(Clone, Debug)]
 pub struct StepRecord {
-    /// The load parameter of the step, in (0, 1]; the prescribed moves and the
-    /// loads are lambda times their full values.
+    /// The load parameter of the step, in (0, 1]: the ramp of its stage (the
+    /// prescribed moves and the loads of the stage are lambda times their full
+    /// values; the earlier stages' are full, the later ones' zero).
     pub lambda: f64,
+    /// The load stage the step belongs to (0 without stages); `lambda` is its ramp.
+    pub stage: usize,
     /// Elastic energy: the sum of l W(kappa1, kappa2, Omega) over the stencils plus
     /// the energy terms' elastic part, without the dead loads' potential.
     pub energy: f64,
@@ -238,7 +245,6 @@ pub fn run(
     mut on_step: impl FnMut(&State, &StepRecord, &[StepRecord]) -> bool,
 ) -> Outcome {
     let s = sys.s;
-    let mut control = steps::StepControl::new(opts.steps, opts.max_halvings);
     let mut prev: Option<State> = None;
     let mut prev2: Option<State> = None;
     let mut steps: Vec<StepRecord> = Vec::new();
@@ -254,10 +260,23 @@ pub fn run(
     }
     // the regime count of the current state (kept, not recomputed per attempt)
     let mut st_degenerate = steps::degenerate_cells(s, &st);
-    while st.lambda < 1.0 - 1e-14 {
+    // stage k ramps while lambda goes from k to k + 1, on its own grid
+    'stages: for stage in 0..s.stages.max(1) {
+    let count = match stage {
+        0 => opts.steps,
+        k => opts.later_stages.get(k - 1).copied().unwrap_or(opts.steps),
+    };
+    let mut control = steps::StepControl::new(count, opts.max_halvings);
+    let start = stage as f64;
+    if stage > 0 {
+        // the path has a kink where the stages meet: no extrapolation across it
+        prev = None;
+        prev2 = None;
+    }
+    while st.lambda - start < 1.0 - 1e-14 {
         let t0 = Instant::now();
         // next target: not past the next grid point
-        let target = control.target(st.lambda);
+        let target = start + control.target(st.lambda - start);
         let mut trial = predictor::predict(
             sys,
             &st,
@@ -298,7 +317,7 @@ pub fn run(
                             residual: rep.residuals.last().copied().unwrap_or(f64::NAN),
                         }),
                 });
-                break;
+                break 'stages;
             }
             control.failed();
             continue;
@@ -311,6 +330,8 @@ pub fn run(
         }
         control.converged();
         let mut rec = record(sys, &sol, opts, rep.evaluation.take());
+        rec.stage = stage;
+        rec.lambda = sol.lambda - start;
         let mut iterations = rep.iterations;
         let mut history = rep.residuals.clone();
         if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
@@ -322,6 +343,8 @@ pub fn run(
             if let Some(left) = saddle::leave_saddle(sys, &sol, opts) {
                 sol = left;
                 rec = record(sys, &sol, opts, None);
+                rec.stage = stage;
+                rec.lambda = sol.lambda - start;
                 rec.left_saddle = Some(saddle);
                 iterations += 1;
                 history.push(rec.residual);
@@ -345,13 +368,14 @@ pub fn run(
         steps.push(rec);
         if !on_step(&st, steps.last().unwrap(), &steps) {
             failure = Some(Failure::Interrupted);
-            break;
+            break 'stages;
         }
         if jumped {
             prev = None;
             prev2 = None;
         }
         control.accepted();
+    }
     }
     Outcome {
         steps,

@@ -34,6 +34,7 @@ pub fn record(
     let grads = response::rod_gradients(s, &ev, &sys.layout);
     StepRecord {
         lambda: st.lambda,
+        stage: 0,
         energy: ev.energy,
         potential: ev.energy + ev.load_potential,
         iterations: 0,

@@ -53,7 +53,7 @@ pub struct TermInput<'a> {
     /// The term's memory, carried along the path ([`EnergyTerm::advance`]);
     /// empty for a term without one, or before the first update.
     pub memory: &'a [f64],
-    /// The load factor lambda.
+    /// The load factor: the ramp of the term's stage (lambda itself with one stage).
     pub lambda: f64,
 }
 
@@ -73,6 +73,12 @@ pub trait EnergyTerm: Send + Sync + std::fmt::Debug {
     /// Elastic energy or the potential of a load.
     fn kind(&self) -> TermKind {
         TermKind::Elastic
+    }
+
+    /// The load stage that ramps the term: its `TermInput::lambda` is that stage's ramp
+    /// (`structure::Structure::ramp`: lambda itself with one stage).
+    fn stage(&self) -> usize {
+        0
     }
 
     /// Whether the term keeps a memory along the path ([`EnergyTerm::advance`]).

@@ -242,7 +242,7 @@ pub fn loads(s: &Structure, st: &State) -> (f64, Vec<[f64; 3]>) {
     for ld in &s.loads {
         let mut g = [0.0; 3];
         for k in 0..3 {
-            let f = st.lambda * ld.force[k];
+            let f = s.ramp(ld.stage, st.lambda) * ld.force[k];
             load_potential -= f * (st.x[ld.point][k] - ld.origin[k]);
             g[k] = -f;
         }
@@ -298,7 +298,7 @@ fn add_terms(
             q: &q,
             frames: &frames,
             memory: st.term_memory(i),
-            lambda: st.lambda,
+            lambda: s.ramp(t.stage(), st.lambda),
         };
         let v = t.evaluate(
             &input,

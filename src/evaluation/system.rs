@@ -496,6 +496,7 @@ mod tests {
                 rotation: RotationBc::Clamped,
                 moves: Vector3::zeros(),
                 rotate: Vector3::zeros(),
+                stage: 0,
             },
             SupportSpec {
                 rod: 0,
@@ -505,6 +506,7 @@ mod tests {
                 rotation: RotationBc::AboutD2,
                 moves: Vector3::zeros(),
                 rotate: Vector3::zeros(),
+                stage: 0,
             },
         ];
         let loads = vec![LoadSpec {
@@ -512,6 +514,7 @@ mod tests {
             at: RodPoint::End,
             force: Vector3::new(0.3, -0.2, 0.5),
             moment: Vector3::zeros(),
+            stage: 0,
         }];
         let (s, st) = build(
             &rods,

@@ -37,21 +37,29 @@ pub struct Couple {
     frame: [FrameSource; 1],
     /// F0, the frame at lambda = 0 (columns d1, d2, d3).
     initial: Matrix3<f64>,
-    /// M at lambda = 1, world axes.
+    /// M at the end of its ramp, world axes.
     moment: Vector3<f64>,
+    /// The load stage that ramps it.
+    stage: usize,
 }
 
 /// The quaternion of the identity, the memory before the first update.
 const IDENTITY: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
 
 impl Couple {
-    /// The couple `moment` (world axes, at lambda = 1) on the frame `frame`,
-    /// whose orientation at lambda = 0 is `initial`.
-    pub fn new(frame: FrameSource, initial: Matrix3<f64>, moment: Vector3<f64>) -> Self {
+    /// The couple `moment` (world axes, at the end of the ramp of `stage`) on
+    /// the frame `frame`, whose orientation at lambda = 0 is `initial`.
+    pub fn new(
+        frame: FrameSource,
+        initial: Matrix3<f64>,
+        moment: Vector3<f64>,
+        stage: usize,
+    ) -> Self {
         Couple {
             frame: [frame],
             initial,
             moment,
+            stage,
         }
     }
 
@@ -89,6 +97,10 @@ impl EnergyTerm for Couple {
 
     fn kind(&self) -> TermKind {
         TermKind::Load
+    }
+
+    fn stage(&self) -> usize {
+        self.stage
     }
 
     fn remembers(&self) -> bool {
@@ -180,7 +192,7 @@ mod tests {
         let f0 = frame_from(&Vector3::new(0.3, -0.2, 1.0), &Vector3::new(0.0, 1.0, 0.2));
         let n = Vector3::new(1.0, 2.0, -0.5).normalize();
         let m = Vector3::new(0.7, -0.1, 0.4);
-        let c = Couple::new(FrameSource::Edge(0), f0, m);
+        let c = Couple::new(FrameSource::Edge(0), f0, m, 0);
         for phi in [0.1, 2.0, 3.1, 3.2, 4.5, 0.95 * std::f64::consts::TAU] {
             let w = n * phi;
             let memory = advanced(&c, &f0, &w, 40);
@@ -215,7 +227,7 @@ mod tests {
             let phi = [1e-5, 0.4, 2.5, 3.3, 5.0, 5.9][case % 6];
             let w = axis * phi;
             let m = rng.vector(1.0);
-            let c = Couple::new(FrameSource::Edge(0), f0, m);
+            let c = Couple::new(FrameSource::Edge(0), f0, m, 0);
             let memory = advanced(&c, &f0, &w, 30);
             let f = exp_map(&w) * f0;
             let data = if case < 6 {

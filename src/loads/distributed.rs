@@ -21,17 +21,20 @@ pub struct EdgeLoad {
     half: Vector3<f64>,
     /// x0_tail + x0_head: where the potential is zero.
     origin: Vector3<f64>,
+    /// The load stage that ramps it.
+    stage: usize,
 }
 
 impl EdgeLoad {
-    /// The load q (per unit length) on edge `e` of `s`, its potential zero at
-    /// the positions of `initial`.
-    pub fn new(s: &Structure, initial: &State, e: usize, q: Vector3<f64>) -> Self {
+    /// The load q (per unit length, at the end of its stage's ramp) on edge
+    /// `e` of `s`, its potential zero at the positions of `initial`.
+    pub fn new(s: &Structure, initial: &State, e: usize, q: Vector3<f64>, stage: usize) -> Self {
         let ed = &s.edges[e];
         EdgeLoad {
             dofs: s.dofs.edge_positions(ed.tail, ed.head),
             half: q * (0.5 * ed.rest_length),
             origin: initial.x[ed.tail] + initial.x[ed.head],
+            stage,
         }
     }
 
@@ -44,6 +47,7 @@ impl EdgeLoad {
         r: usize,
         q: Vector3<f64>,
         interval: Option<(f64, f64)>,
+        stage: usize,
     ) -> Vec<EdgeLoad> {
         let rod = &s.rods[r];
         rod.edges
@@ -55,7 +59,7 @@ impl EdgeLoad {
                     mid > a && mid < b
                 })
             })
-            .map(|(_, &e)| Self::new(s, initial, e, q))
+            .map(|(_, &e)| Self::new(s, initial, e, q, stage))
             .collect()
     }
 }
@@ -67,6 +71,10 @@ impl EnergyTerm for EdgeLoad {
 
     fn kind(&self) -> TermKind {
         TermKind::Load
+    }
+
+    fn stage(&self) -> usize {
+        self.stage
     }
 
     fn evaluate(
@@ -99,6 +107,7 @@ mod tests {
             dofs: [0, 1, 2, 3, 4, 5],
             half: Vector3::new(0.3, -1.2, 0.7),
             origin: Vector3::new(0.5, 0.1, -0.2),
+            stage: 0,
         };
         let q = [0.1, -0.4, 0.9, 1.3, 0.2, -0.6];
         let input = TermInput {

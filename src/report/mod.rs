@@ -5,6 +5,7 @@ pub mod bench;
 pub mod figures;
 pub mod plot;
 
+use crate::scene::format::Steps;
 use crate::driver;
 use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 use crate::results::Results;
@@ -29,7 +30,7 @@ pub fn quick(mut s: Scene) -> Scene {
     if let Some(m) = s.mesh.edges_between_joints.as_mut() {
         *m = (*m).min(4);
     }
-    s.continuation.steps = s.continuation.steps.min(10);
+    s.continuation.steps = Steps::Count(s.continuation.steps.count().min(10));
     s
 }
 
@@ -68,7 +69,7 @@ fn run_scene(name: &str, scene: &Scene, dir: &Path) -> Result<figures::Run, Stri
         .collect();
     let initial = crate::results::final_out(&pb.structure, &pb.state, &[], &no_reactions, &[]);
     let terminal = std::io::stderr().is_terminal();
-    let bar = indicatif::ProgressBar::new(scene.continuation.steps as u64);
+    let bar = indicatif::ProgressBar::new(scene.continuation.steps.count() as u64);
     if terminal {
         bar.set_style(
             indicatif::ProgressStyle::with_template(
@@ -81,7 +82,7 @@ fn run_scene(name: &str, scene: &Scene, dir: &Path) -> Result<figures::Run, Stri
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
         eprintln!("reproduce: {name}");
     }
-    let steps = scene.continuation.steps as f64;
+    let steps = scene.continuation.steps.count() as f64;
     let results = driver::solve(scene, Some(dir), false, |s| {
         bar.set_position((s.lambda * steps).round() as u64)
     })

@@ -148,6 +148,7 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
                     Vector3::zeros()
                 },
                 rotate: Vector3::zeros(),
+                stage: 0,
             });
         }
     }

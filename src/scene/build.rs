@@ -16,9 +16,9 @@ fn v3(a: &[f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
 
-/// A distributed load to add: (rod, load per length, interval of arc length;
-/// None: the whole rod).
-type Distributed = (usize, Vector3<f64>, Option<(f64, f64)>);
+/// A distributed load to add: (rod, load per length, interval of arc length
+/// (None: the whole rod), stage).
+type Distributed = (usize, Vector3<f64>, Option<(f64, f64)>, usize);
 
 /// The centre line of an explicit rod.
 pub fn curve(r: &RodDef) -> Curve {
@@ -160,6 +160,7 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
             rotation: super::assembly::rotation_bc(sp.rotation),
             moves: sp.moves.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
             rotate: sp.rotate.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
+            stage: sp.stage,
         })
         .collect();
     check_end_distances(&specs, &supports)?;
@@ -179,6 +180,7 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
                 },
                 force: l.force.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
                 moment: l.moment.as_ref().map(v3).unwrap_or_else(Vector3::zeros),
+                stage: l.stage,
             })
         })
         .collect();
@@ -194,14 +196,15 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
                     l.to.unwrap_or_else(|| specs[r].curve.length()),
                 )
             });
-            Some((r, q, interval))
+            Some((r, q, interval, l.stage))
         })
         .collect();
     // gravity: (mass per length) g on every rod with a mass
-    for g in scene.loads.iter().filter_map(|l| l.gravity.as_ref()) {
+    for l in scene.loads.iter().filter(|l| l.gravity.is_some()) {
+        let g = v3(l.gravity.as_ref().expect("filtered"));
         for (r, rod) in rods.iter().enumerate() {
             if let Some(m) = super::material::rod_material(scene, rod).mass_per_length {
-                distributed.push((r, v3(g) * m, None));
+                distributed.push((r, g * m, None, l.stage));
             }
         }
     }
@@ -236,8 +239,9 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         remove_free_translations: false,
     })
     .map_err(|e| SceneError::new(at, e.to_string()))?;
-    for (r, q, interval) in distributed {
-        for term in EdgeLoad::on_rod(&s, &st, r, q, interval) {
+    for (r, q, interval, stage) in distributed {
+        s.stages = s.stages.max(stage + 1);
+        for term in EdgeLoad::on_rod(&s, &st, r, q, interval, stage) {
             s.add_term(std::sync::Arc::new(term));
         }
     }

@@ -393,6 +393,13 @@ pub struct SupportDef {
     /// Prescribed rotation vector (radians) of the end frame at lambda = 1.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rotate: Option<[f64; 3]>,
+    /// The load stage that ramps `move` and `rotate` (default 0, the first).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub stage: usize,
+}
+
+fn is_zero(k: &usize) -> bool {
+    *k == 0
 }
 
 /// A dead load on an explicit rod (fixed in world axes), applied as lambda times its value:
@@ -437,6 +444,9 @@ pub struct LoadDef {
     /// with a `section`) carries the dead load (mass per length) g per unit length.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gravity: Option<[f64; 3]>,
+    /// The load stage that ramps it (default 0, the first).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub stage: usize,
 }
 
 /// The material of every rod, chosen by `kind`. The elastic energy is the integral along
@@ -586,13 +596,15 @@ pub struct Mesh {
 /// The continuation: a parameter lambda goes from 0 to 1 in `steps` equal increments;
 /// every `move`, `rotate` and load is lambda times its value, and an assembly's height goes
 /// from h0 to its final height (`to_height` or `to_strain`: exactly one of them with an
-/// assembly, neither with explicit rods).
+/// assembly, neither with explicit rods). With load stages, stage k ramps its own moves,
+/// rotations, twists and loads from 0 to 1 after stage k - 1 has finished (the others held).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Continuation {
-    /// Equal increments of lambda from 0 to 1 (halved automatically on failure).
+    /// Equal increments of lambda from 0 to 1 (halved automatically on failure): a count
+    /// (every stage), or a list of one count per stage.
     #[serde(default = "default_steps")]
-    pub steps: usize,
+    pub steps: Steps,
     /// Assemblies: final height h0 (1 + to_strain).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub to_strain: Option<f64>,
@@ -601,8 +613,52 @@ pub struct Continuation {
     pub to_height: Option<f64>,
 }
 
-fn default_steps() -> usize {
-    10
+fn default_steps() -> Steps {
+    Steps::Count(10)
+}
+
+impl Scene {
+    /// The number of load stages: one more than the largest `stage` of a support, a load or a
+    /// closed rod's twist (1 without stages).
+    pub fn stages(&self) -> usize {
+        let rods = self.rods.iter().flatten();
+        1 + self
+            .supports
+            .iter()
+            .map(|s| s.stage)
+            .chain(self.loads.iter().map(|l| l.stage))
+            .chain(rods.filter_map(|r| r.twist.map(|t| t.parts().1)))
+            .max()
+            .unwrap_or(0)
+    }
+}
+
+/// The steps of the continuation: one count for every stage, or one count per stage.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(untagged)]
+pub enum Steps {
+    /// The same count in every stage.
+    Count(usize),
+    /// One count per stage, in order.
+    PerStage(Vec<usize>),
+}
+
+impl Steps {
+    /// The count of stage 0 (of the only stage, for a scene without stages).
+    pub fn count(&self) -> usize {
+        match self {
+            Steps::Count(n) => *n,
+            Steps::PerStage(v) => v.first().copied().unwrap_or(0),
+        }
+    }
+
+    /// The counts of `stages` stages.
+    pub fn per_stage(&self, stages: usize) -> Vec<usize> {
+        match self {
+            Steps::Count(n) => vec![*n; stages],
+            Steps::PerStage(v) => v.clone(),
+        }
+    }
 }
 
 impl Default for Continuation {

@@ -57,11 +57,29 @@ pub fn validate(s: &Scene) -> R {
         validate_material(&format!("materials.{name}"), m)?;
     }
     let c = &s.continuation;
-    if c.steps == 0 || c.steps > MAX_STEPS {
+    let stages = s.stages();
+    let counts = c.steps.per_stage(stages);
+    for (k, &n) in counts.iter().enumerate() {
+        if n == 0 || n > MAX_STEPS {
+            let at = match c.steps {
+                Steps::Count(_) => "continuation.steps".to_string(),
+                Steps::PerStage(_) => format!("continuation.steps[{k}]"),
+            };
+            return err(at, format!("expected 1..{MAX_STEPS}, got {n}"));
+        }
+    }
+    if counts.len() != stages {
         return err(
             "continuation.steps",
-            format!("expected 1..{MAX_STEPS}, got {}", c.steps),
+            format!(
+                "expected one count per stage ({stages}: the largest `stage` of a support, load or twist is {}), got {}",
+                stages - 1,
+                counts.len()
+            ),
         );
+    }
+    if stages > 1 && s.assembly.is_some() {
+        return err("continuation.steps", "an assembly has one stage");
     }
     let sv = &s.solver;
     positive("solver.tolerance", sv.tolerance)?;

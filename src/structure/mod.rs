@@ -50,8 +50,10 @@ pub struct Body {
     pub rotation_free: [bool; 3],
     /// Whether the pin angle (rotation of the second rod about the shared d2) is free.
     pub pin_free: bool,
-    /// Prescribed rotation vector at lambda = 1 (applied as lambda times it).
+    /// Prescribed rotation vector at the end of its stage's ramp (applied as the ramp times it).
     pub rotate: Vector3<f64>,
+    /// The load stage that ramps `rotate`.
+    pub stage: usize,
 }
 
 /// A bending-twist sample between two consecutive frames of one rod.
@@ -121,8 +123,10 @@ pub struct Prescribed {
     pub dof: usize,
     /// Its value at lambda = 0 (the initial coordinate).
     pub base: f64,
-    /// Its displacement at lambda = 1 (the support's `moves` component).
+    /// Its displacement at the end of its stage's ramp (the support's `moves` component).
     pub delta: f64,
+    /// The load stage that ramps it (`Structure::ramp`).
+    pub stage: usize,
 }
 
 /// A dead force at a point, applied as lambda times `force`.
@@ -135,6 +139,8 @@ pub struct Load {
     pub force: Vector3<f64>,
     /// The point's initial position (where the load's potential is zero).
     pub origin: Vector3<f64>,
+    /// The load stage that ramps it (`Structure::ramp`).
+    pub stage: usize,
 }
 
 /// A support whose reaction is reported (`reactions` of results.json).

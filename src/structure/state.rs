@@ -143,7 +143,7 @@ impl State {
                 q: &q,
                 frames: &frames,
                 memory: &old,
-                lambda: self.lambda,
+                lambda: s.ramp(t.stage(), self.lambda),
             };
             t.advance(&input, &mut next);
             self.term_memory[i] = next;
@@ -210,11 +210,12 @@ impl State {
     /// values and body frames turn by (lambda - old lambda) times their `rotate`.
     pub fn set_lambda(&mut self, s: &Structure, lambda: f64) {
         for p in &s.prescribed {
-            self.x[p.dof / 3][p.dof % 3] = p.base + lambda * p.delta;
+            self.x[p.dof / 3][p.dof % 3] = p.base + s.ramp(p.stage, lambda) * p.delta;
         }
         for (b, body) in s.bodies.iter().enumerate() {
             if body.rotate.norm() > 0.0 {
-                let r = exp_map(&(body.rotate * (lambda - self.lambda)));
+                let turn = s.ramp(body.stage, lambda) - s.ramp(body.stage, self.lambda);
+                let r = exp_map(&(body.rotate * turn));
                 self.body_frames[b] = orthonormalize(&(r * self.body_frames[b]));
             }
         }

@@ -1,5 +1,6 @@
 //! Figs. 9-11: force curves against the closed forms.
 
+use crate::scene::format::Steps;
 use super::*;
 
 pub(super) fn fig9(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
@@ -225,7 +226,7 @@ fn ribbon_solved_at(rib: &Run, h: f64) -> Result<(FinalOut, f64), String> {
     let l = rib.results.length;
     scene.continuation.to_height = Some(h * l);
     scene.continuation.to_strain = None;
-    scene.continuation.steps = (rib.scene.continuation.steps / 2).max(4);
+    scene.continuation.steps = Steps::Count((rib.scene.continuation.steps.count() / 2).max(4));
     let r = crate::driver::solve(&scene, None, false, |_| {}).map_err(|e| e.to_string())?;
     let reached = r.steps.last().and_then(|s| s.height).unwrap_or(0.0) / l;
     Ok((r.final_state, reached))

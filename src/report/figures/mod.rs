@@ -79,7 +79,7 @@ pub fn mesh_text(r: &Run) -> String {
     };
     format!(
         "{mesh}, {} steps ({} accepted), {:.2} s",
-        r.scene.continuation.steps,
+        r.scene.continuation.steps.count(),
         r.results.steps.len(),
         r.results.statistics.seconds
     )

@@ -25,8 +25,9 @@ pub(super) struct Bodies {
 
 /// The supports' prescribed coordinates and their reaction records.
 pub(super) struct Supports {
-    /// Per full position DOF: its prescribed displacement at lambda = 1, if fixed.
-    pub prescribed_mask: Vec<Option<f64>>,
+    /// Per full position DOF: its prescribed displacement at the end of its ramp and the
+    /// stage that ramps it, if fixed.
+    pub prescribed_mask: Vec<Option<(f64, usize)>>,
     pub info: Vec<SupportInfo>,
     /// Edges whose twist is locked (`RotationBc::TorsionLocked`): material angle held, reference
     /// frame frozen at the initial frame.
@@ -56,6 +57,7 @@ pub(super) fn joint_bodies(net: &Network, mesh: &Mesh) -> Result<Bodies, BuildEr
         rotation_free: [true; 3],
         pin_free: false,
         rotate: Vector3::zeros(),
+        stage: 0,
     };
     for (j, nodes) in net.joints.iter().zip(&mesh.joint_nodes) {
         let frames: Vec<Matrix3<f64>> = j
@@ -174,7 +176,7 @@ pub(super) fn support_bodies(
     } = b;
     let out_rods = &mesh.rods;
     let node_frame = |r: usize, k: usize| mesh.node_frame(&net.rods, r, k);
-    let mut prescribed_mask = vec![None::<f64>; 3 * n_points];
+    let mut prescribed_mask = vec![None::<(f64, usize)>; 3 * n_points];
     let mut support_info: Vec<SupportInfo> = Vec::new();
     let mut end_bodies = Vec::new();
     let mut twist_locked = Vec::new();
@@ -189,7 +191,7 @@ pub(super) fn support_bodies(
         let point = out_rods[sp.rod].points[k_end];
         for k in 0..3 {
             if sp.fixed[k] {
-                prescribed_mask[3 * point + k] = Some(sp.moves[k]);
+                prescribed_mask[3 * point + k] = Some((sp.moves[k], sp.stage));
             }
         }
         if sp.rotation == RotationBc::TorsionLocked {
@@ -245,6 +247,7 @@ pub(super) fn support_bodies(
                 }
                 if sp.rotate.norm() > 0.0 {
                     bodies[b].rotate = sp.rotate;
+                    bodies[b].stage = sp.stage;
                 }
                 Some(b)
             }
@@ -261,6 +264,7 @@ pub(super) fn support_bodies(
                     rotation_free: allowed_rotations(sp.rotation),
                     pin_free: false,
                     rotate: sp.rotate,
+                    stage: sp.stage,
                 });
                 body_frames.push(basis);
                 attach_at[sp.rod][k_end] = Some(FrameSource::Body {
@@ -326,7 +330,7 @@ fn hinge_frame(f: &Matrix3<f64>, v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::from_columns(&[v.cross(&d3), *v, d3])
 }
 
-/// Phase 4c: the frame each dead couple acts on: the rod's side of the body at
+/// Phase 4c: the frame each dead couple acts on (with the couple and its stage): the rod's side of the body at
 /// its node (a joint or a support with a rotation condition), else at a free
 /// end the end edge's material frame, else (inside the rod) a new body with
 /// free rotations, which splits the rod there into two half-cells.
@@ -334,7 +338,7 @@ pub(super) fn couple_frames(
     net: &Network,
     mesh: &Mesh,
     b: &mut Bodies,
-) -> Result<Vec<(FrameSource, Vector3<f64>)>, BuildError> {
+) -> Result<Vec<(FrameSource, (Vector3<f64>, usize))>, BuildError> {
     let mut out = Vec::new();
     for (i, l) in net.loads.iter().enumerate() {
         if l.moment == Vector3::zeros() {
@@ -353,6 +357,7 @@ pub(super) fn couple_frames(
                     rotation_free: [true; 3],
                     pin_free: false,
                     rotate: Vector3::zeros(),
+                    stage: 0,
                 });
                 b.frames.push(mesh.node_frame(&net.rods, l.rod, k));
                 let side = FrameSource::Body {
@@ -365,7 +370,7 @@ pub(super) fn couple_frames(
                 side
             }
         };
-        out.push((frame, l.moment));
+        out.push((frame, (l.moment, l.stage)));
     }
     Ok(out)
 }

@@ -69,6 +69,7 @@ pub(super) fn loads(net: &Network, mesh: &Mesh) -> Result<Vec<Load>, BuildError>
                 point,
                 force: l.force,
                 origin: mesh.x[point],
+                stage: l.stage,
             })
         })
         .collect()

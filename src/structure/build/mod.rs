@@ -154,6 +154,8 @@ pub struct SupportSpec {
     /// Rotation vector of the end frame at lambda = 1, in world axes: the body frame becomes
     /// exp(lambda rotate) F0. Acts only where there is a body.
     pub rotate: Vector3<f64>,
+    /// The load stage that ramps `moves` and `rotate` (0: the first).
+    pub stage: usize,
 }
 
 /// A dead point force and couple on a rod.
@@ -171,6 +173,8 @@ pub struct LoadSpec {
     /// the body at a support or joint, on a body of its own (free rotations) at an
     /// interior node. Zero: none.
     pub moment: Vector3<f64>,
+    /// The load stage that ramps it (0: the first).
+    pub stage: usize,
 }
 
 /// An error in the set-up that makes the problem ill-posed.
@@ -314,7 +318,14 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         symmetry: None,
         frozen_reference: (0..n_edges).map(|e| twist_locked.contains(&e)).collect(),
         terms: vec![],
-        stages: 1,
+        stages: 1 + net
+            .supports
+            .iter()
+            .map(|sp| sp.stage)
+            .chain(net.loads.iter().map(|l| l.stage))
+            .chain(net.rods.iter().map(|r| r.twist.1))
+            .max()
+            .unwrap_or(0),
     };
     let n_st = structure.stencils.len();
     let n_c = structure.constraints.len();
@@ -341,7 +352,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     for (frame, moment) in couples {
         let f0 = Matrix3::from_columns(&state.frame_data(&structure, &frame).current_frame());
         structure.add_term(std::sync::Arc::new(crate::loads::couple::Couple::new(
-            frame, f0, moment,
+            frame, f0, moment.0, moment.1,
         )));
     }
     Ok((structure, state))

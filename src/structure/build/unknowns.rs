@@ -21,7 +21,7 @@ pub(super) struct Unknowns {
 pub(super) fn unknowns(
     mesh: &Mesh,
     bodies: &[Body],
-    prescribed_mask: &[Option<f64>],
+    prescribed_mask: &[Option<(f64, usize)>],
     twist_locked: &[usize],
 ) -> Unknowns {
     let (x, edges, out_rods) = (&mesh.x, &mesh.edges, &mesh.rods);
@@ -49,12 +49,13 @@ pub(super) fn unknowns(
     for p in 0..n_points {
         for k in 0..3 {
             weight[3 * p + k] = point_weight[p];
-            if let Some(delta) = prescribed_mask[3 * p + k] {
+            if let Some((delta, stage)) = prescribed_mask[3 * p + k] {
                 is_free[3 * p + k] = false;
                 prescribed.push(Prescribed {
                     dof: 3 * p + k,
                     base: x[p][k],
                     delta,
+                    stage,
                 });
             }
         }
