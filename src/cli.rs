@@ -1,9 +1,9 @@
 //! The `rodnet` command line (README, "Command line"): run, reproduce, bench, validate, schema.
 //! Exit codes: 0 complete, 2 invalid input, 3 solved only part of the way, 1 anything else.
 
-use crate::scene::format::Steps;
 use crate::driver::{self, RunError};
 use crate::results::StepOut;
+use crate::scene::format::Steps;
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};

@@ -217,7 +217,13 @@ pub fn joint_strains(s: &Structure, st: &State, r: usize) -> Vec<(f64, f64, f64)
     let mut at: Vec<f64> = s
         .joints
         .iter()
-        .flat_map(|j| j.rods.iter().zip(&j.s).filter(move |m| *m.0 == r).map(|m| *m.1))
+        .flat_map(|j| {
+            j.rods
+                .iter()
+                .zip(&j.s)
+                .filter(move |m| *m.0 == r)
+                .map(|m| *m.1)
+        })
         .collect();
     at.sort_by(f64::total_cmp);
     at.dedup_by(|a, b| (*a - *b).abs() <= tol);
@@ -275,6 +281,11 @@ pub fn internal_forces(
     }
     s.rods
         .iter()
-        .map(|rod| rod.edges.iter().map(|&e| [n[e][0], n[e][1], n[e][2]]).collect())
+        .map(|rod| {
+            rod.edges
+                .iter()
+                .map(|&e| [n[e][0], n[e][1], n[e][2]])
+                .collect()
+        })
         .collect()
 }

@@ -133,7 +133,11 @@ fn star(kind: &str, edges: usize) -> String {
             format!(r#"{{"rod": "A{i}", "end": "start", "translation": {across}, "rotation": "clamped"}}"#)
         })
         .collect();
-    let axis = if kind == "pin" { r#", "axis": [0, 0, 3]"# } else { "" };
+    let axis = if kind == "pin" {
+        r#", "axis": [0, 0, 3]"#
+    } else {
+        ""
+    };
     format!(
         r#"{{"rods": [{}], "supports": [{}],
  "joints": [{{"rods": ["A0", "A1", "A2", "A3"], "s": [1, 1, 1, 1], "kind": "{kind}"{axis}}}],
@@ -160,7 +164,11 @@ fn joints_of_valence_four_carry_a_central_load() {
             let r = solve(&star(kind, n));
             assert_eq!(r.status, "complete", "{kind}: {:?}", r.failure);
             let s = r.steps.last().unwrap();
-            assert_eq!((s.negative_eigenvalues, s.zero_eigenvalues), (0, 0), "{kind}");
+            assert_eq!(
+                (s.negative_eigenvalues, s.zero_eigenvalues),
+                (0, 0),
+                "{kind}"
+            );
             let centre = *r.final_state.rods[0].positions.last().unwrap();
             errs.push((-centre[2] - exact).abs() / exact);
             let j = &r.final_state.joints[0];
@@ -289,7 +297,11 @@ fn a_twist_across_the_seam_spreads_uniformly_round_a_ring() {
         let s = r.steps.last().unwrap();
         assert_eq!(s.negative_eigenvalues, 0);
         let rod = &r.final_state.rods[0];
-        let twist = rod.omega.iter().map(|o| (o * l - 1.0).abs()).fold(0.0, f64::max);
+        let twist = rod
+            .omega
+            .iter()
+            .map(|o| (o * l - 1.0).abs())
+            .fold(0.0, f64::max);
         let planar = rod.positions.iter().map(|p| p[2].abs()).fold(0.0, f64::max);
         heights.push(planar);
         errs.push((twist, (s.energy - energy).abs() / energy));
@@ -320,25 +332,132 @@ fn bad_networks_are_rejected_with_their_path() {
     assert_eq!(r.status, "complete", "{:?}", r.failure);
     let seven = r#"["ring", "ring", "ring", "ring", "ring", "ring", "ring"]"#;
     let cases = [
-        (good.replace(r#""s": 0.0, "translation": "fixed", "rotation": "clamped"}"#, r#""end": "start", "translation": "fixed", "rotation": "clamped"}"#), "supports[0].end"),
-        (good.replace(r#""angle": 3.0"#, r#""angle": 0.0"#), "rods[1].shape.arc.angle"),
-        (good.replace(r#""angle": 3.0"#, r#""angle": 6.3"#), "rods[1].shape.arc.angle"),
-        (good.replace(r#""radius": 1.0, "normal": [0,0,1]"#, r#""radius": -1.0, "normal": [0,0,1]"#), "rods[0].shape.circle.radius"),
-        (good.replace(r#""normal": [0,0,1]}"#, r#""normal": [0,0,0]}"#), "rods[0].shape.circle.normal"),
-        (good.replace(r#""start": [1,0,0]"#, r#""start": [0,2,0]"#), "rods[1].shape.arc.start"),
-        (good.replace(r#""closed": true, "shape": {"circle""#, r#""shape": {"circle""#), "rods[0].closed"),
-        (good.replace(r#""name": "B", "shape""#, r#""name": "B", "closed": true, "shape""#), "rods[2].closed"),
-        (good.replace(r#""name": "B", "shape""#, r#""name": "B", "twist": 1.0, "shape""#), "rods[2].twist"),
-        (good.replace(r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#, r#"["ring"], "s": [0.0]"#), "joints[0].rods"),
-        (good.replace(r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#, &format!(r#"{seven}, "s": [0, 1, 2, 3, 4, 5, 6]"#)), "joints[0].rods"),
-        (good.replace(r#""s": [0.0, 0.0, 0.0]"#, r#""s": [0.0, 0.0]"#), "joints[0].s"),
-        (good.replace(r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#, r#"["ring", "ring", "B"], "s": [0.0, 6.283185307179586, 0.0]"#), "joints[0].s[1]"),
-        (good.replace(r#""axis": [0, 0, 1]"#, r#""axis": [0, 0, 0]"#), "joints[0].axis"),
-        (good.replace(r#""kind": "pin", "axis""#, r#""kind": "weld", "axis""#), "joints[0].axis"),
+        (
+            good.replace(
+                r#""s": 0.0, "translation": "fixed", "rotation": "clamped"}"#,
+                r#""end": "start", "translation": "fixed", "rotation": "clamped"}"#,
+            ),
+            "supports[0].end",
+        ),
+        (
+            good.replace(r#""angle": 3.0"#, r#""angle": 0.0"#),
+            "rods[1].shape.arc.angle",
+        ),
+        (
+            good.replace(r#""angle": 3.0"#, r#""angle": 6.3"#),
+            "rods[1].shape.arc.angle",
+        ),
+        (
+            good.replace(
+                r#""radius": 1.0, "normal": [0,0,1]"#,
+                r#""radius": -1.0, "normal": [0,0,1]"#,
+            ),
+            "rods[0].shape.circle.radius",
+        ),
+        (
+            good.replace(r#""normal": [0,0,1]}"#, r#""normal": [0,0,0]}"#),
+            "rods[0].shape.circle.normal",
+        ),
+        (
+            good.replace(r#""start": [1,0,0]"#, r#""start": [0,2,0]"#),
+            "rods[1].shape.arc.start",
+        ),
+        (
+            good.replace(
+                r#""closed": true, "shape": {"circle""#,
+                r#""shape": {"circle""#,
+            ),
+            "rods[0].closed",
+        ),
+        (
+            good.replace(
+                r#""name": "B", "shape""#,
+                r#""name": "B", "closed": true, "shape""#,
+            ),
+            "rods[2].closed",
+        ),
+        (
+            good.replace(
+                r#""name": "B", "shape""#,
+                r#""name": "B", "twist": 1.0, "shape""#,
+            ),
+            "rods[2].twist",
+        ),
+        (
+            good.replace(
+                r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#,
+                r#"["ring"], "s": [0.0]"#,
+            ),
+            "joints[0].rods",
+        ),
+        (
+            good.replace(
+                r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#,
+                &format!(r#"{seven}, "s": [0, 1, 2, 3, 4, 5, 6]"#),
+            ),
+            "joints[0].rods",
+        ),
+        (
+            good.replace(r#""s": [0.0, 0.0, 0.0]"#, r#""s": [0.0, 0.0]"#),
+            "joints[0].s",
+        ),
+        (
+            good.replace(
+                r#"["ring", "arch", "B"], "s": [0.0, 0.0, 0.0]"#,
+                r#"["ring", "ring", "B"], "s": [0.0, 6.283185307179586, 0.0]"#,
+            ),
+            "joints[0].s[1]",
+        ),
+        (
+            good.replace(r#""axis": [0, 0, 1]"#, r#""axis": [0, 0, 0]"#),
+            "joints[0].axis",
+        ),
+        (
+            good.replace(r#""kind": "pin", "axis""#, r#""kind": "weld", "axis""#),
+            "joints[0].axis",
+        ),
     ];
     for (text, path) in cases {
         assert_ne!(text, good, "the case for {path} changed nothing");
         let e = rodnet::parse(text.as_bytes()).expect_err(path);
         assert_eq!(e.at, path, "{e}");
+    }
+}
+
+/// Symmetry detection and the new vocabulary: a ring about e3 (closed, with a
+/// seam twist; naturally curved: a naturally straight isotropic ring clamped
+/// at one point is a mechanism, free to turn about the clamp's tangent while
+/// its material frames counter-rotate, with a zero eigenvalue), a valence-3
+/// pin (arms clamped at their outer ends, two of them free to slide there in
+/// the plane: three arms fixed at both ends would lock the inextensible
+/// tripod) and load stages are not in the cell's check, so
+/// `symmetry: use` solves them whole (one symbolic analysis) and agrees with
+/// `ignore` exactly.
+#[test]
+fn closed_rods_joints_of_any_valence_and_stages_are_solved_whole() {
+    let ring = r#"{"rods": [{"name": "ring", "closed": true, "twist": 0.5, "shape": {"circle": {"center": [0,0,0], "radius": 1.0, "normal": [0,0,1]}}}],
+ "supports": [{"rod": "ring", "s": 0.0, "translation": "fixed", "rotation": "clamped"}],
+ "loads": [{"rod": "ring", "s": 3.141592653589793, "force": [0, 0, -1e-3], "stage": 1}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "initial"},
+ "mesh": {"edges": 16}, "continuation": {"steps": [2, 2]}, "solver": {"symmetry": "SYM"}}"#;
+    let tripod = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [1,0,0], "to": [0,0,0]}}},
+          {"name": "B", "shape": {"straight": {"from": [-0.5,0.8660254037844386,0], "to": [0,0,0]}}},
+          {"name": "C", "shape": {"straight": {"from": [-0.5,-0.8660254037844386,0], "to": [0,0,0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "B", "end": "start", "translation": ["z"], "rotation": "clamped"},
+              {"rod": "C", "end": "start", "translation": ["z"], "rotation": "clamped"}],
+ "joints": [{"rods": ["A", "B", "C"], "s": [1, 1, 1], "kind": "pin", "axis": [0, 0, 1]}],
+ "loads": [{"rod": "A", "end": "end", "force": [0, 0, -1e-3], "moment": [0, 0, 1e-3]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "mesh": {"edges": 8}, "continuation": {"steps": 2}, "solver": {"symmetry": "SYM"}}"#;
+    for scene in [ring, tripod] {
+        let used = solve(&scene.replace("SYM", "use"));
+        let whole = solve(&scene.replace("SYM", "ignore"));
+        assert_eq!(used.status, "complete", "{:?}", used.failure);
+        assert_eq!(whole.status, "complete", "{:?}", whole.failure);
+        assert_eq!(used.statistics.symbolic_factorizations, 1);
+        for (ra, rb) in used.final_state.rods.iter().zip(&whole.final_state.rods) {
+            assert_eq!(ra.positions, rb.positions);
+        }
     }
 }

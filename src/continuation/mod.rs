@@ -262,120 +262,121 @@ pub fn run(
     let mut st_degenerate = steps::degenerate_cells(s, &st);
     // stage k ramps while lambda goes from k to k + 1, on its own grid
     'stages: for stage in 0..s.stages.max(1) {
-    let count = match stage {
-        0 => opts.steps,
-        k => opts.later_stages.get(k - 1).copied().unwrap_or(opts.steps),
-    };
-    let mut control = steps::StepControl::new(count, opts.max_halvings);
-    let start = stage as f64;
-    if stage > 0 {
-        // the path has a kink where the stages meet: no extrapolation across it
-        prev = None;
-        prev2 = None;
-    }
-    while st.lambda - start < 1.0 - 1e-14 {
-        let t0 = Instant::now();
-        // next target: not past the next grid point
-        let target = start + control.target(st.lambda - start);
-        let mut trial = predictor::predict(
-            sys,
-            &st,
-            prev.as_ref(),
-            prev2.as_ref(),
-            target,
-            opts.predictor,
-            prev.is_none() && steps.is_empty(),
-        );
-        trial.set_lambda(s, target);
-        // `leave`: a branch of stable states may end (it merges with another at a
-        // bifurcation); when Newton cannot follow it, descend to a minimum instead
-        let descent_start = (opts.on_saddle == OnSaddle::Leave && opts.method == Method::Newton)
-            .then(|| trial.clone());
-        let (mut sol, mut rep) = match opts.method {
-            Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
-            Method::Lbfgs => sys.solve_lbfgs(trial, &opts.newton),
+        let count = match stage {
+            0 => opts.steps,
+            k => opts.later_stages.get(k - 1).copied().unwrap_or(opts.steps),
         };
-        let mut descended = false;
-        if let (false, Some(start)) = (rep.converged, descent_start) {
-            let (s2, r2) = sys.solve(start, &opts.newton, Mode::Descent);
-            if r2.converged {
-                (sol, rep, descended) = (s2, r2, true);
-            }
-        }
-        if !rep.converged {
-            if control.at_minimum() {
-                failure = Some(Failure::StepFailed {
-                    target,
-                    step: control.step(),
-                    consecutive: control.failures(),
-                    // every unconverged return of the solvers names its reason
-                    cause: rep
-                        .failure
-                        .clone()
-                        .unwrap_or(SolverFailure::IterationLimit {
-                            iterations: rep.iterations,
-                            residual: rep.residuals.last().copied().unwrap_or(f64::NAN),
-                        }),
-                });
-                break 'stages;
-            }
-            control.failed();
-            continue;
-        }
-        // resolve a change of regime of the density (the Sadowsky kink) by
-        // bisecting the step that crosses it
-        if control.can_bisect_kink() && steps::degenerate_cells(s, &sol) != st_degenerate {
-            control.bisect();
-            continue;
-        }
-        control.converged();
-        let mut rec = record(sys, &sol, opts, rep.evaluation.take());
-        rec.stage = stage;
-        rec.lambda = sol.lambda - start;
-        let mut iterations = rep.iterations;
-        let mut history = rep.residuals.clone();
-        if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
-            let saddle = LeftSaddle {
-                negative_eigenvalues: rec.negative_eigenvalues,
-                energy: rec.energy,
-                potential: rec.potential,
-            };
-            if let Some(left) = saddle::leave_saddle(sys, &sol, opts) {
-                sol = left;
-                rec = record(sys, &sol, opts, None);
-                rec.stage = stage;
-                rec.lambda = sol.lambda - start;
-                rec.left_saddle = Some(saddle);
-                iterations += 1;
-                history.push(rec.residual);
-                // the secant through a jump is meaningless: restart the predictor here
-                prev = None;
-                prev2 = None;
-            }
-        }
-        rec.iterations = iterations;
-        // the solver's own floor (L-BFGS) may lie above the round-off floor
-        rec.residual_floor = rec.residual_floor.map(|f| f.max(rep.floor));
-        rec.residual_history = history;
-        rec.seconds = t0.elapsed().as_secs_f64();
-        let jumped = rec.left_saddle.is_some() || descended;
-        if !jumped {
-            prev2 = prev.take();
-            prev = Some(st.clone());
-        }
-        st = sol;
-        st_degenerate = steps::degenerate_cells(s, &st);
-        steps.push(rec);
-        if !on_step(&st, steps.last().unwrap(), &steps) {
-            failure = Some(Failure::Interrupted);
-            break 'stages;
-        }
-        if jumped {
+        let mut control = steps::StepControl::new(count, opts.max_halvings);
+        let start = stage as f64;
+        if stage > 0 {
+            // the path has a kink where the stages meet: no extrapolation across it
             prev = None;
             prev2 = None;
         }
-        control.accepted();
-    }
+        while st.lambda - start < 1.0 - 1e-14 {
+            let t0 = Instant::now();
+            // next target: not past the next grid point
+            let target = start + control.target(st.lambda - start);
+            let mut trial = predictor::predict(
+                sys,
+                &st,
+                prev.as_ref(),
+                prev2.as_ref(),
+                target,
+                opts.predictor,
+                prev.is_none() && steps.is_empty(),
+            );
+            trial.set_lambda(s, target);
+            // `leave`: a branch of stable states may end (it merges with another at a
+            // bifurcation); when Newton cannot follow it, descend to a minimum instead
+            let descent_start = (opts.on_saddle == OnSaddle::Leave
+                && opts.method == Method::Newton)
+                .then(|| trial.clone());
+            let (mut sol, mut rep) = match opts.method {
+                Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
+                Method::Lbfgs => sys.solve_lbfgs(trial, &opts.newton),
+            };
+            let mut descended = false;
+            if let (false, Some(start)) = (rep.converged, descent_start) {
+                let (s2, r2) = sys.solve(start, &opts.newton, Mode::Descent);
+                if r2.converged {
+                    (sol, rep, descended) = (s2, r2, true);
+                }
+            }
+            if !rep.converged {
+                if control.at_minimum() {
+                    failure = Some(Failure::StepFailed {
+                        target,
+                        step: control.step(),
+                        consecutive: control.failures(),
+                        // every unconverged return of the solvers names its reason
+                        cause: rep
+                            .failure
+                            .clone()
+                            .unwrap_or(SolverFailure::IterationLimit {
+                                iterations: rep.iterations,
+                                residual: rep.residuals.last().copied().unwrap_or(f64::NAN),
+                            }),
+                    });
+                    break 'stages;
+                }
+                control.failed();
+                continue;
+            }
+            // resolve a change of regime of the density (the Sadowsky kink) by
+            // bisecting the step that crosses it
+            if control.can_bisect_kink() && steps::degenerate_cells(s, &sol) != st_degenerate {
+                control.bisect();
+                continue;
+            }
+            control.converged();
+            let mut rec = record(sys, &sol, opts, rep.evaluation.take());
+            rec.stage = stage;
+            rec.lambda = sol.lambda - start;
+            let mut iterations = rep.iterations;
+            let mut history = rep.residuals.clone();
+            if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
+                let saddle = LeftSaddle {
+                    negative_eigenvalues: rec.negative_eigenvalues,
+                    energy: rec.energy,
+                    potential: rec.potential,
+                };
+                if let Some(left) = saddle::leave_saddle(sys, &sol, opts) {
+                    sol = left;
+                    rec = record(sys, &sol, opts, None);
+                    rec.stage = stage;
+                    rec.lambda = sol.lambda - start;
+                    rec.left_saddle = Some(saddle);
+                    iterations += 1;
+                    history.push(rec.residual);
+                    // the secant through a jump is meaningless: restart the predictor here
+                    prev = None;
+                    prev2 = None;
+                }
+            }
+            rec.iterations = iterations;
+            // the solver's own floor (L-BFGS) may lie above the round-off floor
+            rec.residual_floor = rec.residual_floor.map(|f| f.max(rep.floor));
+            rec.residual_history = history;
+            rec.seconds = t0.elapsed().as_secs_f64();
+            let jumped = rec.left_saddle.is_some() || descended;
+            if !jumped {
+                prev2 = prev.take();
+                prev = Some(st.clone());
+            }
+            st = sol;
+            st_degenerate = steps::degenerate_cells(s, &st);
+            steps.push(rec);
+            if !on_step(&st, steps.last().unwrap(), &steps) {
+                failure = Some(Failure::Interrupted);
+                break 'stages;
+            }
+            if jumped {
+                prev = None;
+                prev2 = None;
+            }
+            control.accepted();
+        }
     }
     Outcome {
         steps,

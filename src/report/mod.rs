@@ -5,10 +5,10 @@ pub mod bench;
 pub mod figures;
 pub mod plot;
 
-use crate::scene::format::Steps;
 use crate::driver;
 use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 use crate::results::Results;
+use crate::scene::format::Steps;
 use crate::scene::Scene;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

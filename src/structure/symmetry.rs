@@ -360,9 +360,7 @@ impl SymmetryCell {
     pub fn new(s: &mut Structure, sym: Symmetry) -> Option<SymmetryCell> {
         // not part of the check, so no cell: a torsion-locked end's frozen
         // reference, a closed rod's seam twist, load stages
-        if s.frozen_reference.iter().any(|&f| f)
-            || s.rods.iter().any(|r| r.closed)
-            || s.stages > 1
+        if s.frozen_reference.iter().any(|&f| f) || s.rods.iter().any(|r| r.closed) || s.stages > 1
         {
             return None;
         }

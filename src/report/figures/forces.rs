@@ -1,7 +1,7 @@
 //! Figs. 9-11: force curves against the closed forms.
 
-use crate::scene::format::Steps;
 use super::*;
+use crate::scene::format::Steps;
 
 pub(super) fn fig9(runs: &Runs, out: &Path) -> Result<FigureOut, String> {
     let mut series = vec![];

@@ -330,6 +330,9 @@ fn hinge_frame(f: &Matrix3<f64>, v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::from_columns(&[v.cross(&d3), *v, d3])
 }
 
+/// A dead couple's frame, with the couple (world axes) and its stage.
+pub(super) type CoupleAt = (FrameSource, (Vector3<f64>, usize));
+
 /// Phase 4c: the frame each dead couple acts on (with the couple and its stage): the rod's side of the body at
 /// its node (a joint or a support with a rotation condition), else at a free
 /// end the end edge's material frame, else (inside the rod) a new body with
@@ -338,7 +341,7 @@ pub(super) fn couple_frames(
     net: &Network,
     mesh: &Mesh,
     b: &mut Bodies,
-) -> Result<Vec<(FrameSource, (Vector3<f64>, usize))>, BuildError> {
+) -> Result<Vec<CoupleAt>, BuildError> {
     let mut out = Vec::new();
     for (i, l) in net.loads.iter().enumerate() {
         if l.moment == Vector3::zeros() {

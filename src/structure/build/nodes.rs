@@ -112,44 +112,52 @@ fn rod_nodes(net: &Network) -> (Vec<Vector3<f64>>, Vec<Rod>) {
     let mut out_rods = Vec::new();
     for (r, spec) in rods.iter().enumerate() {
         let len = spec.curve.length();
-        let (s_nodes, pts): (Vec<f64>, Vec<Vector3<f64>>) = match &spec.curve {
-            Curve::Polyline { points, .. } => {
-                let mut s = vec![0.0];
-                for w in points.windows(2) {
-                    s.push(s.last().unwrap() + (w[1] - w[0]).norm());
+        let (s_nodes, pts): (Vec<f64>, Vec<Vector3<f64>>) =
+            match &spec.curve {
+                Curve::Polyline { points, .. } => {
+                    let mut s = vec![0.0];
+                    for w in points.windows(2) {
+                        s.push(s.last().unwrap() + (w[1] - w[0]).norm());
+                    }
+                    (s, points.clone())
                 }
-                (s, points.clone())
-            }
-            c => {
-                let cuts: Vec<f64> = net
-                    .joints
-                    .iter()
-                    .flat_map(|j| j.rods.iter().zip(&j.s).filter(move |m| *m.0 == r).map(|m| *m.1))
-                    .chain(
-                        net.loads
+                c => {
+                    let cuts: Vec<f64> =
+                        net.joints
                             .iter()
-                            .filter(|l| l.rod == r)
-                            .filter_map(|l| match l.at {
-                                RodPoint::At(s) => Some(s),
-                                _ => None,
-                            }),
-                    )
-                    .chain(
-                        net.supports
-                            .iter()
-                            .filter(|sp| sp.rod == r)
-                            .filter_map(|sp| sp.s),
-                    )
-                    .chain(spec.nodes_at.iter().copied())
-                    .collect();
-                let s = node_arc_lengths(len, spec.n_edges, spec.max_edge_length, &cuts);
-                let p = c.sample(&s);
-                (s, p)
-            }
-        };
+                            .flat_map(|j| {
+                                j.rods
+                                    .iter()
+                                    .zip(&j.s)
+                                    .filter(move |m| *m.0 == r)
+                                    .map(|m| *m.1)
+                            })
+                            .chain(net.loads.iter().filter(|l| l.rod == r).filter_map(
+                                |l| match l.at {
+                                    RodPoint::At(s) => Some(s),
+                                    _ => None,
+                                },
+                            ))
+                            .chain(
+                                net.supports
+                                    .iter()
+                                    .filter(|sp| sp.rod == r)
+                                    .filter_map(|sp| sp.s),
+                            )
+                            .chain(spec.nodes_at.iter().copied())
+                            .collect();
+                    let s = node_arc_lengths(len, spec.n_edges, spec.max_edge_length, &cuts);
+                    let p = c.sample(&s);
+                    (s, p)
+                }
+            };
         let first = x.len();
         // a closed rod's last node is its first point again
-        let own = if spec.closed { pts.len() - 1 } else { pts.len() };
+        let own = if spec.closed {
+            pts.len() - 1
+        } else {
+            pts.len()
+        };
         x.extend(pts[..own].iter().copied());
         let mut points: Vec<usize> = (first..first + own).collect();
         if spec.closed {
