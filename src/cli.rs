@@ -200,6 +200,21 @@ pub fn run_scene(
             Err(e) => eprintln!("richardson: {e}"),
         }
     }
+    if let (Ok(res), false) = (&r, quiet) {
+        if let Some(w) = res.warnings.first() {
+            let steps: std::collections::BTreeSet<usize> =
+                res.warnings.iter().map(|w| w.step).collect();
+            eprintln!(
+                "{}: warning: rods closer than their thickness at {} step(s), first at step {} ({} and {}, distance {:.3e}); no contact is modelled: see `warnings` in results.json",
+                scene_path.display(),
+                steps.len(),
+                w.step,
+                w.rods[0],
+                w.rods[1],
+                w.distance
+            );
+        }
+    }
     match r {
         Ok(res) if res.status == "complete" => EXIT_OK,
         Ok(res) => {

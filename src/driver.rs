@@ -148,7 +148,9 @@ pub fn solve_problem(
             constraints: s.constraints.len(),
             ..Default::default()
         },
+        warnings: vec![],
     };
+    let thickness = rod_thickness(scene, s.rods.len());
     let mut file = match out {
         Some(dir) => {
             std::fs::create_dir_all(dir)?;
@@ -166,6 +168,14 @@ pub fn solve_problem(
         let so = results::step_out(s, st, pb.drive, rec);
         let go_on = observer(&so).is_continue();
         results.steps.push(so);
+        for c in crate::proximity::near_contacts(s, st, &thickness) {
+            results.warnings.push(results::Warning {
+                step: results.steps.len(),
+                rods: c.rods.map(|r| s.rods[r].name.clone()),
+                s: c.s,
+                distance: c.distance,
+            });
+        }
         results.statistics.seconds = t0.elapsed().as_secs_f64();
         last_reactions = Some((
             rec.end_forces.clone(),
@@ -215,6 +225,24 @@ pub fn solve_problem(
         f.write(&mut results)?;
     }
     Ok(results)
+}
+
+/// Each of the `n` rods' thickness for the proximity warning (its material's
+/// `thickness`; an assembly's rods all have the model's).
+fn rod_thickness(scene: &Scene, n: usize) -> Vec<Option<f64>> {
+    match &scene.rods {
+        Some(rods) => rods
+            .iter()
+            .map(|r| crate::scene::material::rod_material(scene, r).thickness)
+            .collect(),
+        None => {
+            let t = scene
+                .model
+                .as_ref()
+                .and_then(|m| crate::scene::material::material(m).thickness);
+            vec![t; n]
+        }
+    }
 }
 
 /// The scene with every mesh size doubled (Richardson extrapolation), or why not.

@@ -36,6 +36,24 @@ pub struct Results {
     pub final_state: FinalOut,
     /// Solver statistics of the run (symbolic and numeric factorizations, wall time).
     pub statistics: Statistics,
+    /// Warnings about the states reached: rods closer than their materials' `thickness`
+    /// (no contact is modelled: they pass through each other).
+    #[serde(default)]
+    pub warnings: Vec<Warning>,
+}
+
+/// A warning about one accepted step: two rods (or one rod with itself) closer than the
+/// mean thickness of their materials, at non-adjacent edges.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Warning {
+    /// The step (1-based index in `steps`).
+    pub step: usize,
+    /// The two rods' names.
+    pub rods: [String; 2],
+    /// The arc lengths of the closest points on each.
+    pub s: [f64; 2],
+    /// Their distance, below the mean thickness.
+    pub distance: f64,
 }
 
 /// Counts and times of the solve, for benchmarking; the factorization counts are set when

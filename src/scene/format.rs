@@ -482,6 +482,9 @@ pub struct SadowskyDef {
     /// Mass per unit length, for `gravity` (optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_per_length: Option<f64>,
+    /// The ribbon's thickness, for the proximity warning (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
     /// In-plane bending stiffness of the narrow ribbon, B2/B ~ (w/t)^2: default 100
     /// (w/t = 10), in the units of B.
     #[serde(rename = "B2", default = "default_ribbon_b2")]
@@ -531,6 +534,11 @@ pub struct KirchhoffDef {
     /// Mass per unit length, for `gravity` (instead of `density`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_per_length: Option<f64>,
+    /// The rod's thickness, for the proximity warning: non-adjacent edges of rods closer
+    /// than the mean thickness of their rods are reported in `warnings` (optional; no
+    /// contact is modelled).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
     /// Rest strains: `initial` (default) or `straight`.
     #[serde(default)]
     pub rest: RestDef,

@@ -18,6 +18,8 @@ pub struct Resolved {
     pub rest: Rest,
     /// Mass per unit length (for `gravity`), if the material has one.
     pub mass_per_length: Option<f64>,
+    /// The thickness of the proximity warning, if the material gives one.
+    pub thickness: Option<f64>,
 }
 
 /// A validated material definition, resolved (`scene::validate` has checked
@@ -42,6 +44,7 @@ pub fn material(m: &Model) -> Resolved {
                     RestDef::Straight => Rest::Straight,
                 },
                 mass_per_length: k.mass_per_length.or_else(|| Some(k.density? * props?.area)),
+                thickness: k.thickness,
             }
         }
         Model::Sadowsky(r) => Resolved {
@@ -52,6 +55,7 @@ pub fn material(m: &Model) -> Resolved {
             },
             rest: Rest::Straight,
             mass_per_length: r.mass_per_length,
+            thickness: r.thickness,
         },
     }
 }

@@ -185,6 +185,9 @@ fn validate_material(at: &str, m: &Model) -> R {
             if let Some(q) = k.mass_per_length {
                 positive(&key("mass_per_length"), q)?;
             }
+            if let Some(t) = k.thickness {
+                positive(&key("thickness"), t)?;
+            }
         }
         Model::Sadowsky(r) => {
             positive(&key("B"), r.b)?;
@@ -201,6 +204,9 @@ fn validate_material(at: &str, m: &Model) -> R {
             }
             if let Some(q) = r.mass_per_length {
                 positive(&key("mass_per_length"), q)?;
+            }
+            if let Some(t) = r.thickness {
+                positive(&key("thickness"), t)?;
             }
         }
     }
