@@ -67,3 +67,34 @@ fn the_paper_assemblies_raise_no_warning_at_their_joints() {
         assert!(r.warnings.is_empty(), "{name}: {:?}", &r.warnings[..1]);
     }
 }
+
+/// A rod (L = 1, thickness 0.1 L) clamped at both ends, its end brought in by
+/// 0.7 L and turned by 80 rad about the axis: far past Greenhill's critical
+/// twist (M L/B1 = 2.86 pi for clamped ends without axial load, an end
+/// rotation of 2.86 pi B1/B3 = 11.7 rad of a straight rod; under `leave` the
+/// state it follows is left at step 2), it coils, and at the last step the coil closes on itself: its
+/// points at s = 0.15 and 0.85 come within 0.067 L, below the thickness, and
+/// the warning says so. Nothing is reported before (the same run, thinner:
+/// 0.03 L, reports nothing: its closest approach is 0.061 L).
+#[test]
+fn a_rod_twisted_past_greenhill_coils_into_itself_and_is_reported() {
+    let scene = |t: f64| {
+        format!(
+            r#"{{"materials": {{"wire": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight", "thickness": {t}}}}},
+ "rods": [{{"name": "A", "material": "wire", "shape": {{"straight": {{"from": [0,0,0], "to": [1, 0, 0]}}}}}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+              {{"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.7, 0, 0], "rotate": [80, 0, 0]}}],
+ "solver": {{"on_saddle": "leave"}},
+ "mesh": {{"edges": 64}}, "continuation": {{"steps": 50}}}}"#
+        )
+    };
+    let r = solve(&scene(0.1));
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    assert!(r.steps.iter().any(|s| s.left_saddle.is_some()));
+    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
+    let w = &r.warnings[0];
+    assert_eq!(w.step, r.steps.len());
+    assert_eq!(w.rods, ["A".to_string(), "A".to_string()]);
+    assert!((w.s[1] - w.s[0]).abs() > 0.5 && w.distance < 0.1, "{w:?}");
+    assert!(solve(&scene(0.03)).warnings.is_empty());
+}
