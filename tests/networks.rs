@@ -460,4 +460,13 @@ fn closed_rods_joints_of_any_valence_and_stages_are_solved_whole() {
             assert_eq!(ra.positions, rb.positions);
         }
     }
+    // the tripod's pin has two free angles: B and C turn freely about the
+    // axis, so the couple about it on A is carried by A alone (to 1e-8 of the
+    // couple: the axis has turned with the body, by about 1e-4 rad, and the
+    // components are in world axes; measured 1.7e-12)
+    let r = solve(&tripod.replace("SYM", "ignore"));
+    let m = &r.final_state.joints[0]["moment_on"];
+    let about = |rod: &str| m[rod][2].as_f64().unwrap();
+    assert!(about("B").abs() <= 1e-11 && about("C").abs() <= 1e-11, "{m}");
+    assert!((about("A") - 1e-3).abs() <= 1e-9, "{m}");
 }
