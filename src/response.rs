@@ -217,13 +217,7 @@ pub fn joint_strains(s: &Structure, st: &State, r: usize) -> Vec<(f64, f64, f64)
     let mut at: Vec<f64> = s
         .joints
         .iter()
-        .flat_map(|j| {
-            j.rods
-                .iter()
-                .zip(&j.s)
-                .filter(move |m| *m.0 == r)
-                .map(|m| *m.1)
-        })
+        .flat_map(|j| crate::structure::member_arc_lengths(&j.rods, &j.s, r))
         .collect();
     at.sort_by(f64::total_cmp);
     at.dedup_by(|a, b| (*a - *b).abs() <= tol);

@@ -467,6 +467,9 @@ fn closed_rods_joints_of_any_valence_and_stages_are_solved_whole() {
     let r = solve(&tripod.replace("SYM", "ignore"));
     let m = &r.final_state.joints[0]["moment_on"];
     let about = |rod: &str| m[rod][2].as_f64().unwrap();
-    assert!(about("B").abs() <= 1e-11 && about("C").abs() <= 1e-11, "{m}");
+    assert!(
+        about("B").abs() <= 1e-11 && about("C").abs() <= 1e-11,
+        "{m}"
+    );
     assert!((about("A") - 1e-3).abs() <= 1e-9, "{m}");
 }

@@ -177,6 +177,16 @@ pub struct JointInfo {
     pub bodies: Vec<usize>,
 }
 
+/// The arc lengths at which rod `r` is a member of a joint of `rods` at `s`
+/// (one per membership: twice for a rod joined to itself).
+pub fn member_arc_lengths<'a>(
+    rods: &'a [usize],
+    s: &'a [f64],
+    r: usize,
+) -> impl Iterator<Item = f64> + 'a {
+    rods.iter().zip(s).filter(move |m| *m.0 == r).map(|m| *m.1)
+}
+
 /// A built rod network: points, edges, bodies, stencils, constraints, prescribed coordinates,
 /// loads, its DOF map and its scales. With a [`State`] it defines the total potential Pi =
 /// sum_stencils l W(kappa1, kappa2, Omega) - lambda sum_loads F.(x - x0) (plus `terms`) and the

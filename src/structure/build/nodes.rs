@@ -125,13 +125,7 @@ fn rod_nodes(net: &Network) -> (Vec<Vector3<f64>>, Vec<Rod>) {
                     let cuts: Vec<f64> =
                         net.joints
                             .iter()
-                            .flat_map(|j| {
-                                j.rods
-                                    .iter()
-                                    .zip(&j.s)
-                                    .filter(move |m| *m.0 == r)
-                                    .map(|m| *m.1)
-                            })
+                            .flat_map(|j| crate::structure::member_arc_lengths(&j.rods, &j.s, r))
                             .chain(net.loads.iter().filter(|l| l.rod == r).filter_map(
                                 |l| match l.at {
                                     RodPoint::At(s) => Some(s),
