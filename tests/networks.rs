@@ -206,7 +206,8 @@ fn joints_of_valence_four_carry_a_central_load() {
 /// clamped and moved in by 0.05 L, pinned at the crossing (axis: the normal of
 /// the tangents). It solves, is stable, and its energy is within 2% of twice a
 /// single clamped rod's under the same shortening (the dome: both rods buckle
-/// up together, the pin carries nothing); measured 0.015%.
+/// up together, the pin carries nothing; measured 0.015%) and of twice the
+/// clamped elastica's (the work of 16 K(k)^2 B/L^2 over the shortening).
 #[test]
 fn a_pinned_x_of_bumped_polylines_with_misaligned_d2_buckles_into_a_dome() {
     let n = 32;
@@ -259,12 +260,27 @@ fn a_pinned_x_of_bumped_polylines_with_misaligned_d2_buckles_into_a_dome() {
     let (a, b) = (pinned.steps.last().unwrap(), single.steps.last().unwrap());
     assert_eq!(a.negative_eigenvalues, 0);
     let rel = (a.energy - 2.0 * b.energy).abs() / (2.0 * b.energy);
+    // the clamped elastica's energy at Delta = 0.05 L: the work of its end
+    // force, the integral of P(delta) over the shortening (Simpson, 200 panels)
+    let n_simpson = 200;
+    let p = |d: f64| rodnet::analytic::elastica::force_for_shortening(d);
+    let dd = 0.05 / n_simpson as f64;
+    let elastica = (0..n_simpson)
+        .map(|i| {
+            let (x0, x1) = (i as f64 * dd, (i + 1) as f64 * dd);
+            let p0 = if i == 0 { 4.0 * PI * PI } else { p(x0) };
+            dd / 6.0 * (p0 + 4.0 * p(0.5 * (x0 + x1)) + p(x1))
+        })
+        .sum::<f64>();
+    let rel_elastica = (a.energy - 2.0 * elastica).abs() / (2.0 * elastica);
     eprintln!(
-        "pinned X: energy {} against twice the single rod's {} (relative {rel:e})",
+        "pinned X: energy {} against twice the single rod's {} (relative {rel:e}) and twice the clamped elastica's {} ({rel_elastica:e})",
         a.energy,
-        2.0 * b.energy
+        2.0 * b.energy,
+        2.0 * elastica
     );
     assert!(rel <= 0.02, "{rel}");
+    assert!(rel_elastica <= 0.02, "{rel_elastica}");
     // the dome: the crossing rose
     let mid = pinned.final_state.rods[0].positions[n / 2];
     assert!(mid[2] > 0.05, "{mid:?}");
@@ -472,4 +488,56 @@ fn closed_rods_joints_of_any_valence_and_stages_are_solved_whole() {
         "{m}"
     );
     assert!((about("A") - 1e-3).abs() <= 1e-9, "{m}");
+}
+
+/// Arcs and the symmetry cell: four open arcs (radius 1, opening 1 rad, in
+/// vertical planes through e3, a quarter turn apart), each clamped at its
+/// lower end with a tip load, are one structure under the quarter turn about
+/// e3: `symmetry: use` solves the cell (two symbolic analyses) and agrees with
+/// `ignore` to 1e-10.
+#[test]
+fn arcs_enter_the_symmetry_cell() {
+    let scene = |sym: &str| {
+        let rods: Vec<String> = (0..4)
+            .map(|i| {
+                let a = std::f64::consts::FRAC_PI_2 * i as f64;
+                let (c, s) = (a.cos(), a.sin());
+                // the plane through e3 and (c, s, 0): normal (-s, c, 0); start at -e3 from a centre above
+                format!(
+                    r#"{{"name": "A{i}", "shape": {{"arc": {{"center": [{}, {}, 1], "radius": 1.0, "normal": [{}, {}, 0], "start": [0, 0, -1], "angle": 1.0}}}}}}"#,
+                    2.0 * c,
+                    2.0 * s,
+                    -s,
+                    c
+                )
+            })
+            .collect();
+        let sup: Vec<String> = (0..4)
+            .map(|i| format!(r#"{{"rod": "A{i}", "end": "start", "translation": "fixed", "rotation": "clamped"}}"#))
+            .collect();
+        let loads: Vec<String> = (0..4)
+            .map(|i| format!(r#"{{"rod": "A{i}", "end": "end", "force": [0, 0, -0.01]}}"#))
+            .collect();
+        format!(
+            r#"{{"rods": [{}], "supports": [{}], "loads": [{}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 2.0, "B3": 0.77, "rest": "initial"}},
+ "mesh": {{"edges": 12}}, "continuation": {{"steps": 2}}, "solver": {{"symmetry": "{sym}"}}}}"#,
+            rods.join(", "),
+            sup.join(", "),
+            loads.join(", ")
+        )
+    };
+    let (used, whole) = (solve(&scene("use")), solve(&scene("ignore")));
+    assert_eq!(used.status, "complete", "{:?}", used.failure);
+    assert_eq!(whole.status, "complete", "{:?}", whole.failure);
+    assert_eq!(used.statistics.symbolic_factorizations, 2);
+    for (ra, rb) in used.final_state.rods.iter().zip(&whole.final_state.rods) {
+        for (p, q) in ra.positions.iter().zip(&rb.positions) {
+            for k in 0..3 {
+                assert!((p[k] - q[k]).abs() <= 1e-10, "{p:?} {q:?}");
+            }
+        }
+    }
+    // the tips sank
+    assert!(whole.final_state.rods[0].positions.last().unwrap()[2] < 1.0 - (1.0f64).cos() - 1e-4);
 }
