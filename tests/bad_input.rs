@@ -153,7 +153,8 @@ fn validate_and_schema_work() {
     assert!(schema["properties"]["rods"].is_object());
     // the network vocabulary is in it: materials and sections, loads anywhere
     // (couples, intervals, gravity), supports anywhere (hinges, torsion_locked),
-    // the mesh by edge length
+    // the mesh by edge length; closed rods, circles, arcs, twists, stages, pin
+    // axes, thickness
     let text = String::from_utf8_lossy(&o.stdout);
     for key in [
         "\"materials\"",
@@ -167,6 +168,13 @@ fn validate_and_schema_work() {
         "\"about\"",
         "\"torsion_locked\"",
         "\"edge_length\"",
+        "\"closed\"",
+        "\"circle\"",
+        "\"arc\"",
+        "\"twist\"",
+        "\"stage\"",
+        "\"axis\"",
+        "\"thickness\"",
     ] {
         assert!(text.contains(key), "the schema has no {key}");
     }
