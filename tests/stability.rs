@@ -73,3 +73,41 @@ fn dead_load_buckling_leaves_the_saddle_and_matches_the_elastica() {
         assert!((1.8..=2.2).contains(&p), "order {p}");
     }
 }
+
+/// `leave` never accepts a saddle: a hinged column (about_d2 ends, 64 edges)
+/// under a dead load ramped to 3 pi^2 B1/L^2 in 60 steps. Near 2.2 x the Euler
+/// load the state followed turns unstable and the descent from it does not
+/// reach a stable state at the grid step; before this rule the run accepted
+/// two steps there with one negative eigenvalue each and no `left_saddle`.
+/// Now such a step fails and is halved, and every accepted step is stable.
+#[test]
+fn leave_never_accepts_a_saddle() {
+    let scene = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "about_d2"},
+              {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "about_d2"}],
+ "loads": [{"rod": "A", "end": "end", "force": [-29.608813203268074, 0, 0]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "solver": {"on_saddle": "leave"},
+ "mesh": {"edges": 64}, "continuation": {"steps": 60}}"#;
+    let r = solve(scene);
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    for s in &r.steps {
+        assert_eq!(
+            s.negative_eigenvalues, 0,
+            "lambda {}: an accepted saddle",
+            s.lambda
+        );
+    }
+    // it left the straight state at the Euler load, and a saddle later
+    let left: Vec<f64> = r
+        .steps
+        .iter()
+        .filter(|s| s.left_saddle.is_some())
+        .map(|s| s.lambda)
+        .collect();
+    assert!(left.len() >= 2, "{left:?}");
+    assert!(
+        (left[0] - 1.0 / 3.0).abs() <= 1.0 / 60.0 + 1e-12,
+        "{left:?}"
+    );
+}

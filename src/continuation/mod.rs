@@ -329,7 +329,6 @@ pub fn run(
                 control.bisect();
                 continue;
             }
-            control.converged();
             let mut rec = record(sys, &sol, opts, rep.evaluation.take());
             rec.stage = stage;
             rec.lambda = sol.lambda - start;
@@ -353,7 +352,26 @@ pub fn run(
                     prev = None;
                     prev2 = None;
                 }
+                // `leave` never accepts a saddle: a step that stays on one fails
+                // (halved, then the run stops with the reason)
+                if rec.negative_eigenvalues > 0 {
+                    if control.at_minimum() {
+                        failure = Some(Failure::StepFailed {
+                            target,
+                            step: control.step(),
+                            consecutive: control.failures(),
+                            cause: SolverFailure::SaddleNotLeft {
+                                negative_eigenvalues: rec.negative_eigenvalues,
+                                descended: rec.left_saddle.is_some(),
+                            },
+                        });
+                        break 'stages;
+                    }
+                    control.failed();
+                    continue;
+                }
             }
+            control.converged();
             rec.iterations = iterations;
             // the solver's own floor (L-BFGS) may lie above the round-off floor
             rec.residual_floor = rec.residual_floor.map(|f| f.max(rep.floor));

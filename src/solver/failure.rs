@@ -39,6 +39,14 @@ pub enum SolverFailure {
         /// The number of outer updates allowed.
         updates: usize,
     },
+    /// Under `on_saddle: leave`: the converged state is unstable and no stable state was
+    /// reached from it (the descent along its lowest mode failed, or ended on a saddle).
+    SaddleNotLeft {
+        /// Negative eigenvalues of the state the step ended on.
+        negative_eigenvalues: usize,
+        /// Whether the descent converged (to a state that is still a saddle).
+        descended: bool,
+    },
 }
 
 impl fmt::Display for SolverFailure {
@@ -67,6 +75,18 @@ impl fmt::Display for SolverFailure {
             Self::MultiplierUpdates { updates } => {
                 write!(f, "L-BFGS: no convergence in {updates} multiplier updates")
             }
+            Self::SaddleNotLeft {
+                negative_eigenvalues,
+                descended,
+            } => write!(
+                f,
+                "`leave`: the state has {negative_eigenvalues} negative eigenvalue(s) and {}",
+                if *descended {
+                    "the descent along its lowest mode ended on a saddle too"
+                } else {
+                    "the descent along its lowest mode did not converge"
+                }
+            ),
         }
     }
 }
