@@ -74,14 +74,41 @@ fn dead_load_buckling_leaves_the_saddle_and_matches_the_elastica() {
     }
 }
 
-/// `leave` never accepts a saddle: a hinged column (about_d2 ends, 64 edges)
-/// under a dead load ramped to 3 pi^2 B1/L^2 in 60 steps. Near 2.2 x the Euler
-/// load the state followed turns unstable and the descent from it does not
-/// reach a stable state at the grid step; before this rule the run accepted
-/// two steps there with one negative eigenvalue each and no `left_saddle`.
-/// Now such a step fails and is halved, and every accepted step is stable.
+/// `leave` never accepts a saddle. (1) Two straight rods crossing at their
+/// midpoints, pinned there, all four ends clamped, one end of each moved in by
+/// 0.2 in 20 steps (B2 = 1.3 B1, 32 edges each): the first step lands on a
+/// saddle with 13 negative eigenvalues and the descent from it ends on a
+/// saddle too; the old rule accepted such steps (the run "completed" with 46
+/// negative eigenvalues), now the step fails, is halved down to the minimum,
+/// and the run stops, incomplete, with the reason. (A first step that finds
+/// the stable dome is part of the issue "Any rod network, part 3".) (2) A
+/// hinged column (about_d2 ends, 64 edges) under a dead load ramped to
+/// 3 pi^2 B1/L^2 in 60 steps completes with every step stable, leaving the
+/// straight state at the Euler load.
 #[test]
 fn leave_never_accepts_a_saddle() {
+    let x = r#"{"rods": [{"name": "X", "shape": {"straight": {"from": [-0.5,0,0], "to": [0.5,0,0]}}},
+          {"name": "Y", "shape": {"straight": {"from": [0,-0.5,0], "to": [0,0.5,0]}}}],
+ "supports": [{"rod": "X", "end": "start", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "X", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.2, 0, 0]},
+              {"rod": "Y", "end": "start", "translation": "fixed", "rotation": "clamped"},
+              {"rod": "Y", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [0, -0.2, 0]}],
+ "joints": [{"rods": ["X", "Y"], "s": [0.5, 0.5], "kind": "pin"}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.3, "B3": 0.77, "rest": "straight"},
+ "solver": {"on_saddle": "leave"},
+ "mesh": {"edges": 32}, "continuation": {"steps": 20}}"#;
+    let r = solve(x);
+    for s in &r.steps {
+        assert_eq!(
+            s.negative_eigenvalues, 0,
+            "lambda {}: an accepted saddle",
+            s.lambda
+        );
+    }
+    if r.status != "complete" {
+        let why = r.failure.as_deref().unwrap_or("");
+        assert!(why.contains("`leave`: the state has"), "{why}");
+    }
     let scene = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
  "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "about_d2"},
               {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "about_d2"}],
