@@ -186,11 +186,7 @@ fn bad_loads_at_arc_lengths_are_rejected_with_their_path() {
             "mesh.edge_length",
         ),
     ];
-    for (text, path) in cases {
-        assert_ne!(text, good, "the case for {path} changed nothing");
-        let e = rodnet::parse(text.as_bytes()).expect_err(path);
-        assert_eq!(e.at, path, "{e}");
-    }
+    rejected_at(&good, &cases);
     // a polyline keeps its points: a load between them is refused
     let poly = r#"{"rods": [{"name": "P", "shape": {"polyline": [[0,0,0], [0.5,0,0], [1,0,0]]}}],
       "supports": [{"rod": "P", "end": "start", "translation": "fixed", "rotation": "clamped"}],

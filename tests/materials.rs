@@ -241,11 +241,7 @@ fn bad_materials_and_gravity_are_rejected_with_their_path() {
             "rods[0].material",
         ),
     ];
-    for (text, path) in cases {
-        assert_ne!(text, good, "the case for {path} changed nothing");
-        let e = rodnet::parse(text.as_bytes()).expect_err(path);
-        assert_eq!(e.at, path, "{e}");
-    }
+    rejected_at(&good, &cases);
     // a density without a section
     let direct = good.replace(
         r#""E": 200000000000, "poisson": 0.3,

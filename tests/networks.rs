@@ -433,11 +433,7 @@ fn bad_networks_are_rejected_with_their_path() {
             "joints[0].axis",
         ),
     ];
-    for (text, path) in cases {
-        assert_ne!(text, good, "the case for {path} changed nothing");
-        let e = rodnet::parse(text.as_bytes()).expect_err(path);
-        assert_eq!(e.at, path, "{e}");
-    }
+    rejected_at(good, &cases);
 }
 
 /// Symmetry detection and the new vocabulary: a ring about e3 (closed, with a

@@ -276,9 +276,5 @@ fn bad_supports_anywhere_are_rejected_with_their_path() {
             "supports[0].rotate",
         ),
     ];
-    for (text, path) in cases {
-        assert_ne!(text, good, "the case for {path} changed nothing");
-        let e = rodnet::parse(text.as_bytes()).expect_err(path);
-        assert_eq!(e.at, path, "{e}");
-    }
+    rejected_at(good, &cases);
 }

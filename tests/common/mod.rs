@@ -64,3 +64,13 @@ pub fn tip(text: &str) -> (f64, f64) {
     let (a, b) = (p[p.len() - 2], p[p.len() - 1]);
     (-b[2], (a[2] - b[2]).atan2(b[0] - a[0]))
 }
+
+/// Each case, a variation of the scene `good`, is refused by the parser with
+/// its error at the JSON path given (and differs from `good`).
+pub fn rejected_at(good: &str, cases: &[(String, &str)]) {
+    for (text, path) in cases {
+        assert_ne!(text, good, "the case for {path} changed nothing");
+        let e = rodnet::parse(text.as_bytes()).expect_err(path);
+        assert_eq!(e.at, *path, "{e}");
+    }
+}
