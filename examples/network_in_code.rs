@@ -20,20 +20,14 @@ use rodnet::structure::build::{
 use rodnet::System;
 
 fn straight(name: &str, from: [f64; 3], to: [f64; 3], n_edges: usize) -> RodSpec {
-    RodSpec {
-        name: name.into(),
-        curve: Curve::Straight {
+    RodSpec::new(
+        name,
+        Curve::Straight {
             from: Vector3::from(from),
             to: Vector3::from(to),
         },
         n_edges,
-        material: None,
-        rest: None,
-        nodes_at: vec![],
-        max_edge_length: None,
-        closed: false,
-        twist: (0.0, 0),
-    }
+    )
 }
 
 fn clamp(rod: usize, at_end: bool, moves: [f64; 3]) -> SupportSpec {

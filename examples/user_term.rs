@@ -69,20 +69,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         stage: 0,
     };
     let net = Network {
-        rods: vec![RodSpec {
-            name: "half-beam".into(),
-            curve: Curve::Straight {
+        rods: vec![RodSpec::new(
+            "half-beam",
+            Curve::Straight {
                 from: Vector3::zeros(),
                 to: Vector3::new(half, 0.0, 0.0),
             },
-            n_edges: 512,
-            material: None,
-            rest: None,
-            nodes_at: vec![],
-            max_edge_length: None,
-            closed: false,
-            twist: (0.0, 0),
-        }],
+            512,
+        )],
         joints: vec![],
         // the loaded end slides freely along and across the beam: only y is fixed there
         supports: vec![

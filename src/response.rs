@@ -252,12 +252,7 @@ pub fn inextensibility_violation(s: &Structure, st: &State) -> f64 {
 /// side of it (e_k = x_head - x_tail) and its inextensibility's mu dc/dx_head.
 /// Local, so a closed rod's is found like an open one's (a suffix sum from an
 /// end would need the force across its seam).
-pub fn internal_forces(
-    s: &Structure,
-    st: &State,
-    ev: &Evaluation,
-    _grads: &[Vec<f64>],
-) -> Vec<Vec<[f64; 3]>> {
+pub fn internal_forces(s: &Structure, st: &State, ev: &Evaluation) -> Vec<Vec<[f64; 3]>> {
     let edge_constraint = crate::structure::constraints::of_edges(s);
     let mut n: Vec<Vector3<f64>> = vec![Vector3::zeros(); s.edges.len()];
     for (i, stc) in s.stencils.iter().enumerate() {

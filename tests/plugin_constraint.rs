@@ -32,20 +32,14 @@ impl ConstraintTerm for OnPlane {
 /// plug-in constraint, and the tip's slope.
 fn propped(q: f64, edges: usize) -> (f64, f64) {
     let net = Network {
-        rods: vec![RodSpec {
-            name: "A".into(),
-            curve: Curve::Straight {
+        rods: vec![RodSpec::new(
+            "A",
+            Curve::Straight {
                 from: Vector3::zeros(),
                 to: Vector3::new(1.0, 0.0, 0.0),
             },
-            n_edges: edges,
-            material: None,
-            rest: None,
-            nodes_at: vec![],
-            max_edge_length: None,
-            closed: false,
-            twist: (0.0, 0),
-        }],
+            edges,
+        )],
         joints: vec![],
         supports: vec![SupportSpec {
             rod: 0,

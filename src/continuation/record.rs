@@ -49,7 +49,7 @@ pub fn record(
         force,
         end_forces: response::end_forces(s, st, &ev, &grads),
         joint_reactions: response::joint_reactions(s, st, &ev, &grads),
-        internal_forces: response::internal_forces(s, st, &ev, &grads),
+        internal_forces: response::internal_forces(s, st, &ev),
         left_saddle: None,
         seconds: 0.0,
     }

@@ -473,20 +473,14 @@ mod tests {
             pts.push(pts.last().unwrap() + dir * rng.uniform(0.1, 0.25));
         }
         let d2: Vec<Vector3<f64>> = (0..6).map(|_| rng.vector(1.0)).collect();
-        let rods = vec![RodSpec {
-            name: "A".into(),
-            curve: Curve::Polyline {
+        let rods = vec![RodSpec::new(
+            "A",
+            Curve::Polyline {
                 points: pts,
                 d2: Some(d2),
             },
-            n_edges: 6,
-            material: None,
-            rest: None,
-            nodes_at: vec![],
-            max_edge_length: None,
-            closed: false,
-            twist: (0.0, 0),
-        }];
+            6,
+        )];
         let sup = vec![
             SupportSpec {
                 rod: 0,

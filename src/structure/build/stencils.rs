@@ -48,7 +48,7 @@ pub(super) fn stencils(
                             )
                         });
                     }
-                    if after < ne && (k < ne || seam) {
+                    if after < ne {
                         stencils.push(cell(
                             side.clone(),
                             FrameSource::Edge(rod.edges[after]),
@@ -57,7 +57,7 @@ pub(super) fn stencils(
                         ));
                     }
                 }
-                None if k > 0 && (k < ne || seam) => stencils.push(Stencil {
+                None if k > 0 && after < ne => stencils.push(Stencil {
                     seam_twist: twist,
                     ..cell(
                         FrameSource::Edge(rod.edges[before]),
