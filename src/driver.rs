@@ -97,6 +97,7 @@ pub fn solver_options(sv: &SolverDef, steps: usize) -> ContinuationOptions {
             MethodDef::Newton => Method::Newton,
             MethodDef::Lbfgs => Method::Lbfgs,
         },
+        imperfection: None,
     }
 }
 

@@ -32,6 +32,7 @@
 //! With `leave`, a step on which Newton fails is retried by descent from the
 //! same predictor (a branch of stable states may end at a bifurcation).
 
+mod onset;
 mod predictor;
 mod record;
 mod saddle;
@@ -104,6 +105,19 @@ pub struct ContinuationOptions {
     pub max_halvings: u32,
     /// Newton (default) or L-BFGS for each step's equilibrium.
     pub method: Method,
+    /// The user's imperfection of the first step (scene `imperfection`),
+    /// replacing the first-step rule (`onset`).
+    pub imperfection: Option<Imperfection>,
+}
+
+/// An imperfection added to the first step: a mode of the linear buckling
+/// pencil at the initial equilibrium (scene `imperfection`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imperfection {
+    /// Which mode, 1 the lowest critical load.
+    pub mode: usize,
+    /// Its largest nodal displacement (scene length units); the sign flips the mode.
+    pub amplitude: f64,
 }
 
 /// The saddle a step left under `on_saddle: leave` (results.json
@@ -284,7 +298,7 @@ pub fn run(
                 prev2.as_ref(),
                 target,
                 opts.predictor,
-                prev.is_none() && steps.is_empty(),
+                (prev.is_none() && steps.is_empty()).then_some(opts.imperfection.as_ref()),
             );
             trial.set_lambda(s, target);
             // `leave`: a branch of stable states may end (it merges with another at a

@@ -1,17 +1,19 @@
 //! The predictor of each continuation step: the quadratic through the last
 //! three converged states, the secant through two, or on the first step (and
-//! after a jump) the tangent of the path, with the seed for straight rods
-//! under shortening (see the module doc of [`super`]).
+//! after a jump) the tangent of the path; on the first step the seeded start
+//! of `onset` where the path leaves like sqrt(Delta lambda) (see the module
+//! doc of [`super`]).
 
-use super::Predictor;
+use super::{onset, Imperfection, Predictor};
 use crate::evaluation::System;
 use crate::geometry::rotation::log_map;
 use crate::structure::{State, Structure};
 
 /// The predicted state for the step from `st` to `target`, given the last two
 /// converged states on the branch (`prev`, `prev2`, None after a jump), and
-/// whether this is the continuation's first step. Prescribed values are set
-/// to `target` by the caller.
+/// on the continuation's first step `first` = Some(the user's imperfection,
+/// if any): then the first-step rule (`onset`) applies where it can.
+/// Prescribed values are set to `target` by the caller.
 pub(super) fn predict(
     sys: &mut System,
     st: &State,
@@ -19,9 +21,14 @@ pub(super) fn predict(
     prev2: Option<&State>,
     target: f64,
     predictor: Predictor,
-    first: bool,
+    first: Option<Option<&Imperfection>>,
 ) -> State {
     let s = sys.s;
+    if let Some(imperfection) = first {
+        if let Some(seeded) = onset::first_step(sys, st, target, imperfection) {
+            return seeded;
+        }
+    }
     let mut trial = st.clone();
     if predictor == Predictor::Secant {
         match prev {
@@ -56,7 +63,6 @@ pub(super) fn predict(
                 simple.set_lambda(s, target);
                 trial = match sys.tangent_predictor(st, target) {
                     Some(t) => {
-                        let t = t.apply(s, &straight_seed(s, st, target));
                         if sys.residual_norm(&t) <= sys.residual_norm(&simple) {
                             t
                         } else {
@@ -67,9 +73,6 @@ pub(super) fn predict(
                 }
             }
         }
-    } else if first {
-        // even without a predictor the straight-rod seed is needed
-        trial = st.apply(s, &first_predictor(s, st, target));
     }
     trial
 }
@@ -119,12 +122,12 @@ fn prescribed_move(s: &Structure, point: usize, dl: f64) -> nalgebra::Vector3<f6
     v
 }
 
-/// Fallback first-step predictor (when the tangent cannot be formed): prescribed
-/// end moves interpolated linearly in arc length along each rod, plus the seed
-/// for straight rods under shortening.
+/// Fallback predictor after a jump (when the tangent cannot be formed or starts
+/// farther from equilibrium): prescribed end moves interpolated linearly in arc
+/// length along each rod.
 fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
     let d = &s.dofs;
-    let mut dq = straight_seed(s, st, lambda);
+    let mut dq = vec![0.0; d.n_full()];
     let dl = lambda - st.lambda;
     for rod in &s.rods {
         let (p0, p1) = (rod.points[0], *rod.points.last().unwrap());
@@ -135,49 +138,6 @@ fn first_predictor(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
             for k in 0..3 {
                 if d.unknown[d.pos(p, k)].is_some() {
                     dq[d.pos(p, k)] += u[k];
-                }
-            }
-        }
-    }
-    dq
-}
-
-/// The seed for a straight rod whose fixed ends approach each other (module doc):
-/// the straight state is singular, so the tangent has no lateral part.
-fn straight_seed(s: &Structure, st: &State, lambda: f64) -> Vec<f64> {
-    let d = &s.dofs;
-    let mut dq = vec![0.0; d.n_full()];
-    let dl = lambda - st.lambda;
-    for (r, rod) in s.rods.iter().enumerate() {
-        let (p0, p1) = (rod.points[0], *rod.points.last().unwrap());
-        let (u0, u1) = (prescribed_move(s, p0, dl), prescribed_move(s, p1, dl));
-        let len = rod.length;
-        let straight = s
-            .stencils
-            .iter()
-            .enumerate()
-            .filter(|(_, x)| x.rod == r)
-            .all(|(i, _)| {
-                let k = st.strains(s, i);
-                k[0].abs() + k[1].abs() < 1e-12 / len
-            });
-        let fixed = |p: usize| (0..3).all(|k| d.unknown[d.pos(p, k)].is_none());
-        if straight && fixed(p0) && fixed(p1) {
-            let before = (st.x[p1] - st.x[p0]).norm();
-            let after = (st.x[p1] + u1 - st.x[p0] - u0).norm();
-            let shortening = before - after;
-            if shortening > 0.0 {
-                let amp = 2.0 / std::f64::consts::PI * (shortening * len).sqrt();
-                let e0 = rod.edges[0];
-                let dir = st.u_ref[e0] * st.theta[e0].cos()
-                    + st.t_ref[e0].cross(&st.u_ref[e0]) * st.theta[e0].sin();
-                for (i, &p) in rod.points.iter().enumerate() {
-                    let w = amp * (std::f64::consts::PI * rod.s_nodes[i] / len).sin().powi(2);
-                    for k in 0..3 {
-                        if d.unknown[d.pos(p, k)].is_some() {
-                            dq[d.pos(p, k)] += w * dir[k];
-                        }
-                    }
                 }
             }
         }

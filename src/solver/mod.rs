@@ -5,6 +5,7 @@
 //! implementation of the interface (`evaluation::System`).
 
 pub mod bordered;
+pub mod buckling;
 pub mod failure;
 pub mod inertia;
 pub mod kkt;

@@ -2,6 +2,7 @@
 //! equations F(z, lambda) = 0: dz/dlambda = -J^-1 dF/dlambda = J^-1 d(rhs)/dlambda,
 //! J the KKT matrix at the current solution.
 
+use super::buckling::rhs_rate;
 use super::inertia::inertia;
 use super::newton::{factor_with_shift, trial, Mode};
 use super::problem::{Derivatives, EquilibriumProblem};
@@ -21,7 +22,6 @@ pub fn tangent_predictor<P: EquilibriumProblem>(
 ) -> Option<P::State> {
     let lambda = p.lambda(st);
     let dl = target - lambda;
-    let delta = 1e-4 * dl;
     let ev0 = p.evaluate(st, Derivatives::Hessian);
     let mult = p.multipliers(st).to_vec();
     // at a singular state the tangent is not unique (it may be a mechanism,
@@ -31,17 +31,7 @@ pub fn tangent_predictor<P: EquilibriumProblem>(
         return None;
     }
     let vals = factor_with_shift(p, &ev0, &mult, Mode::Equilibrium, 0.0)?;
-    let rhs_at = |p: &P, l: f64| {
-        let mut t = st.clone();
-        p.set_lambda(&mut t, l);
-        p.rhs(&p.evaluate(&t, Derivatives::Gradient), p.multipliers(&t))
-    };
-    let (r1, r0) = (rhs_at(p, lambda + delta), rhs_at(p, lambda - delta));
-    let drhs: Vec<f64> = r1
-        .iter()
-        .zip(&r0)
-        .map(|(a, b)| (a - b) / (2.0 * delta))
-        .collect();
+    let drhs = rhs_rate(p, st, dl);
     let dz = p.factorization().solve(&vals, &drhs);
     if dz.iter().any(|v| !v.is_finite()) {
         return None;
