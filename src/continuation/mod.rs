@@ -263,6 +263,7 @@ pub fn run(
     let mut prev2: Option<State> = None;
     let mut steps: Vec<StepRecord> = Vec::new();
     let mut failure = None;
+    let mut onset: Option<Option<onset::Onset>> = None;
     // equilibrate the initial state at its own lambda first (it is one already
     // when the rods are stress-free in it); the tangent predictor then starts
     // from an equilibrium. If this fails, the first step does it.
@@ -291,15 +292,27 @@ pub fn run(
             let t0 = Instant::now();
             // next target: not past the next grid point
             let target = start + control.target(st.lambda - start);
-            let mut trial = predictor::predict(
-                sys,
-                &st,
-                prev.as_ref(),
-                prev2.as_ref(),
-                target,
-                opts.predictor,
-                (prev.is_none() && steps.is_empty()).then_some(opts.imperfection.as_ref()),
-            );
+            // the first step: the rule of `onset` where it applies (prepared once)
+            let seeded = if steps.is_empty() && prev.is_none() && stage == 0 {
+                onset
+                    .get_or_insert_with(|| {
+                        onset::Onset::prepare(sys, &st, target, opts.imperfection.as_ref())
+                    })
+                    .as_ref()
+                    .map(|o| o.seed(sys, &st, target))
+            } else {
+                None
+            };
+            let mut trial = seeded.unwrap_or_else(|| {
+                predictor::predict(
+                    sys,
+                    &st,
+                    prev.as_ref(),
+                    prev2.as_ref(),
+                    target,
+                    opts.predictor,
+                )
+            });
             trial.set_lambda(s, target);
             // `leave`: a branch of stable states may end (it merges with another at a
             // bifurcation); when Newton cannot follow it, descend to a minimum instead
@@ -310,6 +323,9 @@ pub fn run(
                 Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
                 Method::Lbfgs => sys.solve_lbfgs(trial, &opts.newton),
             };
+            if std::env::var("RODNET_DEBUG").is_ok() {
+                eprintln!("step to {target}: converged {} its {} res {:?} fail {:?}", rep.converged, rep.iterations, rep.residuals.iter().map(|r| format!("{r:.1e}")).collect::<Vec<_>>(), rep.failure);
+            }
             let mut descended = false;
             if let (false, Some(start)) = (rep.converged, descent_start) {
                 let (s2, r2) = sys.solve(start, &opts.newton, Mode::Descent);

@@ -28,6 +28,10 @@ use crate::solver::buckling::{self, BucklingMode};
 use crate::solver::newton::trial;
 use crate::solver::EquilibriumProblem;
 use crate::structure::{State, Structure};
+use nalgebra::{DMatrix, DVector};
+
+/// The most modes the first-step rule combines.
+const MAX_MODES: usize = 24;
 
 /// The largest nodal displacement of a full-DOF increment.
 pub(super) fn largest_displacement(s: &Structure, dq: &[f64]) -> f64 {
@@ -51,68 +55,190 @@ fn reference_fields(s: &Structure) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The seeded first step from the equilibrium `st` to `target`, or None when
-/// the rule does not apply (a regular rate problem and no imperfection) or
-/// the pencil has no positive critical load.
-pub(super) fn first_step(
-    sys: &mut System,
-    st: &State,
-    target: f64,
-    imperfection: Option<&Imperfection>,
-) -> Option<State> {
+/// The first-step rule prepared at the initial equilibrium (the pencil is
+/// computed once; each attempt at the first step, halved or not, seeds from it).
+pub(super) struct Onset {
+    /// The regular part of the path's rate (unknowns, then multipliers).
+    dz: Vec<f64>,
+    /// The modes of the pencil, the lowest critical load first.
+    modes: Vec<BucklingMode>,
+    /// An orthonormal basis y_b of the self-stresses the prescribed moves ask
+    /// to change (empty on a regular path).
+    basis: Vec<Vec<f64>>,
+    /// V^T K V on the modes.
+    kr: DMatrix<f64>,
+    /// V^T G_b V on the modes, G_b = sum_j y_bj Hess c_j, per basis self-stress.
+    ms: Vec<DMatrix<f64>>,
+    /// The user's imperfection, replacing the rule.
+    imperfection: Option<Imperfection>,
+}
+
+/// The constraint part of the right-hand side rate from the prescribed moves
+/// at each moved point alone: -dc/dlambda (central difference over +-1e-4).
+fn constraint_rates(sys: &System, st: &State) -> Vec<Vec<f64>> {
     let s = sys.s;
-    let dl = target - st.lambda;
-    let ev = sys.evaluate(st, Derivatives::Hessian);
-    let drhs = buckling::rhs_rate(&*sys, st, dl);
-    let rate = buckling::rate(sys, &ev, &st.multipliers, &drhs)?;
-    if rate.self_stress.is_none() && imperfection.is_none() {
-        return None;
-    }
-    let g = match &rate.self_stress {
-        Some(y) => {
-            let dmult: Vec<f64> = y.iter().map(|v| -v).collect();
-            buckling::multiplier_pencil(&*sys, &ev, &st.multipliers, &dmult)
+    let mut points: Vec<usize> = s
+        .prescribed
+        .iter()
+        .filter(|p| p.delta != 0.0 && p.stage == 0)
+        .map(|p| p.dof / 3)
+        .collect();
+    points.dedup();
+    let h = 1e-4;
+    let values = |point: usize, t: f64| {
+        let mut moved = st.clone();
+        for p in s.prescribed.iter().filter(|p| p.dof / 3 == point && p.stage == 0) {
+            moved.x[point][p.dof % 3] += t * p.delta;
         }
-        None => buckling::path_pencil(&*sys, st, &rate.dz),
+        let ev = sys.evaluate(&moved, Derivatives::Energy);
+        ev.constraints.iter().map(|c| c.value).collect::<Vec<f64>>()
     };
-    let k = imperfection.map_or(1, |i| i.mode);
-    let modes = buckling::buckling_modes(sys, &ev, &st.multipliers, &g, k, &reference_fields(s));
-    let BucklingMode { load, mode } = modes.get(k - 1)?.clone();
-    // the regular part of the rate, then the mode
-    let mut out = st.clone();
-    sys.set_lambda(&mut out, target);
-    let mut out = trial(&*sys, &out, &rate.dz, dl);
-    let amplitude = match (imperfection, &rate.self_stress) {
-        (Some(i), _) => i.amplitude / largest_displacement(s, &sys.to_full(&mode)),
-        (None, Some(y)) => {
-            let ev1 = sys.evaluate(&out, Derivatives::Gradient);
-            let yc: f64 = ev1
-                .constraints
-                .iter()
-                .zip(y)
-                .map(|(c, y)| c.value * y)
-                .sum();
-            // v^T G v with G = -G_y
-            let gv: f64 = buckling::primal_product(sys, &g, &mode)
-                .iter()
-                .zip(&mode)
-                .map(|(a, b)| a * b)
-                .sum();
-            let a2 = 2.0 * yc / gv;
-            if !(a2.is_finite() && a2 > 0.0) {
-                return None;
+    points
+        .iter()
+        .map(|&p| {
+            let (plus, minus) = (values(p, h), values(p, -h));
+            plus.iter()
+                .zip(&minus)
+                .map(|(a, b)| -(a - b) / (2.0 * h))
+                .collect()
+        })
+        .collect()
+}
+
+/// u^T M v for KKT-slot values `vals` and unknown-space vectors.
+fn form(sys: &mut System, vals: &[f64], u: &[f64], v: &[f64]) -> f64 {
+    buckling::primal_product(sys, vals, v)
+        .iter()
+        .zip(u)
+        .map(|(a, b)| a * b)
+        .sum()
+}
+
+impl Onset {
+    /// The rule at the equilibrium `st` for a first step towards `target`, or
+    /// None when it does not apply (a regular rate problem and no
+    /// imperfection) or the pencil has no positive critical load.
+    pub(super) fn prepare(
+        sys: &mut System,
+        st: &State,
+        target: f64,
+        imperfection: Option<&Imperfection>,
+    ) -> Option<Onset> {
+        let s = sys.s;
+        let dl = target - st.lambda;
+        let ev = sys.evaluate(st, Derivatives::Hessian);
+        let drhs = buckling::rhs_rate(&*sys, st, dl);
+        let rate = buckling::rate(sys, &ev, &st.multipliers, &drhs)?;
+        if rate.self_stress.is_none() && imperfection.is_none() {
+            return None;
+        }
+        let (g, basis) = match &rate.self_stress {
+            Some(y) => {
+                let dmult: Vec<f64> = y.iter().map(|v| -v).collect();
+                let g = buckling::multiplier_pencil(&*sys, &ev, &st.multipliers, &dmult);
+                let rates = constraint_rates(sys, st);
+                let mut basis =
+                    buckling::self_stress_basis(sys, &ev, &st.multipliers, &rates)?;
+                if basis.is_empty() {
+                    let ny = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+                    basis.push(y.iter().map(|v| v / ny).collect());
+                }
+                (g, basis)
             }
-            a2.sqrt()
+            None => (buckling::path_pencil(&*sys, st, &rate.dz), Vec::new()),
+        };
+        // enough modes to meet every self-stress's shortening, or the user's
+        let count = match imperfection {
+            Some(i) => i.mode,
+            None => (basis.len() + 3).min(MAX_MODES),
+        };
+        let modes = buckling::buckling_modes(
+            sys,
+            &ev,
+            &st.multipliers,
+            &g,
+            count,
+            &reference_fields(s),
+        );
+        if modes.is_empty() || imperfection.is_some_and(|i| modes.len() < i.mode) {
+            return None;
         }
-        (None, None) => unreachable!("returned above"),
-    };
-    let dy: Vec<f64> = mode.iter().map(|v| amplitude * v).collect();
-    out = sys.apply(&out, &dy);
-    if let Some(y) = &rate.self_stress {
-        // the multipliers at the critical load: the start of the buckled branch
-        for (m, (m0, yj)) in out.multipliers.iter_mut().zip(st.multipliers.iter().zip(y)) {
-            *m = m0 - load * yj;
-        }
+        let k = modes.len();
+        let hess = sys.kkt_values(&ev, &st.multipliers, 0.0).to_vec();
+        let kr = DMatrix::from_fn(k, k, |i, j| {
+            let (u, v) = (&modes[i].mode, &modes[j].mode);
+            0.5 * (form(sys, &hess, u, v) + form(sys, &hess, v, u))
+        });
+        let ms = basis
+            .iter()
+            .map(|y| {
+                let gb = buckling::multiplier_pencil(&*sys, &ev, &st.multipliers, y);
+                DMatrix::from_fn(k, k, |i, j| {
+                    let (u, v) = (&modes[i].mode, &modes[j].mode);
+                    0.5 * (form(sys, &gb, u, v) + form(sys, &gb, v, u))
+                })
+            })
+            .collect();
+        Some(Onset {
+            dz: rate.dz,
+            modes,
+            basis,
+            kr,
+            ms,
+            imperfection: imperfection.cloned(),
+        })
     }
-    Some(out)
+
+    /// The seeded first step from `st` (the state `prepare` saw) to `target`.
+    pub(super) fn seed(&self, sys: &mut System, st: &State, target: f64) -> State {
+        let s = sys.s;
+        let dl = target - st.lambda;
+        // the regular part of the rate, then the modes
+        let mut out = st.clone();
+        sys.set_lambda(&mut out, target);
+        let mut out = trial(&*sys, &out, &self.dz, dl);
+        let k = self.modes.len();
+        let (amplitudes, forces) = match &self.imperfection {
+            Some(i) => {
+                let v = &self.modes[i.mode - 1].mode;
+                let mut a = DVector::zeros(k);
+                a[i.mode - 1] = i.amplitude / largest_displacement(s, &sys.to_full(v));
+                (a, DVector::zeros(self.basis.len()))
+            }
+            None => {
+                let ev1 = sys.evaluate(&out, Derivatives::Gradient);
+                let yc: Vec<f64> = self
+                    .basis
+                    .iter()
+                    .map(|y| ev1.constraints.iter().zip(y).map(|(c, y)| c.value * y).sum())
+                    .collect();
+                // the lowest mode alone, in least squares: the start of the matching
+                let m00: Vec<f64> = self.ms.iter().map(|m| m[(0, 0)]).collect();
+                let mm: f64 = m00.iter().map(|m| m * m).sum();
+                let a2 = -2.0 * yc.iter().zip(&m00).map(|(c, m)| c * m).sum::<f64>() / mm;
+                let mut a0 = DVector::zeros(k);
+                a0[0] = a2.max(0.0).sqrt();
+                let nu0 = DVector::from_iterator(
+                    m00.len(),
+                    m00.iter().map(|m| -self.kr[(0, 0)] * m / mm),
+                );
+                buckling::match_amplitudes(&self.kr, &self.ms, &yc, a0.clone(), nu0.clone())
+                    .unwrap_or((a0, nu0))
+            }
+        };
+        let mut dy = vec![0.0; sys.n_unknowns()];
+        for (m, a) in self.modes.iter().zip(amplitudes.iter()) {
+            for (d, v) in dy.iter_mut().zip(&m.mode) {
+                *d += a * v;
+            }
+        }
+        out = sys.apply(&out, &dy);
+        // the multipliers at the start of the buckled branch
+        for (y, nu) in self.basis.iter().zip(forces.iter()) {
+            for (m, yj) in out.multipliers.iter_mut().zip(y) {
+                *m += nu * yj;
+            }
+        }
+        out
+    }
 }

@@ -4,15 +4,13 @@
 //! of `onset` where the path leaves like sqrt(Delta lambda) (see the module
 //! doc of [`super`]).
 
-use super::{onset, Imperfection, Predictor};
+use super::Predictor;
 use crate::evaluation::System;
 use crate::geometry::rotation::log_map;
 use crate::structure::{State, Structure};
 
 /// The predicted state for the step from `st` to `target`, given the last two
-/// converged states on the branch (`prev`, `prev2`, None after a jump), and
-/// on the continuation's first step `first` = Some(the user's imperfection,
-/// if any): then the first-step rule (`onset`) applies where it can.
+/// converged states on the branch (`prev`, `prev2`, None after a jump).
 /// Prescribed values are set to `target` by the caller.
 pub(super) fn predict(
     sys: &mut System,
@@ -21,14 +19,8 @@ pub(super) fn predict(
     prev2: Option<&State>,
     target: f64,
     predictor: Predictor,
-    first: Option<Option<&Imperfection>>,
 ) -> State {
     let s = sys.s;
-    if let Some(imperfection) = first {
-        if let Some(seeded) = onset::first_step(sys, st, target, imperfection) {
-            return seeded;
-        }
-    }
     let mut trial = st.clone();
     if predictor == Predictor::Secant {
         match prev {

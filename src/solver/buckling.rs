@@ -31,7 +31,7 @@
 
 use super::newton::trial;
 use super::problem::{Derivatives, EquilibriumProblem};
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 /// The compliance of the regularized rate problem, times the penalty rho.
 const COMPLIANCE: f64 = 1e-8;
@@ -132,6 +132,91 @@ pub fn rate<P: EquilibriumProblem>(
         dz,
         self_stress: Some(y),
     })
+}
+
+/// The self-stress parts y_g of several constraint rates r_g (m values each:
+/// the constraint part of a right-hand side rate, the primal part zero),
+/// orthonormalized (Euclidean; dependent ones dropped): a basis of the
+/// self-stresses the rates ask to change. None if the KKT matrix cannot be factored.
+pub fn self_stress_basis<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    rates: &[Vec<f64>],
+) -> Option<Vec<Vec<f64>>> {
+    let n = p.n_unknowns();
+    let (vals, eps) = factor_regularized(p, ev, mult)?;
+    let ones = vec![1.0; p.n_constraints()];
+    let ys: Vec<Vec<f64>> = rates
+        .iter()
+        .filter_map(|r| {
+            let mut rhs = vec![0.0; n];
+            rhs.extend_from_slice(r);
+            let z = p.factorization().solve(&vals, &rhs);
+            let y: Vec<f64> = z[n..].iter().map(|v| -eps * v).collect();
+            let size = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            (y.iter().all(|v| v.is_finite()) && size(&y) > INCONSISTENT * size(r)).then_some(y)
+        })
+        .collect();
+    Some(orthonormalize(&ones, ys))
+}
+
+/// The amplitudes a of k modes and the forces nu of the self-stresses y_b
+/// at the start of a branch that leaves like sqrt(Delta lambda): the
+/// stationary points of (1/2) a^T Kr a subject to h_b(a) = yc_b + (1/2)
+/// a^T M_b a = 0 (Kr = V^T K V, M_b = V^T G_b V with G_b = sum_j y_bj Hess
+/// c_j, yc_b = y_b . c at the moved state), i.e. (Kr + sum_b nu_b M_b) a = 0
+/// and h(a) = 0, by Newton with a backtracking line search on |F| from
+/// (a0, nu0) (least-squares steps where the Jacobian is singular). None if
+/// it does not converge to 1e-10 of |F(a0, nu0)|.
+pub fn match_amplitudes(
+    kr: &DMatrix<f64>,
+    ms: &[DMatrix<f64>],
+    yc: &[f64],
+    a0: DVector<f64>,
+    nu0: DVector<f64>,
+) -> Option<(DVector<f64>, DVector<f64>)> {
+    let (k, nb) = (kr.nrows(), ms.len());
+    let residual = |a: &DVector<f64>, nu: &DVector<f64>| {
+        let mut stiff = kr.clone();
+        for (m, v) in ms.iter().zip(nu.iter()) {
+            stiff += m * *v;
+        }
+        let mut f = DVector::zeros(k + nb);
+        f.rows_mut(0, k).copy_from(&(&stiff * a));
+        for b in 0..nb {
+            f[k + b] = yc[b] + 0.5 * a.dot(&(&ms[b] * a));
+        }
+        (f, stiff)
+    };
+    let (mut a, mut nu) = (a0, nu0);
+    let (mut f, mut stiff) = residual(&a, &nu);
+    let f0 = f.norm();
+    for _ in 0..100 {
+        if f.norm() <= 1e-10 * f0 {
+            return Some((a, nu));
+        }
+        let mut jac = DMatrix::zeros(k + nb, k + nb);
+        jac.view_mut((0, 0), (k, k)).copy_from(&stiff);
+        for b in 0..nb {
+            let col = &ms[b] * &a;
+            jac.view_mut((0, k + b), (k, 1)).copy_from(&col);
+            jac.view_mut((k + b, 0), (1, k)).copy_from(&col.transpose());
+        }
+        let step = jac.svd(true, true).solve(&(-&f), 1e-12).ok()?;
+        let mut alpha = 1.0;
+        loop {
+            let at = &a + step.rows(0, k) * alpha;
+            let nut = &nu + step.rows(k, nb) * alpha;
+            let (ft, st) = residual(&at, &nut);
+            if ft.norm() < f.norm() || alpha < 1e-6 {
+                (a, nu, f, stiff) = (at, nut, ft, st);
+                break;
+            }
+            alpha *= 0.5;
+        }
+    }
+    (f.norm() <= 1e-10 * f0).then_some((a, nu))
 }
 
 /// The KKT values of G = K(mult + dmult) - K(mult) at one evaluation: the
