@@ -1,7 +1,7 @@
 //! Solving a scene end to end: build the structure, run the continuation,
 //! write results.json after every accepted step.
 
-use crate::continuation::{self, ContinuationOptions, Method, OnSaddle, Predictor};
+use crate::continuation::{self, ContinuationOptions, Imperfection, Method, OnSaddle, Predictor};
 use crate::evaluation::System;
 use crate::results::{self, Drive, Results, Statistics, StepOut};
 use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SolverDef, Steps, SymmetryDef};
@@ -66,6 +66,10 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
     };
     ContinuationOptions {
         later_stages: counts[1..].to_vec(),
+        imperfection: scene.imperfection.as_ref().map(|i| Imperfection {
+            mode: i.mode,
+            amplitude: i.amplitude,
+        }),
         ..solver_options(&scene.solver, counts[0])
     }
 }

@@ -222,15 +222,18 @@ fn radius_spread(r: &rodnet::results::Results) -> f64 {
 /// negative eigenvalue at the first step; K3 = 1e3: 131) the first step leaves
 /// the saddle and the run ends stable and far from the cylinder, with a force
 /// far below the cylinder's (Eq. 49: F^ = -12.10 and -12635): measured F^ =
-/// -2.596 and -99.40 at m = 8 (m = 16: -2.682 and -99.29, m = 4: -2.205 and
-/// -99.67), so the bands are 3x the m = 8 to m = 16 difference.
+/// -2.596 and -27.89 at m = 8 (m = 16: -2.682 and -27.73), so the bands are 3x
+/// the m = 8 to m = 16 difference. Which stable state K3 = 1e3 reaches depends
+/// on the escape rule (`continuation::saddle`): the rule before the line search
+/// along the mode reached another one, F^ = -99.40 (m = 16: -99.29), and so
+/// does m = 4 today (-99.67, where the first step is stable without an escape).
 #[test]
 fn extreme_stiffness_ratios_converge_or_say_why() {
     for (b2, b3, expect) in [
         (1e6, 0.769, None),
         (1e-3, 0.769, Some((-2.596, 0.26))),
         (1.0, 1e-3, None),
-        (1.0, 1e3, Some((-99.40, 0.33))),
+        (1.0, 1e3, Some((-27.89, 0.49))),
     ] {
         let text = assembly(3, 4, 1.0, r#""to_strain": -0.5"#, 25, b2, b3, 8, "");
         let text = format!(

@@ -133,6 +133,10 @@ fn leave_never_accepts_a_saddle() {
         .map(|s| s.lambda)
         .collect();
     assert!(left.len() >= 2, "{left:?}");
+    // the escape says how it left: the lowest mode, one attempt, a push
+    let first = r.steps.iter().find_map(|s| s.left_saddle.as_ref()).unwrap();
+    assert_eq!((first.mode, first.attempts), (1, 1));
+    assert!(first.push > 0.0 && first.sign.abs() == 1.0);
     assert!(
         (left[0] - 1.0 / 3.0).abs() <= 1.0 / 60.0 + 1e-12,
         "{left:?}"

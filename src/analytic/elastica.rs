@@ -52,9 +52,45 @@ pub fn force_for_shortening(delta: f64) -> f64 {
     16.0 * kk * kk
 }
 
+/// E L / B of the clamped-clamped elastica at end shortening Delta/L = delta:
+/// with the first integral (B/2) theta'^2 = P (cos theta - cos theta0) and
+/// cos theta0 = 1 - 2 k^2, E = P integral (cos theta - cos theta0) ds =
+/// P L (2 k^2 - delta).
+pub fn energy_for_shortening(delta: f64) -> f64 {
+    let k = modulus_for_shortening(delta);
+    force_for_shortening(delta) * (2.0 * k * k - delta)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The energy is the work of the end force: E(delta) = integral of P from 0
+    /// (Simpson's rule on 200 intervals).
+    #[test]
+    fn energy_is_the_work_of_the_force() {
+        let delta = 0.2;
+        let n = 200;
+        let h = delta / n as f64;
+        let work: f64 = (0..=n)
+            .map(|i| {
+                let w = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                w * force_for_shortening(i as f64 * h)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0;
+        assert!(
+            (energy_for_shortening(delta) / work - 1.0).abs() < 1e-8,
+            "{work}"
+        );
+    }
     #[test]
     fn elliptic_integrals_known_values() {
         let (k, e) = elliptic_ke(0.0);

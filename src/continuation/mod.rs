@@ -132,6 +132,17 @@ pub struct LeftSaddle {
     pub energy: f64,
     /// Total potential at the saddle: elastic energy minus the work of the dead loads.
     pub potential: f64,
+    /// The mode of the reduced Hessian the escape followed (1 the lowest; `saddle`).
+    pub mode: usize,
+    /// Its sign (+1 or -1) relative to the inverse iteration's mode.
+    pub sign: f64,
+    /// The largest nodal displacement from the saddle to the descent's start
+    /// (scene length units).
+    pub push: f64,
+    /// Candidates (mode, sign, push) tried, the accepted one included.
+    pub attempts: usize,
+    /// Newton iterations of the descent from the accepted start.
+    pub iterations: usize,
 }
 
 /// What a converged step records ([`record`]); results.json's `steps[]` is made
@@ -152,7 +163,7 @@ pub struct StepRecord {
     /// the distributed loads' and gravity's likewise, lambda M . psi for couples),
     /// the quantity an equilibrium makes stationary.
     pub potential: f64,
-    /// Solver iterations of the step's last attempt (Newton or L-BFGS), plus one
+    /// Solver iterations of the step's last attempt (Newton or L-BFGS), plus the
     /// when a saddle was left.
     pub iterations: usize,
     /// Max norm of the scaled residual at the recorded state: forces times
@@ -323,9 +334,6 @@ pub fn run(
                 Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
                 Method::Lbfgs => sys.solve_lbfgs(trial, &opts.newton),
             };
-            if std::env::var("RODNET_DEBUG").is_ok() {
-                eprintln!("step to {target}: converged {} its {} res {:?} fail {:?}", rep.converged, rep.iterations, rep.residuals.iter().map(|r| format!("{r:.1e}")).collect::<Vec<_>>(), rep.failure);
-            }
             let mut descended = false;
             if let (false, Some(start)) = (rep.converged, descent_start) {
                 let (s2, r2) = sys.solve(start, &opts.newton, Mode::Descent);
@@ -369,14 +377,26 @@ pub fn run(
                     negative_eigenvalues: rec.negative_eigenvalues,
                     energy: rec.energy,
                     potential: rec.potential,
+                    mode: 0,
+                    sign: 0.0,
+                    push: 0.0,
+                    attempts: 0,
+                    iterations: 0,
                 };
-                if let Some(left) = saddle::leave_saddle(sys, &sol, opts) {
-                    sol = left;
+                if let Some(esc) = saddle::leave_saddle(sys, &sol, opts) {
+                    sol = esc.state;
                     rec = record(sys, &sol, opts, None);
                     rec.stage = stage;
                     rec.lambda = sol.lambda - start;
-                    rec.left_saddle = Some(saddle);
-                    iterations += 1;
+                    rec.left_saddle = Some(LeftSaddle {
+                        mode: esc.mode,
+                        sign: esc.sign,
+                        push: esc.push,
+                        attempts: esc.attempts,
+                        iterations: esc.iterations,
+                        ..saddle
+                    });
+                    iterations += esc.iterations;
                     history.push(rec.residual);
                     // the secant through a jump is meaningless: restart the predictor here
                     prev = None;

@@ -87,7 +87,11 @@ fn constraint_rates(sys: &System, st: &State) -> Vec<Vec<f64>> {
     let h = 1e-4;
     let values = |point: usize, t: f64| {
         let mut moved = st.clone();
-        for p in s.prescribed.iter().filter(|p| p.dof / 3 == point && p.stage == 0) {
+        for p in s
+            .prescribed
+            .iter()
+            .filter(|p| p.dof / 3 == point && p.stage == 0)
+        {
             moved.x[point][p.dof % 3] += t * p.delta;
         }
         let ev = sys.evaluate(&moved, Derivatives::Energy);
@@ -137,8 +141,7 @@ impl Onset {
                 let dmult: Vec<f64> = y.iter().map(|v| -v).collect();
                 let g = buckling::multiplier_pencil(&*sys, &ev, &st.multipliers, &dmult);
                 let rates = constraint_rates(sys, st);
-                let mut basis =
-                    buckling::self_stress_basis(sys, &ev, &st.multipliers, &rates)?;
+                let mut basis = buckling::self_stress_basis(sys, &ev, &st.multipliers, &rates)?;
                 if basis.is_empty() {
                     let ny = y.iter().map(|v| v * v).sum::<f64>().sqrt();
                     basis.push(y.iter().map(|v| v / ny).collect());
@@ -152,14 +155,8 @@ impl Onset {
             Some(i) => i.mode,
             None => (basis.len() + 3).min(MAX_MODES),
         };
-        let modes = buckling::buckling_modes(
-            sys,
-            &ev,
-            &st.multipliers,
-            &g,
-            count,
-            &reference_fields(s),
-        );
+        let modes =
+            buckling::buckling_modes(sys, &ev, &st.multipliers, &g, count, &reference_fields(s));
         if modes.is_empty() || imperfection.is_some_and(|i| modes.len() < i.mode) {
             return None;
         }
@@ -210,7 +207,13 @@ impl Onset {
                 let yc: Vec<f64> = self
                     .basis
                     .iter()
-                    .map(|y| ev1.constraints.iter().zip(y).map(|(c, y)| c.value * y).sum())
+                    .map(|y| {
+                        ev1.constraints
+                            .iter()
+                            .zip(y)
+                            .map(|(c, y)| c.value * y)
+                            .sum()
+                    })
                     .collect();
                 // the lowest mode alone, in least squares: the start of the matching
                 let m00: Vec<f64> = self.ms.iter().map(|m| m[(0, 0)]).collect();

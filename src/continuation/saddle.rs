@@ -1,43 +1,217 @@
-//! The saddle policy `leave`: a converged state with negative eigenvalues is
-//! left along its lowest mode and re-converged by descent (see [`super`]).
+//! The saddle policy `leave`: a converged state with negative eigenvalues of
+//! the reduced Hessian is left towards a minimum of the total potential
+//! Pi = elastic energy - work of the dead loads, at the same lambda.
+//!
+//! The rule, in order:
+//! 1. Directions: the lowest two modes of the reduced Hessian (inverse
+//!    iteration from fixed start vectors, the second kept D-orthogonal to the
+//!    first), the lowest first.
+//! 2. Along a mode v and a sign, the curve t -> R(x + t v) (R restores the
+//!    constraints: two Newton projections with the positive definite KKT
+//!    matrix) is searched for the least potential: t starts at the push
+//!    1e-2 L (largest nodal displacement), doubles while Pi decreases (up to
+//!    L), and the best point is refined by a parabola through its neighbours.
+//! 3. Of the two signs the one with the lower potential at its best point
+//!    goes first (on a tie within 1e-12 of |Pi|, the sign whose mode has a
+//!    positive projection on the uniform e3 field, else e2, else e1).
+//! 4. From that point Newton descends (`Mode::Descent`, shifted until the
+//!    reduced Hessian is positive definite, then plain Newton). The escape is
+//!    accepted when it converges to a state with no negative eigenvalue;
+//!    otherwise the next candidate is tried: the other sign, then the second
+//!    mode's two signs, then the first mode with a push ten times smaller
+//!    (no search).
+//!
+//! The escape reports which mode, sign and push it took and its iterations.
 
+use super::onset::largest_displacement;
 use super::ContinuationOptions;
 use crate::evaluation::Derivatives;
 use crate::evaluation::System;
-use crate::solver::Mode;
+use crate::solver::newton::factor_with_shift;
+use crate::solver::{EquilibriumProblem, Mode};
 use crate::structure::State;
 
-/// Leave a saddle along its lowest mode and descend to a state of lower energy.
+/// How a saddle was left.
+pub(super) struct Escape {
+    /// The re-converged state (no negative eigenvalue).
+    pub state: State,
+    /// The mode taken: 1 the lowest.
+    pub mode: usize,
+    /// The sign taken (+1 or -1) of the mode as the inverse iteration gives it.
+    pub sign: f64,
+    /// The largest nodal displacement of the escape's start from the saddle.
+    pub push: f64,
+    /// The candidates tried, the accepted one included.
+    pub attempts: usize,
+    /// Newton iterations of the accepted descent.
+    pub iterations: usize,
+}
+
+/// Restore the constraints at `st`: two Newton projections dx = argmin
+/// 1/2 dx^T K dx subject to A dx = -c (K the descent-shifted KKT block).
+fn restore(sys: &mut System, mut st: State) -> State {
+    let n = sys.n_unknowns();
+    for _ in 0..2 {
+        let ev = sys.evaluate(&st, Derivatives::Hessian);
+        let mult = st.multipliers.clone();
+        let Some(vals) = factor_with_shift(sys, &ev, &mult, Mode::Descent, 0.0) else {
+            return st;
+        };
+        let mut rhs = vec![0.0; n];
+        rhs.extend(ev.constraints.iter().map(|c| -c.value));
+        let dz = sys.factorization().solve(&vals, &rhs);
+        if dz.iter().any(|v| !v.is_finite()) {
+            return st;
+        }
+        st = EquilibriumProblem::apply(&*sys, &st, &dz[..n]);
+    }
+    st
+}
+
+/// The total potential at a state.
+fn potential(sys: &System, st: &State) -> f64 {
+    let ev = sys.evaluate(st, Derivatives::Energy);
+    ev.energy + ev.load_potential
+}
+
+/// The restored state at x + t v and its potential.
+fn along(sys: &mut System, st: &State, v: &[f64], t: f64) -> (State, f64) {
+    let dy: Vec<f64> = v.iter().map(|x| t * x).collect();
+    let moved = restore(sys, EquilibriumProblem::apply(&*sys, st, &dy));
+    let pi = potential(sys, &moved);
+    (moved, if pi.is_finite() { pi } else { f64::INFINITY })
+}
+
+/// The least-potential point of the search along `v` (rule 2): (state,
+/// potential, t).
+fn search(sys: &mut System, st: &State, v: &[f64], t0: f64, tmax: f64) -> (State, f64, f64) {
+    let mut ts = vec![0.0, t0];
+    let mut pis = vec![potential(sys, st)];
+    let (mut best, pi0) = along(sys, st, v, t0);
+    pis.push(pi0);
+    let mut t = t0;
+    while 2.0 * t <= tmax {
+        let (x, pi) = along(sys, st, v, 2.0 * t);
+        ts.push(2.0 * t);
+        pis.push(pi);
+        if pi >= pis[pis.len() - 2] {
+            break;
+        }
+        best = x;
+        t *= 2.0;
+    }
+    // the best sampled point and a parabola through it and its neighbours
+    let k = (1..pis.len())
+        .min_by(|&i, &j| pis[i].total_cmp(&pis[j]))
+        .unwrap_or(1);
+    let mut out = (best, pis[k], ts[k]);
+    if k + 1 < pis.len() {
+        let (a, b, c) = (ts[k - 1], ts[k], ts[k + 1]);
+        let (fa, fb, fc) = (pis[k - 1], pis[k], pis[k + 1]);
+        let den = (b - a) * (fb - fc) - (b - c) * (fb - fa);
+        if den.abs() > 0.0 {
+            let tp = b - 0.5 * ((b - a).powi(2) * (fb - fc) - (b - c).powi(2) * (fb - fa)) / den;
+            if tp > a && tp < c {
+                let (x, pi) = along(sys, st, v, tp);
+                if pi < out.1 {
+                    out = (x, pi, tp);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The sign rule on a tie: the projection of the mode's displacement on the
+/// uniform e3 field, else e2, else e1, positive.
+fn preferred_sign(sys: &System, v: &[f64]) -> f64 {
+    let s = sys.s;
+    let dq = sys.to_full(v);
+    for k in [2, 1, 0] {
+        let c: f64 = (0..s.n_points).map(|p| dq[3 * p + k]).sum();
+        if c.abs() > 1e-9 * largest_displacement(s, &dq) {
+            return c.signum();
+        }
+    }
+    1.0
+}
+
+/// Leave the saddle `st` (rule of the module doc); None if no candidate
+/// reaches a stable state.
 pub(super) fn leave_saddle(
     sys: &mut System,
     st: &State,
     opts: &ContinuationOptions,
-) -> Option<State> {
+) -> Option<Escape> {
     let s = sys.s;
+    let l = s.reference_length;
     let ev = sys.evaluate(st, Derivatives::Hessian);
     let lmin = sys.min_eigenvalue(&ev, &st.multipliers)?;
     let sigma = lmin - 1e-3 * lmin.abs().max(1e-6);
-    let v = sys.lowest_mode(&ev, &st.multipliers, sigma)?;
-    let dq = sys.to_full(&v);
-    let maxpos = (0..s.n_points)
-        .map(|p| (dq[3 * p].powi(2) + dq[3 * p + 1].powi(2) + dq[3 * p + 2].powi(2)).sqrt())
-        .fold(0.0, f64::max);
-    let scale = if maxpos > 0.0 {
-        1e-2 * s.reference_length / maxpos
-    } else {
-        1e-2
-    };
-    let energy = |x: &State| {
-        let e = sys.evaluate(x, Derivatives::Energy);
-        e.energy + e.load_potential
-    };
-    let plus = st.apply(s, &dq.iter().map(|v| v * scale).collect::<Vec<_>>());
-    let minus = st.apply(s, &dq.iter().map(|v| -v * scale).collect::<Vec<_>>());
-    let start = if energy(&minus) < energy(&plus) {
-        minus
-    } else {
-        plus
-    };
+    let modes = sys.lowest_modes(&ev, &st.multipliers, sigma, 2);
+    let mut attempts = 0;
+    for (i, v) in modes.iter().enumerate() {
+        let size = largest_displacement(s, &sys.to_full(v));
+        if size <= 0.0 {
+            continue;
+        }
+        let t0 = 1e-2 * l / size;
+        let tmax = l / size;
+        let minus: Vec<f64> = v.iter().map(|x| -x).collect();
+        let (xp, pp, tp) = search(sys, st, v, t0, tmax);
+        let (xm, pm, tm) = search(sys, st, &minus, t0, tmax);
+        let tie = (pp - pm).abs() <= 1e-12 * pp.abs().max(pm.abs());
+        let plus_first = if tie {
+            preferred_sign(sys, v) > 0.0
+        } else {
+            pp < pm
+        };
+        let mut order = [(xp, 1.0, tp), (xm, -1.0, tm)];
+        if !plus_first {
+            order.swap(0, 1);
+        }
+        for (x, sign, t) in order {
+            attempts += 1;
+            if let Some(e) = descend(sys, opts, x, i + 1, sign, t * size) {
+                return Some(Escape { attempts, ..e });
+            }
+        }
+    }
+    // a small push along the lowest mode, without the search
+    let v = modes.first()?;
+    let size = largest_displacement(s, &sys.to_full(v));
+    let t = 1e-3 * l / size;
+    let dy: Vec<f64> = v.iter().map(|x| t * x).collect();
+    let start = EquilibriumProblem::apply(&*sys, st, &dy);
+    descend(sys, opts, start, 1, 1.0, 1e-3 * l).map(|e| Escape {
+        attempts: attempts + 1,
+        ..e
+    })
+}
+
+/// Rule 4 from one candidate start: the escape if Newton's descent converges
+/// to a state without negative eigenvalues.
+fn descend(
+    sys: &mut System,
+    opts: &ContinuationOptions,
+    start: State,
+    mode: usize,
+    sign: f64,
+    push: f64,
+) -> Option<Escape> {
     let (out, rep) = sys.solve(start, &opts.newton, Mode::Descent);
-    rep.converged.then_some(out)
+    if !rep.converged {
+        return None;
+    }
+    let ev = sys.evaluate(&out, Derivatives::Hessian);
+    let tau = sys.zero_band(&sys.residual(&ev, &out.multipliers));
+    let (neg, _) = sys.inertia_within(&ev, &out.multipliers, tau);
+    (neg == 0).then_some(Escape {
+        state: out,
+        mode,
+        sign,
+        push,
+        attempts: 1,
+        iterations: rep.iterations,
+    })
 }

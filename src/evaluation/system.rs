@@ -343,6 +343,17 @@ impl<'a> System<'a> {
     pub fn lowest_mode(&mut self, ev: &Evaluation, mult: &[f64], sigma: f64) -> Option<Vec<f64>> {
         inertia::lowest_mode(self, ev, mult, sigma)
     }
+
+    /// The modes of the `count` smallest eigenvalues, D-orthonormal (`solver::inertia`).
+    pub fn lowest_modes(
+        &mut self,
+        ev: &Evaluation,
+        mult: &[f64],
+        sigma: f64,
+        count: usize,
+    ) -> Vec<Vec<f64>> {
+        inertia::lowest_modes(self, ev, mult, sigma, count)
+    }
 }
 
 impl EquilibriumProblem for System<'_> {

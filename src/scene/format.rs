@@ -51,6 +51,22 @@ pub struct Scene {
     /// Settings of the equilibrium solver (every key has a default).
     #[serde(default)]
     pub solver: SolverDef,
+    /// An imperfection added to the first step, replacing the first-step rule:
+    /// `{"mode": k, "amplitude": a}`, the k-th mode (1 the lowest critical load)
+    /// of the linear buckling pencil at the initial equilibrium, scaled so that
+    /// its largest nodal displacement is |a| (length units), with the sign of a.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imperfection: Option<ImperfectionDef>,
+}
+
+/// The scene's `imperfection` (see [`Scene::imperfection`]).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ImperfectionDef {
+    /// Which mode of the pencil, 1 the lowest critical load.
+    pub mode: usize,
+    /// The mode's largest nodal displacement (length units); its sign flips the mode.
+    pub amplitude: f64,
 }
 
 /// The paper's tube (Sect. 2.1, Eq. 1): p right-handed rods R_i (theta1 = 2 pi i/p) and p

@@ -81,6 +81,20 @@ pub fn validate(s: &Scene) -> R {
     if stages > 1 && s.assembly.is_some() {
         return err("continuation.steps", "an assembly has one stage");
     }
+    if let Some(i) = &s.imperfection {
+        if i.mode == 0 {
+            return err(
+                "imperfection.mode",
+                "expected at least 1 (1 is the lowest mode)",
+            );
+        }
+        if !(i.amplitude.is_finite() && i.amplitude != 0.0) {
+            return err(
+                "imperfection.amplitude",
+                "expected a finite, nonzero length",
+            );
+        }
+    }
     let sv = &s.solver;
     positive("solver.tolerance", sv.tolerance)?;
     if sv.max_iterations == 0 {

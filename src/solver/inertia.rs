@@ -128,30 +128,64 @@ pub fn lowest_mode<P: EquilibriumProblem>(
     mult: &[f64],
     sigma: f64,
 ) -> Option<Vec<f64>> {
+    lowest_modes(p, ev, mult, sigma, 1).into_iter().next()
+}
+
+/// The modes of the `count` smallest eigenvalues (unknown-space, unit D-norm,
+/// mutually D-orthogonal) by inverse iteration with the shift sigma below
+/// them, each kept D-orthogonal to the ones before (fixed start vectors);
+/// fewer if the shifted matrix cannot be factored or an iterate vanishes.
+pub fn lowest_modes<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    sigma: f64,
+    count: usize,
+) -> Vec<Vec<f64>> {
     let n = p.n_unknowns();
     let m = p.n_constraints();
     let rho = p.penalty();
     let vals = p.kkt_values(ev, mult, sigma, rho);
-    p.factorization().factor(&vals).ok()?;
-    let metric = p.metric().to_vec();
-    // fixed, non-symmetric start vector
-    let mut v: Vec<f64> = (0..n)
-        .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin())
-        .collect();
-    for _ in 0..30 {
-        let mut rhs: Vec<f64> = v.iter().zip(&metric).map(|(a, d)| a * d).collect();
-        rhs.extend(std::iter::repeat_n(0.0, m));
-        let z = p.factorization().solve(&vals, &rhs);
-        let nz: f64 = z[..n]
-            .iter()
-            .zip(&metric)
-            .map(|(a, d)| a * a * d)
-            .sum::<f64>()
-            .sqrt();
-        if !(nz.is_finite() && nz > 0.0) {
-            return None;
-        }
-        v = z[..n].iter().map(|a| a / nz).collect();
+    if p.factorization().factor(&vals).is_err() {
+        return Vec::new();
     }
-    Some(v)
+    let metric = p.metric().to_vec();
+    let dot = |a: &[f64], b: &[f64]| -> f64 {
+        a.iter()
+            .zip(b)
+            .zip(&metric)
+            .map(|((x, y), d)| x * y * d)
+            .sum()
+    };
+    let mut modes: Vec<Vec<f64>> = Vec::new();
+    for j in 0..count {
+        // fixed, non-symmetric start vector
+        let mut v: Vec<f64> = (0..n)
+            .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3 + 1.3 * j as f64).sin())
+            .collect();
+        let mut ok = true;
+        for _ in 0..30 {
+            let mut rhs: Vec<f64> = v.iter().zip(&metric).map(|(a, d)| a * d).collect();
+            rhs.extend(std::iter::repeat_n(0.0, m));
+            let mut z = p.factorization().solve(&vals, &rhs);
+            z.truncate(n);
+            for u in &modes {
+                let c = dot(u, &z);
+                for (x, y) in z.iter_mut().zip(u) {
+                    *x -= c * y;
+                }
+            }
+            let nz = dot(&z, &z).sqrt();
+            if !(nz.is_finite() && nz > 0.0) {
+                ok = false;
+                break;
+            }
+            v = z.iter().map(|a| a / nz).collect();
+        }
+        if !ok {
+            break;
+        }
+        modes.push(v);
+    }
+    modes
 }

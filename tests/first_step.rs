@@ -1,0 +1,186 @@
+//! The first step of a network whose straight rods are shortened: the rule of
+//! the whole structure (`continuation::onset`: the lowest modes of the linear
+//! buckling pencil, amplitudes that meet each chain's shortening), and the
+//! user's `imperfection` that replaces it.
+
+mod common;
+use common::{rejected_at, solve};
+use rodnet::analytic::elastica::energy_for_shortening;
+
+/// Two straight rods of length 1 crossing at their midpoints, pin-jointed there
+/// about e3, all four ends clamped, one end of each moved in by 0.2 in 20 steps.
+fn pinned_x(b2: f64) -> String {
+    format!(
+        r#"{{"rods": [{{"name": "X", "shape": {{"straight": {{"from": [-0.5,0,0], "to": [0.5,0,0]}}}}}},
+          {{"name": "Y", "shape": {{"straight": {{"from": [0,-0.5,0], "to": [0,0.5,0]}}}}}}],
+ "supports": [{{"rod": "X", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+              {{"rod": "X", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.2, 0, 0]}},
+              {{"rod": "Y", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+              {{"rod": "Y", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [0, -0.2, 0]}}],
+ "joints": [{{"rods": ["X", "Y"], "s": [0.5, 0.5], "kind": "pin", "axis": [0, 0, 1]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": {b2}, "B3": 0.77, "rest": "straight"}},
+ "solver": {{"on_saddle": "leave"}},
+ "mesh": {{"edges": 32}}, "continuation": {{"steps": 20}}}}"#
+    )
+}
+
+/// The pin-jointed X (issue "Any rod network, part 3"): today's rule lands its
+/// first step on a stable dome, both rods buckled upwards as one clamped
+/// elastica each (the pin about e3 carries nothing by symmetry), so the energy
+/// is 2 E_clamped(Delta) at every step; the per-rod sin^2 seed it replaces
+/// landed on a state with 76 negative eigenvalues. The 1% is the issue's
+/// bound; at 32 edges the discretization error of the elastica energy is
+/// about 0.1% (4 pi^2 h^2/12 relative for the first mode).
+#[test]
+fn pinned_x_buckles_as_one_dome() {
+    for b2 in [1.0, 1.3] {
+        let r = solve(&pinned_x(b2));
+        assert_eq!(r.status, "complete", "B2 = {b2}: {:?}", r.failure);
+        assert_eq!(r.steps.len(), 20, "B2 = {b2}: the first step was halved");
+        for s in &r.steps {
+            assert_eq!(s.negative_eigenvalues, 0, "B2 = {b2}, lambda {}", s.lambda);
+            assert!(s.left_saddle.is_none(), "B2 = {b2}, lambda {}", s.lambda);
+            if b2 == 1.0 {
+                let exact = 2.0 * energy_for_shortening(0.2 * s.lambda);
+                assert!(
+                    (s.energy / exact - 1.0).abs() < 1e-2,
+                    "lambda {}: {} against {exact}",
+                    s.lambda,
+                    s.energy
+                );
+            }
+        }
+        // upwards, by the sign rule (projection on e3 positive)
+        let mid = r.final_state.rods[0].positions[16];
+        assert!(mid[2] > 0.1, "B2 = {b2}: {mid:?}");
+    }
+}
+
+/// The 5 x 5 gridshell of the issue at 24 edges per rod (one node every 0.05,
+/// the joints on nodes): 5 rods along x and 5 along y of length 1.2, pins about
+/// e3 at all 25 crossings, all 20 ends fixed in translation and torsion-locked,
+/// moved inwards along their rods by 0.1 in 20 steps. The first step combines
+/// the pencil's modes so that each of the 10 chains gets its own shortening:
+/// Newton converges from it in a few iterations, and the run is complete and
+/// stable at every step, a dome symmetric under the square's quarter turn.
+#[test]
+fn gridshell_rises_as_a_symmetric_dome() {
+    let cs = [-0.5, -0.25, 0.0, 0.25, 0.5];
+    let mut rods = Vec::new();
+    let mut supports = Vec::new();
+    let mut joints = Vec::new();
+    for (i, c) in cs.iter().enumerate() {
+        rods.push(format!(
+            r#"{{"name": "X{i}", "shape": {{"straight": {{"from": [-0.6, {c}, 0], "to": [0.6, {c}, 0]}}}}}}"#
+        ));
+        rods.push(format!(
+            r#"{{"name": "Y{i}", "shape": {{"straight": {{"from": [{c}, -0.6, 0], "to": [{c}, 0.6, 0]}}}}}}"#
+        ));
+        for (rod, end, mv) in [
+            ("X", "start", "[0.1, 0, 0]"),
+            ("X", "end", "[-0.1, 0, 0]"),
+            ("Y", "start", "[0, 0.1, 0]"),
+            ("Y", "end", "[0, -0.1, 0]"),
+        ] {
+            supports.push(format!(
+                r#"{{"rod": "{rod}{i}", "end": "{end}", "translation": "fixed", "rotation": "torsion_locked", "move": {mv}}}"#
+            ));
+        }
+    }
+    for (i, cx) in cs.iter().enumerate() {
+        for (j, cy) in cs.iter().enumerate() {
+            joints.push(format!(
+                r#"{{"rods": ["X{j}", "Y{i}"], "s": [{}, {}], "kind": "pin", "axis": [0, 0, 1]}}"#,
+                cx + 0.6,
+                cy + 0.6
+            ));
+        }
+    }
+    let scene = format!(
+        r#"{{"rods": [{}], "supports": [{}], "joints": [{}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "solver": {{"on_saddle": "leave"}}, "mesh": {{"edges": 24}}, "continuation": {{"steps": 20}}}}"#,
+        rods.join(","),
+        supports.join(","),
+        joints.join(",")
+    );
+    let r = solve(&scene);
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    assert_eq!(r.steps.len(), 20, "the first step was halved");
+    assert!(r.steps[0].iterations <= 10, "{}", r.steps[0].iterations);
+    for s in &r.steps {
+        assert_eq!(s.negative_eigenvalues, 0, "lambda {}", s.lambda);
+    }
+    // rods X_j (y = cs[j]) and Y_i (x = cs[i]) alternate in the list
+    let rod = |name: &str| {
+        r.final_state
+            .rods
+            .iter()
+            .find(|x| x.name == name)
+            .unwrap()
+            .positions
+            .clone()
+    };
+    let apex = rod("X2")[12];
+    assert!(apex[2] > 0.2, "{apex:?}");
+    // the quarter turn (x, y) -> (-y, x) maps the point at s on X_i onto the
+    // point at s on Y_(4-i)
+    for i in 0..5 {
+        let (x, y) = (rod(&format!("X{i}")), rod(&format!("Y{}", 4 - i)));
+        for (k, (p, image)) in x.iter().zip(&y).enumerate() {
+            let turned = [-p[1], p[0], p[2]];
+            for c in 0..3 {
+                assert!(
+                    (turned[c] - image[c]).abs() < 1e-8,
+                    "X{i}[{k}] turned {turned:?} against Y{}[{k}] {image:?}",
+                    4 - i
+                );
+            }
+        }
+    }
+}
+
+/// `imperfection` replaces the rule: mode 1 with a negative amplitude buckles
+/// the clamped rod downwards, on the mirror image of the rule's branch (the
+/// same forces to 1e-9 relative after the first step); bad values are refused
+/// at their field.
+#[test]
+fn imperfection_chooses_the_side() {
+    let rod = |extra: &str| {
+        format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0,0,0], "to": [1,0,0]}}}}}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+              {{"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.1, 0, 0]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.3, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": 32}}, "continuation": {{"steps": 5}}{extra}}}"#
+        )
+    };
+    let rule = solve(&rod(""));
+    let down = solve(&rod(r#", "imperfection": {"mode": 1, "amplitude": -0.01}"#));
+    assert_eq!(rule.status, "complete");
+    assert_eq!(down.status, "complete");
+    let (a, b) = (
+        rule.final_state.rods[0].positions[16],
+        down.final_state.rods[0].positions[16],
+    );
+    assert!(a[2] > 0.1 && b[2] < -0.1, "{a:?} {b:?}");
+    assert!((a[2] + b[2]).abs() < 1e-8, "{a:?} {b:?}");
+    for (s, t) in rule.steps.iter().zip(&down.steps).skip(1) {
+        let (f, g) = (s.force.unwrap(), t.force.unwrap());
+        assert!((f / g - 1.0).abs() < 1e-9, "lambda {}: {f} {g}", s.lambda);
+    }
+    let good = rod(r#", "imperfection": {"mode": 1, "amplitude": 0.01}"#);
+    rejected_at(
+        &good,
+        &[
+            (
+                good.replace(r#""mode": 1"#, r#""mode": 0"#),
+                "imperfection.mode",
+            ),
+            (
+                good.replace(r#""amplitude": 0.01"#, r#""amplitude": 0"#),
+                "imperfection.amplitude",
+            ),
+        ],
+    );
+}
