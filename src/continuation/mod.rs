@@ -16,21 +16,21 @@
 //! (`System::tangent_predictor`; the prescribed end moves interpolated linearly
 //! in arc length along each rod if that starts closer to equilibrium).
 //!
-//! Straight rods under prescribed shortening: the straight state is singular
-//! (lateral motion changes lengths only at second order), so on the first step a
-//! rod that is straight and whose fixed ends approach each other gets a seed
-//! w(s) = A sin^2(pi s/L) along its first edge's d1, with A = (2/pi) sqrt(Delta L),
-//! the amplitude whose shortening equals the step's Delta (a documented rule).
+//! The first step from a state where the path leaves like sqrt(Delta lambda)
+//! (straight rods whose held ends approach, in any network) is seeded by the
+//! whole structure's linear buckling modes (`onset`); `imperfection` replaces
+//! that rule by a mode and amplitude of the user's.
 //!
 //! A step that changes the regime of the density (the Sadowsky ribbon's
 //! |kappa1| = |Omega| line) is bisected up to 3 times, so steps bracket the kink.
 //!
-//! `on_saddle: leave`: a converged state with negative eigenvalues is left along
-//! its lowest mode (inverse iteration from a fixed start vector), scaled to a
-//! largest displacement of 1e-2 L, with the sign that lowers the energy (plus if
-//! equal), and re-converged at the same lambda by descent; the saddle is recorded.
-//! With `leave`, a step on which Newton fails is retried by descent from the
-//! same predictor (a branch of stable states may end at a bifurcation).
+//! `on_saddle: leave`: a converged state with negative eigenvalues is left
+//! towards a minimum of the total potential by the rule of `saddle` (the
+//! lowest two modes, both signs, a search along each, Newton's descent); a
+//! step whose state stays unstable fails (halving, then the run stops with
+//! the reason). With `leave`, a step on which Newton fails is retried by
+//! descent from the same predictor (a branch of stable states may end at a
+//! bifurcation).
 
 mod onset;
 mod predictor;
@@ -53,10 +53,10 @@ pub enum OnSaddle {
     /// Keep the saddle: the step is recorded as converged, with its
     /// `negative_eigenvalues`, and the branch is followed on.
     Stay,
-    /// Leave the saddle along its lowest mode (scaled to a largest displacement
-    /// of 1e-2 L, sign of lower energy), re-converge at the same lambda by
-    /// descent, and restart the predictor there; also retry by descent a step
-    /// that Newton cannot follow.
+    /// Never accept a saddle: leave it towards a minimum of the total potential
+    /// at the same lambda (the rule of `saddle`), restart the predictor there,
+    /// and fail a step that stays unstable; also retry by descent a step that
+    /// Newton cannot follow.
     Leave,
 }
 
