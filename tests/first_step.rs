@@ -29,8 +29,8 @@ fn pinned_x(b2: f64) -> String {
 /// elastica each (the pin about e3 carries nothing by symmetry), so the energy
 /// is 2 E_clamped(Delta) at every step; the per-rod sin^2 seed it replaces
 /// landed on a state with 76 negative eigenvalues. The 1% is the issue's
-/// bound; at 32 edges the discretization error of the elastica energy is
-/// about 0.1% (4 pi^2 h^2/12 relative for the first mode).
+/// bound; at 32 edges the measured error is -0.32% at every step (the
+/// discretization error of the clamped elastica's energy at this mesh).
 #[test]
 fn pinned_x_buckles_as_one_dome() {
     for b2 in [1.0, 1.3] {
