@@ -40,7 +40,7 @@ pub enum SolverFailure {
         updates: usize,
     },
     /// Under `on_saddle: leave`: the converged state is unstable and no stable state was
-    /// reached from it (the descent along its lowest mode failed, or ended on a saddle).
+    /// reached from it (no candidate of the escape rule of `continuation::saddle` led to one).
     SaddleNotLeft {
         /// Negative eigenvalues of the state the step ended on.
         negative_eigenvalues: usize,
@@ -84,7 +84,7 @@ impl fmt::Display for SolverFailure {
                 if *descended {
                     "the descent along its lowest mode ended on a saddle too"
                 } else {
-                    "the descent along its lowest mode did not converge"
+                    "no escape (the lowest two modes, both signs, then a small push) reached a stable state"
                 }
             ),
         }
