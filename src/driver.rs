@@ -86,6 +86,7 @@ pub fn solver_options(sv: &SolverDef, steps: usize) -> ContinuationOptions {
             tolerance: sv.tolerance,
             max_iterations: sv.max_iterations,
             reuse_factorization: true,
+            phase: Vec::new(),
         },
         on_saddle: match sv.on_saddle {
             OnSaddleDef::Stay => OnSaddle::Stay,

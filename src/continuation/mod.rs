@@ -37,6 +37,7 @@ mod predictor;
 mod record;
 mod saddle;
 mod steps;
+pub mod zero_modes;
 
 pub use record::record;
 
@@ -184,6 +185,10 @@ pub struct StepRecord {
     /// Eigenvalues of the same reduced Hessian within +-tau (neutral modes, e.g.
     /// a rigid motion left free or a symmetry of the energy).
     pub zero_eigenvalues: usize,
+    /// The eigenvectors of those zero eigenvalues (unknown-space, D-orthonormal;
+    /// `solver::inertia::zero_modes`): the next step's phase conditions
+    /// (`zero_modes`). Not written to results.json.
+    pub zero_modes: Vec<Vec<f64>>,
     /// The smallest eigenvalue of the reduced Hessian in the metric D (units
     /// B/L), when [`ContinuationOptions::min_eigenvalue`] asks for it and the
     /// bisection finds it.
@@ -284,6 +289,9 @@ pub fn run(
             st = sol;
         }
     }
+    // the zero modes of the current state: removed from each predictor, and
+    // the corrector's phase conditions (`zero_modes`)
+    let mut zero = zero_modes::ZeroModes::at(sys, &st);
     // the regime count of the current state (kept, not recomputed per attempt)
     let mut st_degenerate = steps::degenerate_cells(s, &st);
     // stage k ramps while lambda goes from k to k + 1, on its own grid
@@ -314,26 +322,52 @@ pub fn run(
             } else {
                 None
             };
-            let mut trial = seeded.unwrap_or_else(|| {
-                predictor::predict(
-                    sys,
-                    &st,
-                    prev.as_ref(),
-                    prev2.as_ref(),
-                    target,
-                    opts.predictor,
-                )
-            });
+            let phase = zero.phase_rows(sys);
+            // the predicted state, and the same without its zero-mode components
+            let (mut raw, mut trial) = match seeded {
+                Some(seed) => (None, seed),
+                None => {
+                    let predicted = predictor::predict(
+                        sys,
+                        &st,
+                        prev.as_ref(),
+                        prev2.as_ref(),
+                        target,
+                        opts.predictor,
+                        &phase,
+                    );
+                    if phase.is_empty() {
+                        (None, predicted)
+                    } else {
+                        let projected = zero.remove_from(sys, &st, predicted.clone());
+                        (Some(predicted), projected)
+                    }
+                }
+            };
             trial.set_lambda(s, target);
+            if let Some(r) = raw.as_mut() {
+                r.set_lambda(s, target);
+            }
+            let newton = crate::solver::NewtonOptions {
+                phase,
+                ..opts.newton.clone()
+            };
             // `leave`: a branch of stable states may end (it merges with another at a
             // bifurcation); when Newton cannot follow it, descend to a minimum instead
             let descent_start = (opts.on_saddle == OnSaddle::Leave
                 && opts.method == Method::Newton)
-                .then(|| trial.clone());
+                .then(|| raw.clone().unwrap_or_else(|| trial.clone()));
             let (mut sol, mut rep) = match opts.method {
-                Method::Newton => sys.solve(trial, &opts.newton, Mode::Equilibrium),
+                Method::Newton => sys.solve(trial, &newton, Mode::Equilibrium),
                 Method::Lbfgs => sys.solve_lbfgs(trial, &opts.newton),
             };
+            // a zero mode that is no symmetry of the path (a mechanism the load
+            // stiffens: the rigid tilt of a stress-free helix) leaves a residual
+            // along it that the phase condition forbids Newton to remove: retry
+            // from the predictor as it was, without phase conditions
+            if let (false, Some(start), Method::Newton) = (rep.converged, raw, opts.method) {
+                (sol, rep) = sys.solve(start, &opts.newton, Mode::Equilibrium);
+            }
             let mut descended = false;
             if let (false, Some(start)) = (rep.converged, descent_start) {
                 let (s2, r2) = sys.solve(start, &opts.newton, Mode::Descent);
@@ -433,6 +467,7 @@ pub fn run(
                 prev = Some(st.clone());
             }
             st = sol;
+            zero = zero_modes::ZeroModes::new(std::mem::take(&mut rec.zero_modes));
             st_degenerate = steps::degenerate_cells(s, &st);
             steps.push(rec);
             if !on_step(&st, steps.last().unwrap(), &steps) {

@@ -19,6 +19,7 @@ pub(super) fn predict(
     prev2: Option<&State>,
     target: f64,
     predictor: Predictor,
+    phase: &[Vec<f64>],
 ) -> State {
     let s = sys.s;
     let mut trial = st.clone();
@@ -53,7 +54,7 @@ pub(super) fn predict(
                 // equilibrium (near a singular state the tangent can be huge)
                 let mut simple = st.apply(s, &first_predictor(s, st, target));
                 simple.set_lambda(s, target);
-                trial = match sys.tangent_predictor(st, target) {
+                trial = match sys.tangent_predictor(st, target, phase) {
                     Some(t) => {
                         if sys.residual_norm(&t) <= sys.residual_norm(&simple) {
                             t
@@ -71,7 +72,7 @@ pub(super) fn predict(
 
 /// Full-DOF secant increment from `prev` to `cur`, times `ratio`, on the unknowns
 /// (prescribed coordinates and rotations are set by `State::set_lambda`); multipliers too.
-fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Vec<f64>) {
+pub(super) fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (Vec<f64>, Vec<f64>) {
     let d = &s.dofs;
     let mut dq = vec![0.0; d.n_full()];
     for p in 0..s.n_points {

@@ -24,6 +24,11 @@ pub fn record(
     let r = sys.residual(&ev, &st.multipliers);
     let band = sys.zero_band(&r);
     let (neg, zero) = sys.inertia_within(&ev, &st.multipliers, band);
+    let zero_modes = if zero > 0 {
+        sys.zero_modes(&ev, &st.multipliers, band, zero)
+    } else {
+        Vec::new()
+    };
     let min_eigenvalue = if opts.min_eigenvalue {
         sys.min_eigenvalue(&ev, &st.multipliers)
     } else {
@@ -44,6 +49,7 @@ pub fn record(
         constraint_violation: response::inextensibility_violation(s, st),
         negative_eigenvalues: neg,
         zero_eigenvalues: zero,
+        zero_modes,
         min_eigenvalue,
         reactions,
         force,

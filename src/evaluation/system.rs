@@ -290,12 +290,30 @@ impl<'a> System<'a> {
     /// The tangent predictor from `st` to `target` (`solver::tangent`); at a
     /// symmetric state the symmetry cell's (the path's tangent at a symmetric
     /// state is symmetric wherever the cell's is unique).
-    pub fn tangent_predictor(&mut self, st: &State, target: f64) -> Option<State> {
-        if let Some((cell, sc)) = self.cell_at(st) {
-            return tangent::tangent_predictor(cell, &sc.to_cell(st.clone()), target)
+    /// With `phase` rows (the D-weighted zero modes at `st`) the tangent is
+    /// the one D-orthogonal to them, on the whole structure.
+    pub fn tangent_predictor(
+        &mut self,
+        st: &State,
+        target: f64,
+        phase: &[Vec<f64>],
+    ) -> Option<State> {
+        if let Some((cell, sc)) = self.cell_at(st).filter(|_| phase.is_empty()) {
+            return tangent::tangent_predictor(cell, &sc.to_cell(st.clone()), target, &[])
                 .map(|t| sc.from_cell(t));
         }
-        tangent::tangent_predictor(self, st, target)
+        tangent::tangent_predictor(self, st, target, phase)
+    }
+
+    /// The zero modes of the reduced Hessian at `ev` (`solver::inertia::zero_modes`).
+    pub fn zero_modes(
+        &mut self,
+        ev: &Evaluation,
+        mult: &[f64],
+        band: f64,
+        count: usize,
+    ) -> Vec<Vec<f64>> {
+        inertia::zero_modes(self, ev, mult, band, count)
     }
 
     /// The merit of Newton's equilibrium mode at a state: the 2-norm of the scaled residual.
@@ -448,7 +466,8 @@ impl EquilibriumProblem for System<'_> {
         st: State,
         opts: &NewtonOptions,
     ) -> (State, NewtonReport<Evaluation>) {
-        if let Some((cell, sc)) = self.cell_at(&st) {
+        // phase conditions are rows on the whole structure's unknowns
+        if let Some((cell, sc)) = self.cell_at(&st).filter(|_| opts.phase.is_empty()) {
             let (out, mut rep) = newton::iterate(cell, sc.to_cell(st), opts, Mode::Equilibrium);
             let out = sc.from_cell(out);
             rep.evaluation = rep.evaluation.take().map(|ev| {

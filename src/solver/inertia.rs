@@ -142,6 +142,45 @@ pub fn lowest_modes<P: EquilibriumProblem>(
     sigma: f64,
     count: usize,
 ) -> Vec<Vec<f64>> {
+    inverse_iteration(p, ev, mult, sigma, count, 0.0)
+        .into_iter()
+        .map(|(v, _)| v)
+        .collect()
+}
+
+/// The zero modes of the reduced Hessian: the eigenvectors (unknown-space,
+/// D-orthonormal) of the at most `count` eigenvalues within +-`band` of zero,
+/// by inverse iteration with the shift -band (the eigenvalues nearest zero
+/// converge first, at the rate band/|next eigenvalue|), stopped when a mode
+/// changes by less than 1e-12; a converged mode whose eigenvalue estimate
+/// sigma + 1/(v . D (K - sigma D)^-1 D v) lies outside the band ends the list.
+pub fn zero_modes<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    band: f64,
+    count: usize,
+) -> Vec<Vec<f64>> {
+    inverse_iteration(p, ev, mult, -band, count, 1e-12)
+        .into_iter()
+        .take_while(|(_, lambda)| lambda.abs() <= band)
+        .map(|(v, _)| v)
+        .collect()
+}
+
+/// Inverse iteration on K - sigma D (reduced by the constraints through the
+/// KKT matrix) for `count` modes in turn, each deflated against the ones
+/// before; each mode iterates 30 times, or until it changes (up to sign) by
+/// less than `tol` in the D-norm when `tol` > 0. Returns the modes with their
+/// eigenvalue estimates sigma + 1/(v . D z), z = (K - sigma D)^-1 D v.
+fn inverse_iteration<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    sigma: f64,
+    count: usize,
+    tol: f64,
+) -> Vec<(Vec<f64>, f64)> {
     let n = p.n_unknowns();
     let m = p.n_constraints();
     let rho = p.penalty();
@@ -157,19 +196,20 @@ pub fn lowest_modes<P: EquilibriumProblem>(
             .map(|((x, y), d)| x * y * d)
             .sum()
     };
-    let mut modes: Vec<Vec<f64>> = Vec::new();
+    let mut modes: Vec<(Vec<f64>, f64)> = Vec::new();
     for j in 0..count {
         // fixed, non-symmetric start vector
         let mut v: Vec<f64> = (0..n)
             .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3 + 1.3 * j as f64).sin())
             .collect();
         let mut ok = true;
+        let mut estimate = f64::NAN;
         for _ in 0..30 {
             let mut rhs: Vec<f64> = v.iter().zip(&metric).map(|(a, d)| a * d).collect();
             rhs.extend(std::iter::repeat_n(0.0, m));
             let mut z = p.factorization().solve(&vals, &rhs);
             z.truncate(n);
-            for u in &modes {
+            for (u, _) in &modes {
                 let c = dot(u, &z);
                 for (x, y) in z.iter_mut().zip(u) {
                     *x -= c * y;
@@ -180,12 +220,24 @@ pub fn lowest_modes<P: EquilibriumProblem>(
                 ok = false;
                 break;
             }
-            v = z.iter().map(|a| a / nz).collect();
+            estimate = sigma + 1.0 / dot(&v, &z);
+            let next: Vec<f64> = z.iter().map(|a| a / nz).collect();
+            let change = if tol > 0.0 {
+                let d: Vec<f64> = next.iter().zip(&v).map(|(a, b)| a - b).collect();
+                let s: Vec<f64> = next.iter().zip(&v).map(|(a, b)| a + b).collect();
+                dot(&d, &d).min(dot(&s, &s)).sqrt()
+            } else {
+                f64::INFINITY
+            };
+            v = next;
+            if change < tol {
+                break;
+            }
         }
         if !ok {
             break;
         }
-        modes.push(v);
+        modes.push((v, estimate));
     }
     modes
 }

@@ -23,6 +23,7 @@
 //! edges per unit length). Such a step is accepted and its `residual` says what
 //! was reached.
 
+use super::bordered::{self, Border};
 use super::failure::SolverFailure;
 use super::problem::{Derivatives, EquilibriumProblem};
 pub use super::problem::{Mode, NewtonOptions, NewtonReport, CHORD_CONTRACTION};
@@ -89,6 +90,50 @@ pub fn trial<P: EquilibriumProblem>(p: &P, st: &P::State, dz: &[f64], alpha: f64
         *m += alpha * d;
     }
     t
+}
+
+/// The Newton step dz = J^-1 rhs with the factorization at `vals`, or with
+/// phase conditions the solution of the bordered system
+/// [[J, B], [B^T, 0]] [dz; y] = [rhs; 0], B = [b_i; 0] (`bordered`): the step
+/// with b_i . dy = 0, the border's multipliers y absorbing the component of
+/// rhs along the near-null directions. None when the bordered system is singular.
+fn newton_step<P: EquilibriumProblem>(
+    p: &mut P,
+    vals: &[f64],
+    rhs: &[f64],
+    border: Option<&Border>,
+) -> Vec<f64> {
+    match border {
+        None => p.factorization().solve(vals, rhs),
+        Some(b) => {
+            let g = vec![0.0; b.columns.len()];
+            bordered::solve(p.factorization(), vals, b, rhs, &g)
+                .map(|s| s.x)
+                .unwrap_or_else(|| vec![f64::NAN])
+        }
+    }
+}
+
+/// The border of the phase conditions `phase` (rows on the n unknowns),
+/// padded with zeros on the multipliers; None without them.
+pub fn phase_border<P: EquilibriumProblem>(p: &P, phase: &[Vec<f64>]) -> Option<Border> {
+    if phase.is_empty() {
+        return None;
+    }
+    let m = p.n_constraints();
+    let k = phase.len();
+    Some(Border {
+        columns: phase
+            .iter()
+            .map(|b| {
+                b.iter()
+                    .copied()
+                    .chain(std::iter::repeat_n(0.0, m))
+                    .collect()
+            })
+            .collect(),
+        corner: vec![0.0; k * k],
+    })
 }
 
 /// Factor the KKT matrix, shifting by sigma D until it succeeds (and, in
@@ -238,6 +283,7 @@ pub fn iterate<P: EquilibriumProblem>(
     let mut pending: Option<P::Evaluation> = None;
     // the KKT values of the last factorization, while a chord step may reuse it
     let mut chord: Option<P::Values> = None;
+    let border = phase_border(p, &opts.phase);
     loop {
         let ev = pending
             .take()
@@ -268,7 +314,7 @@ pub fn iterate<P: EquilibriumProblem>(
         let k = rep.residuals.len();
         let fast = k >= 2 && rn <= CHORD_CONTRACTION * rep.residuals[k - 2];
         if let Some(vals) = chord.take().filter(|_| fast && prox == 0.0) {
-            let dz = p.factorization().solve(&vals, &rhs);
+            let dz = newton_step(p, &vals, &rhs, border.as_ref());
             if dz.iter().all(|v| v.is_finite()) {
                 let (t, merit, evt) = trial_merit(p, &st, &dz, 1.0, mode);
                 if merit.is_finite() && merit <= (1.0 - 1e-4) * merit0 {
@@ -284,7 +330,7 @@ pub fn iterate<P: EquilibriumProblem>(
             rep.failure = Some(SolverFailure::Singular);
             return (st, rep);
         };
-        let dz = p.factorization().solve(&vals, &rhs);
+        let dz = newton_step(p, &vals, &rhs, border.as_ref());
         if dz.iter().any(|v| !v.is_finite()) {
             rep.failure = Some(SolverFailure::NonFiniteStep);
             return (st, rep);

@@ -160,6 +160,13 @@ pub struct NewtonOptions {
     /// [`CHORD_CONTRACTION`] or more in the last iteration), the next step reuses the
     /// last factorization instead of factoring the Hessian at the new iterate.
     pub reuse_factorization: bool,
+    /// Phase conditions: rows b_i on the unknowns (empty for none). Every Newton
+    /// step dy then satisfies b_i . dy = 0 (the KKT matrix bordered by
+    /// [b_i; 0], `bordered::solve`), so the iterates cannot move along the
+    /// directions the rows measure: with b_i = D t_i, t_i the zero modes of the
+    /// reduced Hessian at the last converged state, the correction is
+    /// D-orthogonal to them (continuation does not drift along a symmetry).
+    pub phase: Vec<Vec<f64>>,
 }
 
 /// The contraction of the last iteration, r_k <= CHORD_CONTRACTION r_(k-1), below

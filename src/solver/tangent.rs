@@ -2,9 +2,10 @@
 //! equations F(z, lambda) = 0: dz/dlambda = -J^-1 dF/dlambda = J^-1 d(rhs)/dlambda,
 //! J the KKT matrix at the current solution.
 
+use super::bordered;
 use super::buckling::rhs_rate;
 use super::inertia::inertia;
-use super::newton::{factor_with_shift, trial, Mode};
+use super::newton::{factor_with_shift, phase_border, trial, Mode};
 use super::problem::{Derivatives, EquilibriumProblem};
 
 /// Tangent predictor from `st` to `target`: dz/dlambda = J^-1 d(rhs)/dlambda at
@@ -14,11 +15,15 @@ use super::problem::{Derivatives, EquilibriumProblem};
 /// almost flat helix), times (target - lambda), applied with the prescribed
 /// values at `target`. It carries the whole state along to first order
 /// (multipliers included). None if J cannot be factored or `st` is singular
-/// (a zero eigenvalue of the reduced Hessian: the tangent is not unique).
+/// (a zero eigenvalue of the reduced Hessian: the tangent is not unique),
+/// unless `phase` holds a row per zero eigenvalue (b_i = D t_i, t_i the zero
+/// modes): then the tangent is the one with b_i . dz = 0, from the bordered
+/// system (`newton::phase_border`).
 pub fn tangent_predictor<P: EquilibriumProblem>(
     p: &mut P,
     st: &P::State,
     target: f64,
+    phase: &[Vec<f64>],
 ) -> Option<P::State> {
     let lambda = p.lambda(st);
     let dl = target - lambda;
@@ -27,12 +32,15 @@ pub fn tangent_predictor<P: EquilibriumProblem>(
     // at a singular state the tangent is not unique (it may be a mechanism,
     // e.g. the rigid tilt of a single stress-free helix in Case 3); at a
     // regular saddle it is, and it continues the branch (`on_saddle: stay`)
-    if inertia(p, &ev0, &mult).1 > 0 {
+    if inertia(p, &ev0, &mult).1 > phase.len() {
         return None;
     }
     let vals = factor_with_shift(p, &ev0, &mult, Mode::Equilibrium, 0.0)?;
     let drhs = rhs_rate(p, st, dl);
-    let dz = p.factorization().solve(&vals, &drhs);
+    let dz = match phase_border(p, phase) {
+        None => p.factorization().solve(&vals, &drhs),
+        Some(b) => bordered::solve(p.factorization(), &vals, &b, &drhs, &vec![0.0; phase.len()])?.x,
+    };
     if dz.iter().any(|v| !v.is_finite()) {
         return None;
     }

@@ -212,6 +212,7 @@ fn options(tolerance: f64) -> NewtonOptions {
         tolerance,
         max_iterations: 50,
         reuse_factorization: false,
+        phase: Vec::new(),
     }
 }
 
@@ -403,7 +404,7 @@ fn tangent_predictor_is_exact_on_a_linear_path() {
         &opts,
         Mode::Equilibrium,
     );
-    let pred = tangent_predictor(&mut p, &a, 0.9).unwrap();
+    let pred = tangent_predictor(&mut p, &a, 0.9, &[]).unwrap();
     let (b, _) = solve(
         &mut p,
         Point::with(&[0.0; 4], 1, 0.9),
