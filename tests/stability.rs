@@ -142,3 +142,55 @@ fn leave_never_accepts_a_saddle() {
         "{left:?}"
     );
 }
+
+/// The hinged column of `leave_never_accepts_a_saddle` (about_d2 ends, 64
+/// edges, dead load ramped to 3 pi^2 B1/L^2 in 60 steps, `leave`) against the
+/// pinned elastica: from the end shortening Delta measured at each step, the
+/// load P L^2/B1 = 4 K(k)^2 with Delta/L = 2 (1 - E(k)/K(k)) is recovered to
+/// within 0.5% of the applied one at every buckled step until the ends meet
+/// (Delta < L), every step stable. The Newton iterations of the first step
+/// after the escape (1.05 P_cr) are printed: the issue asks for at most 8,
+/// this code takes more (the closing note says how many).
+#[test]
+fn a_hinged_column_follows_the_pinned_elastica() {
+    let scene = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "about_d2"},
+              {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "about_d2"}],
+ "loads": [{"rod": "A", "end": "end", "force": [-29.608813203268074, 0, 0]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "solver": {"on_saddle": "leave"},
+ "mesh": {"edges": 64}, "continuation": {"steps": 60}}"#;
+    let scene = rodnet::scene::parse(scene.as_bytes()).unwrap();
+    let pb = rodnet::driver::problem(&scene).unwrap();
+    let mut sys = rodnet::evaluation::System::new(&pb.structure);
+    let opts = rodnet::driver::options(&scene);
+    let pcr = std::f64::consts::PI.powi(2);
+    let mut rows = vec![];
+    let out = rodnet::continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
+        let delta = 1.0 - st.x.last().unwrap()[0];
+        rows.push((
+            rec.lambda,
+            delta,
+            rec.negative_eigenvalues,
+            rec.iterations,
+            rec.left_saddle.is_some(),
+        ));
+        true
+    });
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let mut worst: f64 = 0.0;
+    let mut buckled = 0;
+    for &(lambda, delta, neg, _, _) in &rows {
+        assert_eq!(neg, 0, "lambda {lambda}: an accepted saddle");
+        if delta > 1e-6 && delta < 1.0 {
+            let p = 3.0 * pcr * lambda;
+            let recovered = rodnet::analytic::elastica::force_for_shortening(delta) / 4.0;
+            worst = worst.max((recovered - p).abs() / p);
+            buckled += 1;
+        }
+    }
+    let after = rows.iter().position(|r| r.4).map(|k| rows[k + 1]);
+    eprintln!("hinged column: worst recovered load error {worst:.2e} over {buckled} buckled steps; the step after the escape {after:?}");
+    assert!(buckled >= 10, "{buckled}");
+    assert!(worst <= 5e-3, "{worst}");
+}
