@@ -42,7 +42,7 @@ pub(super) fn largest_displacement(s: &Structure, dq: &[f64]) -> f64 {
 
 /// The reference fields of the mode choice: uniform e3, e2, e1 displacements
 /// of every node, on the unknowns.
-fn reference_fields(s: &Structure) -> Vec<Vec<f64>> {
+pub(super) fn reference_fields(s: &Structure) -> Vec<Vec<f64>> {
     [2, 1, 0]
         .iter()
         .map(|&k| {

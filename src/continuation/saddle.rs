@@ -23,10 +23,11 @@
 //!
 //! The escape reports which mode, sign and push it took and its iterations.
 
-use super::onset::largest_displacement;
+use super::onset::{largest_displacement, reference_fields};
 use super::ContinuationOptions;
 use crate::evaluation::Derivatives;
 use crate::evaluation::System;
+use crate::solver::buckling::reference_sign;
 use crate::solver::newton::factor_with_shift;
 use crate::solver::{EquilibriumProblem, Mode};
 use crate::structure::State;
@@ -122,18 +123,11 @@ fn search(sys: &mut System, st: &State, v: &[f64], t0: f64, tmax: f64) -> (State
     out
 }
 
-/// The sign rule on a tie: the projection of the mode's displacement on the
-/// uniform e3 field, else e2, else e1, positive.
+/// The sign rule on a tie: the mode's D-projection on the uniform e3 field,
+/// else e2, else e1, positive (`solver::buckling::reference_sign`, the first
+/// step's rule).
 fn preferred_sign(sys: &System, v: &[f64]) -> f64 {
-    let s = sys.s;
-    let dq = sys.to_full(v);
-    for k in [2, 1, 0] {
-        let c: f64 = (0..s.n_points).map(|p| dq[3 * p + k]).sum();
-        if c.abs() > 1e-9 * largest_displacement(s, &dq) {
-            return c.signum();
-        }
-    }
-    1.0
+    reference_sign(&sys.metric, v, &reference_fields(sys.s))
 }
 
 /// Leave the saddle `st` (rule of the module doc); None if no candidate

@@ -454,10 +454,23 @@ fn choose_in_clusters(
 /// The sign rule: positive projection on the first reference field the mode
 /// has a part of (more than 1e-6 of its norm), else its largest component positive.
 fn signed(metric: &[f64], mut v: Vec<f64>, reference: &[Vec<f64>]) -> Vec<f64> {
-    let nv = dot_in(metric, &v, &v).sqrt();
+    if reference_sign(metric, &v, reference) < 0.0 {
+        for x in &mut v {
+            *x = -*x;
+        }
+    }
+    v
+}
+
+/// The sign (+1 or -1) that the rule of [`signed`] gives `v`: that of its
+/// D-projection on the first reference field it has a part of (more than
+/// 1e-6 of its norm), else that of its largest component. The first step's
+/// mode choice and the escape's tie rule (`continuation::saddle`) share it.
+pub fn reference_sign(metric: &[f64], v: &[f64], reference: &[Vec<f64>]) -> f64 {
+    let nv = dot_in(metric, v, v).sqrt();
     let by_field = reference.iter().find_map(|f| {
         let nf = dot_in(metric, f, f).sqrt();
-        let c = dot_in(metric, &v, f);
+        let c = dot_in(metric, v, f);
         (c.abs() > 1e-6 * nv * nf).then_some(c)
     });
     let s = by_field.unwrap_or_else(|| {
@@ -466,9 +479,8 @@ fn signed(metric: &[f64], mut v: Vec<f64>, reference: &[Vec<f64>]) -> Vec<f64> {
             .fold(0.0f64, |a, x| if x.abs() > a.abs() { x } else { a })
     });
     if s < 0.0 {
-        for x in &mut v {
-            *x = -*x;
-        }
+        -1.0
+    } else {
+        1.0
     }
-    v
 }
