@@ -148,9 +148,10 @@ fn leave_never_accepts_a_saddle() {
 /// pinned elastica: from the end shortening Delta measured at each step, the
 /// load P L^2/B1 = 4 K(k)^2 with Delta/L = 2 (1 - E(k)/K(k)) is recovered to
 /// within 0.5% of the applied one at every buckled step until the ends meet
-/// (Delta < L), every step stable. The Newton iterations of the first step
-/// after the escape (1.05 P_cr) are printed: the issue asks for at most 8,
-/// this code takes more (the closing note says how many).
+/// (Delta < L), every step stable. The first step after the escape (1.05
+/// P_cr) starts from the escaped state grown along the mode by the normal
+/// form's sqrt(mu_1/mu_0): at most 15 Newton iterations (measured 13; 48
+/// from the plain predictor; the issue's target is 8).
 #[test]
 fn a_hinged_column_follows_the_pinned_elastica() {
     let scene = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
@@ -193,4 +194,9 @@ fn a_hinged_column_follows_the_pinned_elastica() {
     eprintln!("hinged column: worst recovered load error {worst:.2e} over {buckled} buckled steps; the step after the escape {after:?}");
     assert!(buckled >= 10, "{buckled}");
     assert!(worst <= 5e-3, "{worst}");
+    let (lambda, _, _, iterations, _) = after.expect("an escape");
+    assert!(
+        (lambda - 0.35).abs() < 1e-9 && iterations <= 15,
+        "{after:?}"
+    );
 }

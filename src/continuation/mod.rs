@@ -28,7 +28,13 @@
 //! towards a minimum of the total potential by the rule of `saddle` (the
 //! lowest two modes, both signs, a search along each, Newton's descent); a
 //! step whose state stays unstable fails (halving, then the run stops with
-//! the reason). With `leave`, a step on which Newton fails is retried by
+//! the reason). The step after an escape starts from the escaped state with
+//! its amplitude along the saddle's lowest mode grown by
+//! sqrt(mu(target)/mu(lambda)) of the branch left (`saddle::after_escape`).
+//!
+//! Zero modes of the reduced Hessian at the last converged state are removed
+//! from every predictor and held by phase conditions in the corrector
+//! (`zero_modes`): continuation does not drift along them. With `leave`, a step on which Newton fails is retried by
 //! descent from the same predictor (a branch of stable states may end at a
 //! bifurcation).
 
@@ -292,6 +298,8 @@ pub fn run(
     // the zero modes of the current state: removed from each predictor, and
     // the corrector's phase conditions (`zero_modes`)
     let mut zero = zero_modes::ZeroModes::at(sys, &st);
+    // the saddle last left and the escape's end, for the next step's start
+    let mut escaped: Option<(State, State)> = None;
     // the regime count of the current state (kept, not recomputed per attempt)
     let mut st_degenerate = steps::degenerate_cells(s, &st);
     // stage k ramps while lambda goes from k to k + 1, on its own grid
@@ -327,15 +335,21 @@ pub fn run(
             let (mut raw, mut trial) = match seeded {
                 Some(seed) => (None, seed),
                 None => {
-                    let predicted = predictor::predict(
-                        sys,
-                        &st,
-                        prev.as_ref(),
-                        prev2.as_ref(),
-                        target,
-                        opts.predictor,
-                        &phase,
-                    );
+                    let after = escaped.as_ref().and_then(|(saddle, left)| {
+                        saddle::after_escape(sys, saddle, left, target, opts)
+                    });
+                    let predicted = match after {
+                        Some(start) => start,
+                        None => predictor::predict(
+                            sys,
+                            &st,
+                            prev.as_ref(),
+                            prev2.as_ref(),
+                            target,
+                            opts.predictor,
+                            &phase,
+                        ),
+                    };
                     if phase.is_empty() {
                         (None, predicted)
                     } else {
@@ -406,6 +420,7 @@ pub fn run(
             rec.lambda = sol.lambda - start;
             let mut iterations = rep.iterations;
             let mut history = rep.residuals.clone();
+            let mut escape_from: Option<State> = None;
             if opts.on_saddle == OnSaddle::Leave && rec.negative_eigenvalues > 0 {
                 let saddle = LeftSaddle {
                     negative_eigenvalues: rec.negative_eigenvalues,
@@ -418,6 +433,7 @@ pub fn run(
                     iterations: 0,
                 };
                 if let Some(esc) = saddle::leave_saddle(sys, &sol, opts) {
+                    escape_from = Some(sol.clone());
                     sol = esc.state;
                     rec = record(sys, &sol, opts, None);
                     rec.stage = stage;
@@ -466,6 +482,8 @@ pub fn run(
                 prev2 = prev.take();
                 prev = Some(st.clone());
             }
+            // the first step after an escape starts from the escape's mode, grown
+            escaped = escape_from.map(|saddle| (saddle, sol.clone()));
             st = sol;
             zero = zero_modes::ZeroModes::new(std::mem::take(&mut rec.zero_modes));
             st_degenerate = steps::degenerate_cells(s, &st);

@@ -24,6 +24,7 @@
 //! The escape reports which mode, sign and push it took and its iterations.
 
 use super::onset::{largest_displacement, reference_fields};
+use super::predictor::secant;
 use super::ContinuationOptions;
 use crate::evaluation::Derivatives;
 use crate::evaluation::System;
@@ -181,6 +182,59 @@ pub(super) fn leave_saddle(
         attempts: attempts + 1,
         ..e
     })
+}
+
+/// The start of the first step after an escape from `saddle` (the state
+/// left) to `escaped` (where the descent ended), for the step to `target`.
+/// Past a symmetric (pitchfork) bifurcation the amplitude grows like
+/// sqrt(lambda - lambda_c), and extrapolating from the escaped state (whose
+/// tangent is nearly vertical there) starts far off. The normal form
+/// Pi = mu a^2/2 + beta a^4/4 of the amplitude a along the saddle's lowest mode
+/// v, mu the lowest eigenvalue of the reduced Hessian on the branch left,
+/// puts the stable state at a^2 = -mu/beta: the escaped state's component
+/// a = v . D (escaped - saddle) is grown to r a, r = sqrt(mu_1/mu_0), with mu_0
+/// at the saddle and mu_1 on the same branch carried to `target` (Newton from
+/// its tangent). None when that branch cannot be followed or mu is not
+/// negative at both ends (the step then predicts as usual).
+pub(super) fn after_escape(
+    sys: &mut System,
+    saddle: &State,
+    escaped: &State,
+    target: f64,
+    opts: &ContinuationOptions,
+) -> Option<State> {
+    let s = sys.s;
+    let mut start = sys
+        .tangent_predictor(saddle, target, &[])
+        .unwrap_or_else(|| saddle.clone());
+    start.set_lambda(s, target);
+    let (branch, rep) = sys.solve(start, &opts.newton, Mode::Equilibrium);
+    if !rep.converged {
+        return None;
+    }
+    let lowest = |sys: &mut System, st: &State| {
+        let ev = sys.evaluate(st, Derivatives::Hessian);
+        sys.min_eigenvalue(&ev, &st.multipliers)
+    };
+    let (mu0, mu1) = (lowest(sys, saddle)?, lowest(sys, &branch)?);
+    if !(mu0 < 0.0 && mu1 < 0.0) {
+        return None;
+    }
+    let r = (mu1 / mu0).sqrt();
+    let ev = sys.evaluate(saddle, Derivatives::Hessian);
+    let v = sys.lowest_mode(&ev, &saddle.multipliers, mu0 - 1e-3 * mu0.abs())?;
+    let (dq, _) = secant(s, saddle, escaped, 1.0);
+    let d: Vec<f64> = s.dofs.free.iter().map(|&f| dq[f]).collect();
+    let a: f64 = v
+        .iter()
+        .zip(&d)
+        .zip(&sys.metric)
+        .map(|((x, y), w)| x * y * w)
+        .sum();
+    let dy: Vec<f64> = v.iter().map(|vi| (r - 1.0) * a * vi).collect();
+    let mut out = EquilibriumProblem::apply(&*sys, escaped, &dy);
+    out.set_lambda(s, target);
+    Some(out)
 }
 
 /// Rule 4 from one candidate start: the escape if Newton's descent converges
