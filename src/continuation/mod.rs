@@ -30,7 +30,9 @@
 //! step whose state stays unstable fails (halving, then the run stops with
 //! the reason). The step after an escape starts from the escaped state with
 //! its amplitude along the saddle's lowest mode grown by
-//! sqrt(mu(target)/mu(lambda)) of the branch left (`saddle::after_escape`).
+//! r = sqrt(mu(target)/mu(lambda)) of the branch left and the rest of the
+//! escape's displacement by r^2 (`saddle::after_escape`), and the branch is
+//! extrapolated afresh from the step after it.
 //!
 //! Zero modes of the reduced Hessian at the last converged state are removed
 //! from every predictor and held by phase conditions in the corrector
@@ -331,6 +333,7 @@ pub fn run(
                 None
             };
             let phase = zero.phase_rows(sys);
+            let mut from_escape = false;
             // the predicted state, and the same without its zero-mode components
             let (mut raw, mut trial) = match seeded {
                 Some(seed) => (None, seed),
@@ -338,6 +341,7 @@ pub fn run(
                     let after = escaped.as_ref().and_then(|(saddle, left)| {
                         saddle::after_escape(sys, saddle, left, target, opts)
                     });
+                    from_escape = after.is_some();
                     let predicted = match after {
                         Some(start) => start,
                         None => predictor::predict(
@@ -477,7 +481,10 @@ pub fn run(
             rec.residual_floor = rec.residual_floor.map(|f| f.max(rep.floor));
             rec.residual_history = history;
             rec.seconds = t0.elapsed().as_secs_f64();
-            let jumped = rec.left_saddle.is_some() || descended;
+            // (a secant through the escaped state, next to the bifurcation,
+            // would extrapolate the sqrt growth linearly: the step after an
+            // escape starts the branch afresh too)
+            let jumped = rec.left_saddle.is_some() || descended || from_escape;
             if !jumped {
                 prev2 = prev.take();
                 prev = Some(st.clone());

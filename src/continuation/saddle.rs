@@ -191,11 +191,13 @@ pub(super) fn leave_saddle(
 /// tangent is nearly vertical there) starts far off. The normal form
 /// Pi = mu a^2/2 + beta a^4/4 of the amplitude a along the saddle's lowest mode
 /// v, mu the lowest eigenvalue of the reduced Hessian on the branch left,
-/// puts the stable state at a^2 = -mu/beta: the escaped state's component
-/// a = v . D (escaped - saddle) is grown to r a, r = sqrt(mu_1/mu_0), with mu_0
-/// at the saddle and mu_1 on the same branch carried to `target` (Newton from
-/// its tangent). None when that branch cannot be followed or mu is not
-/// negative at both ends (the step then predicts as usual).
+/// puts the stable state at a^2 = -mu/beta, and the rest of the displacement
+/// on the centre manifold is quadratic in a. So the escape's displacement
+/// d = escaped - saddle, split as a v + w (a = v . D d), becomes
+/// r a v + r^2 w: the escaped state moves by (r - 1) a v + (r^2 - 1) w, with
+/// r = sqrt(mu_1/mu_0), mu_0 at the saddle and mu_1 on the same branch carried
+/// to `target` (Newton from its tangent). None when that branch cannot be
+/// followed or mu is not negative at both ends (the step then predicts as usual).
 pub(super) fn after_escape(
     sys: &mut System,
     saddle: &State,
@@ -231,7 +233,13 @@ pub(super) fn after_escape(
         .zip(&sys.metric)
         .map(|((x, y), w)| x * y * w)
         .sum();
-    let dy: Vec<f64> = v.iter().map(|vi| (r - 1.0) * a * vi).collect();
+    // the mode's part grows with the amplitude, the rest (the centre
+    // manifold's graph: the end shortening, the axial strain) with its square
+    let dy: Vec<f64> = v
+        .iter()
+        .zip(&d)
+        .map(|(vi, di)| (r - 1.0) * a * vi + (r * r - 1.0) * (di - a * vi))
+        .collect();
     let mut out = EquilibriumProblem::apply(&*sys, escaped, &dy);
     out.set_lambda(s, target);
     Some(out)
