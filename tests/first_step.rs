@@ -56,15 +56,11 @@ fn pinned_x_buckles_as_one_dome() {
     }
 }
 
-/// The 5 x 5 gridshell of the issue at 24 edges per rod (one node every 0.05,
-/// the joints on nodes): 5 rods along x and 5 along y of length 1.2, pins about
-/// e3 at all 25 crossings, all 20 ends fixed in translation and torsion-locked,
-/// moved inwards along their rods by 0.1 in 20 steps. The first step combines
-/// the pencil's modes so that each of the 10 chains gets its own shortening:
-/// Newton converges from it in a few iterations, and the run is complete and
-/// stable at every step, a dome symmetric under the square's quarter turn.
-#[test]
-fn gridshell_rises_as_a_symmetric_dome() {
+/// The 5 x 5 gridshell of the issue: rods along x at y = -0.5 .. 0.5 and
+/// along y at the same x, length 1.2, pin joints with axis e3 at the 25
+/// crossings, all 20 ends translation-fixed and `torsion_locked`, moved
+/// inwards along their rods by 0.1 in 20 steps, `leave`; `edges` per rod.
+fn gridshell(edges: usize) -> String {
     let cs = [-0.5, -0.25, 0.0, 0.25, 0.5];
     let mut rods = Vec::new();
     let mut supports = Vec::new();
@@ -99,11 +95,24 @@ fn gridshell_rises_as_a_symmetric_dome() {
     let scene = format!(
         r#"{{"rods": [{}], "supports": [{}], "joints": [{}],
  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
- "solver": {{"on_saddle": "leave"}}, "mesh": {{"edges": 24}}, "continuation": {{"steps": 20}}}}"#,
+ "solver": {{"on_saddle": "leave"}}, "mesh": {{"edges": {edges}}}, "continuation": {{"steps": 20}}}}"#,
         rods.join(","),
         supports.join(","),
         joints.join(",")
     );
+    scene
+}
+
+/// The 5 x 5 gridshell of the issue at 24 edges per rod (one node every 0.05,
+/// the joints on nodes): 5 rods along x and 5 along y of length 1.2, pins about
+/// e3 at all 25 crossings, all 20 ends fixed in translation and torsion-locked,
+/// moved inwards along their rods by 0.1 in 20 steps. The first step combines
+/// the pencil's modes so that each of the 10 chains gets its own shortening:
+/// Newton converges from it in a few iterations, and the run is complete and
+/// stable at every step, a dome symmetric under the square's quarter turn.
+#[test]
+fn gridshell_rises_as_a_symmetric_dome() {
+    let scene = gridshell(24);
     let r = solve(&scene);
     assert_eq!(r.status, "complete", "{:?}", r.failure);
     assert_eq!(r.steps.len(), 20, "the first step was halved");
@@ -137,6 +146,49 @@ fn gridshell_rises_as_a_symmetric_dome() {
                 );
             }
         }
+    }
+}
+
+/// The same gridshell's joints at every step: each joint is in equilibrium
+/// (the forces and the moments its members receive sum to zero) and each pin
+/// passes no moment about its current axis (the body's d2) to either member,
+/// both to 1e-8 in the scaled units (forces B/L^2, moments B/L), against
+/// reactions of order 10 to 100.
+#[test]
+fn gridshell_joints_are_in_equilibrium_and_pins_pass_no_moment_about_their_axes() {
+    let scene = rodnet::scene::parse(gridshell(24).as_bytes()).unwrap();
+    let pb = rodnet::driver::problem(&scene).unwrap();
+    let s = &pb.structure;
+    let mut sys = rodnet::evaluation::System::new(s);
+    let opts = rodnet::driver::options(&scene);
+    let (fs, ms) = (
+        s.reference_stiffness / s.reference_length.powi(2),
+        s.reference_stiffness / s.reference_length,
+    );
+    let mut worst = [0.0f64; 3];
+    let mut largest: f64 = 0.0;
+    let out = rodnet::continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
+        for (j, per_member) in s.joints.iter().zip(&rec.joint_reactions) {
+            let mut sum = [0.0; 6];
+            for (&b, r) in j.bodies.iter().zip(per_member) {
+                let axis = st.body_frames[b].column(1);
+                let m = nalgebra::Vector3::new(r[3], r[4], r[5]);
+                worst[2] = worst[2].max(m.dot(&axis).abs() / ms);
+                for k in 0..6 {
+                    sum[k] += r[k];
+                }
+                largest = largest.max(r.iter().map(|v| v.abs()).fold(0.0, f64::max));
+            }
+            worst[0] = worst[0].max(sum[..3].iter().map(|v| v.abs() / fs).fold(0.0, f64::max));
+            worst[1] = worst[1].max(sum[3..].iter().map(|v| v.abs() / ms).fold(0.0, f64::max));
+        }
+        true
+    });
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    eprintln!("gridshell joints: largest reaction {largest:.3e}; worst |sum F|, |sum M|, |M . axis| {worst:?}");
+    assert!(largest > 1.0, "{largest}");
+    for w in worst {
+        assert!(w <= 1e-8, "{worst:?}");
     }
 }
 
