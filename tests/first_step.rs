@@ -4,7 +4,7 @@
 //! user's `imperfection` that replaces it.
 
 mod common;
-use common::{rejected_at, solve};
+use common::{order, rejected_at, solve};
 use rodnet::analytic::elastica::energy_for_shortening;
 
 /// Two straight rods of length 1 crossing at their midpoints, pin-jointed there
@@ -190,6 +190,28 @@ fn gridshell_joints_are_in_equilibrium_and_pins_pass_no_moment_about_their_axes(
     for w in worst {
         assert!(w <= 1e-8, "{worst:?}");
     }
+}
+
+/// The gridshell's apex (the centre node, where X2 and Y2 cross) converges:
+/// on 24, 48 and 96 edges per rod the observed order of its height is at
+/// least 1.7 (measured 3.7: 0.2854400356, 0.2854855839, 0.2854891939; 192
+/// edges give 0.2854889326, a change of 2.6e-7, about the Richardson estimate
+/// 3.6e-6/(2^3.7 - 1) = 3.1e-7 at 96). The torsion-locked ends are what
+/// decided it: holding the end edge's angle (at h/2 from the end) instead of
+/// the end node's gave orders 0.4 and 0.8.
+#[test]
+fn gridshell_apex_converges_at_order_two() {
+    let apex = |edges: usize| {
+        let r = solve(&gridshell(edges));
+        assert_eq!(r.status, "complete", "{edges}: {:?}", r.failure);
+        let x2 = &r.final_state.rods.iter().find(|x| x.name == "X2").unwrap().positions;
+        x2[edges / 2][2]
+    };
+    let h: Vec<f64> = [24, 48, 96].into_iter().map(apex).collect();
+    let o = order(h[1] - h[0], h[2] - h[1]);
+    let richardson = (h[2] - h[1]) / (2f64.powf(o) - 1.0);
+    eprintln!("gridshell apex {h:?}: observed order {o:.2}, Richardson error estimate at 96 edges {richardson:.1e}");
+    assert!(o >= 1.7, "order {o}: {h:?}");
 }
 
 /// `imperfection` replaces the rule: mode 1 with a negative amplitude buckles

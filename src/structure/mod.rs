@@ -13,6 +13,7 @@ pub mod constraints;
 pub mod dofs;
 pub mod state;
 pub mod symmetry;
+pub mod twist_lock;
 
 use crate::energy::model::Material;
 use crate::energy::term::EnergyTerm;
@@ -231,8 +232,11 @@ pub struct Structure {
     /// Newton solves on while the state stays symmetric (`symmetry`).
     pub symmetry: Option<Box<symmetry::SymmetryCell>>,
     /// Per edge: whether its reference frame stays at its initial frame (never transported:
-    /// the end edge of a `torsion_locked` support, whose material angle is held at 0).
+    /// the two last edges of a `torsion_locked` end, whose twist at the end node is held at 0).
     pub frozen_reference: Vec<bool>,
+    /// The end edges of the torsion-locked ends (a rigid rotation about their
+    /// tangent changes their held twist).
+    pub twist_locked: Vec<usize>,
     /// Energy terms added to the built structure ([`Structure::add_term`]),
     /// beyond its stencils and point loads.
     pub terms: Vec<Arc<dyn EnergyTerm>>,

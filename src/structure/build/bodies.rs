@@ -29,9 +29,19 @@ pub(super) struct Supports {
     /// stage that ramps it, if fixed.
     pub prescribed_mask: Vec<Option<(f64, usize)>>,
     pub info: Vec<SupportInfo>,
-    /// Edges whose twist is locked (`RotationBc::TorsionLocked`): material angle held, reference
-    /// frame frozen at the initial frame.
-    pub twist_locked: Vec<usize>,
+    /// The torsion-locked ends (`RotationBc::TorsionLocked`): the end edge keeps
+    /// its initial reference frame, and a half cell of twist joins it to the
+    /// end node's frame, whose twist is held (`structure::twist_lock`).
+    pub twist_locked: Vec<TwistLockSpec>,
+}
+
+/// A torsion-locked rod end: its end edge and its rod.
+#[derive(Clone, Debug)]
+pub(super) struct TwistLockSpec {
+    pub end_edge: usize,
+    pub rod: usize,
+    /// The rod's last end (else its first).
+    pub at_end: bool,
 }
 
 /// Phase 4a: the joints' bodies. A pin's body has its d2 along the pin's
@@ -206,12 +216,16 @@ pub(super) fn support_bodies(
                     }
                 )));
             }
-            let e = if k_end == 0 {
-                rod.edges[0]
-            } else {
-                *rod.edges.last().unwrap()
-            };
-            twist_locked.push(e);
+            let at_end = k_end != 0;
+            twist_locked.push(TwistLockSpec {
+                end_edge: if at_end {
+                    *rod.edges.last().unwrap()
+                } else {
+                    rod.edges[0]
+                },
+                rod: sp.rod,
+                at_end,
+            });
         }
         let body = match &attach_at[sp.rod][k_end] {
             // a node that is also a joint: the condition acts on the joint's body

@@ -264,12 +264,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
     let supports = bodies::support_bodies(net, &mut mesh, &mut b)?;
     let couples = bodies::couple_frames(net, &mesh, &mut b)?;
     let stencils = stencils::stencils(&mesh, &net.rods, &b.attach_at);
-    let u = unknowns::unknowns(
-        &mesh,
-        &b.bodies,
-        &supports.prescribed_mask,
-        &supports.twist_locked,
-    );
+    let u = unknowns::unknowns(&mesh, &b.bodies, &supports.prescribed_mask);
     let constraints = conditions::constraints(net, &mesh, &u.is_free, &supports);
     let loads = conditions::loads(net, &mesh)?;
 
@@ -316,7 +311,10 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         reference_length,
         reference_stiffness,
         symmetry: None,
-        frozen_reference: (0..n_edges).map(|e| twist_locked.contains(&e)).collect(),
+        frozen_reference: (0..n_edges)
+            .map(|e| twist_locked.iter().any(|t| t.end_edge == e))
+            .collect(),
+        twist_locked: twist_locked.iter().map(|t| t.end_edge).collect(),
         terms: vec![],
         stages: 1 + net
             .supports
@@ -345,6 +343,18 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
         if net.rods[rod].rest.unwrap_or(net.rest) == Rest::Initial {
             structure.stencils[i].rest = state.strains(&structure, i);
         }
+    }
+    // torsion-locked ends: the half cell of twist to the held end-node frame
+    for t in &twist_locked {
+        let e = t.end_edge;
+        structure.add_term(std::sync::Arc::new(
+            crate::structure::twist_lock::TwistLockCell::new(
+                structure.dofs.theta(e),
+                structure.materials[t.rod].clone(),
+                structure.edges[e].rest_length,
+                t.at_end,
+            ),
+        ));
     }
     check_rigid_modes(&structure, &state)?;
     super::symmetry::attach(&mut structure, &state);

@@ -71,7 +71,7 @@ pub fn check_rigid_modes(s: &Structure, st: &State) -> Result<(), BuildError> {
         // a torsion-locked edge: a rigid rotation w turns its material angle by w.t
         for &r in &group {
             for &e in &s.rods[r].edges {
-                if s.frozen_reference[e] {
+                if s.twist_locked.contains(&e) {
                     let ed = &s.edges[e];
                     let t = (st.x[ed.head] - st.x[ed.tail]).normalize();
                     rows.push([0.0, 0.0, 0.0, t[0], t[1], t[2]]);

@@ -22,7 +22,6 @@ pub(super) fn unknowns(
     mesh: &Mesh,
     bodies: &[Body],
     prescribed_mask: &[Option<(f64, usize)>],
-    twist_locked: &[usize],
 ) -> Unknowns {
     let (x, edges, out_rods) = (&mesh.x, &mesh.edges, &mesh.rods);
     let n_points = x.len();
@@ -62,10 +61,6 @@ pub(super) fn unknowns(
     }
     for (e, ed) in edges.iter().enumerate() {
         weight[dofs.theta(e)] = ed.rest_length / reference_length;
-    }
-    // a torsion-locked end edge: its material angle is held at its initial 0
-    for &e in twist_locked {
-        is_free[dofs.theta(e)] = false;
     }
     for (b, body) in bodies.iter().enumerate() {
         for k in 0..4 {
