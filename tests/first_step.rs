@@ -204,7 +204,13 @@ fn gridshell_apex_converges_at_order_two() {
     let apex = |edges: usize| {
         let r = solve(&gridshell(edges));
         assert_eq!(r.status, "complete", "{edges}: {:?}", r.failure);
-        let x2 = &r.final_state.rods.iter().find(|x| x.name == "X2").unwrap().positions;
+        let x2 = &r
+            .final_state
+            .rods
+            .iter()
+            .find(|x| x.name == "X2")
+            .unwrap()
+            .positions;
         x2[edges / 2][2]
     };
     let h: Vec<f64> = [24, 48, 96].into_iter().map(apex).collect();

@@ -74,6 +74,16 @@ fn dead_load_buckling_leaves_the_saddle_and_matches_the_elastica() {
     }
 }
 
+/// A hinged column (about_d2 ends, 64 edges) under a dead load ramped to
+/// 3 pi^2 B1/L^2 in 60 steps, `on_saddle: leave`.
+const HINGED_COLUMN: &str = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "about_d2"},
+              {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "about_d2"}],
+ "loads": [{"rod": "A", "end": "end", "force": [-29.608813203268074, 0, 0]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "solver": {"on_saddle": "leave"},
+ "mesh": {"edges": 64}, "continuation": {"steps": 60}}"#;
+
 /// `leave` never accepts a saddle. (1) Two straight rods crossing at their
 /// midpoints, pinned there, all four ends clamped, one end of each moved in by
 /// 0.2 in 20 steps (B2 = 1.3 B1, 32 edges each): the first step lands on a
@@ -109,14 +119,7 @@ fn leave_never_accepts_a_saddle() {
         let why = r.failure.as_deref().unwrap_or("");
         assert!(why.contains("`leave`: the state has"), "{why}");
     }
-    let scene = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
- "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "about_d2"},
-              {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "about_d2"}],
- "loads": [{"rod": "A", "end": "end", "force": [-29.608813203268074, 0, 0]}],
- "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
- "solver": {"on_saddle": "leave"},
- "mesh": {"edges": 64}, "continuation": {"steps": 60}}"#;
-    let r = solve(scene);
+    let r = solve(HINGED_COLUMN);
     assert_eq!(r.status, "complete", "{:?}", r.failure);
     for s in &r.steps {
         assert_eq!(
@@ -154,14 +157,7 @@ fn leave_never_accepts_a_saddle() {
 /// from the plain predictor; the issue's target is 8).
 #[test]
 fn a_hinged_column_follows_the_pinned_elastica() {
-    let scene = r#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1, 0, 0]}}}],
- "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "about_d2"},
-              {"rod": "A", "end": "end", "translation": ["y", "z"], "rotation": "about_d2"}],
- "loads": [{"rod": "A", "end": "end", "force": [-29.608813203268074, 0, 0]}],
- "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
- "solver": {"on_saddle": "leave"},
- "mesh": {"edges": 64}, "continuation": {"steps": 60}}"#;
-    let scene = rodnet::scene::parse(scene.as_bytes()).unwrap();
+    let scene = rodnet::scene::parse(HINGED_COLUMN.as_bytes()).unwrap();
     let pb = rodnet::driver::problem(&scene).unwrap();
     let mut sys = rodnet::evaluation::System::new(&pb.structure);
     let opts = rodnet::driver::options(&scene);
