@@ -153,8 +153,8 @@ fn leave_never_accepts_a_saddle() {
 /// within 0.5% of the applied one at every buckled step until the ends meet
 /// (Delta < L), every step stable. The first step after the escape (1.05
 /// P_cr) starts from the escaped state grown along the mode by the normal
-/// form's sqrt(mu_1/mu_0): at most 12 Newton iterations (measured 10; 48
-/// from the plain predictor; the target is 8).
+/// form's sqrt(mu_1/mu_0), its lengths restored with the amplitude held: it
+/// takes at most 8 Newton iterations (measured 7; 48 from the tangent).
 #[test]
 fn a_hinged_column_follows_the_pinned_elastica() {
     let scene = rodnet::scene::parse(HINGED_COLUMN.as_bytes()).unwrap();

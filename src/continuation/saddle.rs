@@ -70,6 +70,32 @@ fn restore(sys: &mut System, mut st: State) -> State {
     st
 }
 
+/// Restore the constraints as [`restore`] does, with the step kept
+/// orthogonal to `row` (a phase condition: the amplitude it measures stays).
+fn restore_keeping(sys: &mut System, mut st: State, row: &[f64]) -> State {
+    let n = sys.n_unknowns();
+    let border = crate::solver::newton::phase_border(&*sys, &[row.to_vec()]).expect("one row");
+    for _ in 0..2 {
+        let ev = sys.evaluate(&st, Derivatives::Hessian);
+        let mult = st.multipliers.clone();
+        let Some(vals) = factor_with_shift(sys, &ev, &mult, Mode::Descent, 0.0) else {
+            return st;
+        };
+        let mut rhs = vec![0.0; n];
+        rhs.extend(ev.constraints.iter().map(|c| -c.value));
+        let Some(sol) =
+            crate::solver::bordered::solve(sys.factorization(), &vals, &border, &rhs, &[0.0])
+        else {
+            return st;
+        };
+        if sol.x.iter().any(|v| !v.is_finite()) {
+            return st;
+        }
+        st = EquilibriumProblem::apply(&*sys, &st, &sol.x[..n]);
+    }
+    st
+}
+
 /// The total potential at a state.
 fn potential(sys: &System, st: &State) -> f64 {
     let ev = sys.evaluate(st, Derivatives::Energy);
@@ -184,6 +210,10 @@ pub(super) fn leave_saddle(
     })
 }
 
+/// The growth r = sqrt(mu_1/mu_0) of the amplitude below which the step after
+/// an escape predicts as usual: the escape was not near the bifurcation.
+const NEAR_ONSET: f64 = 2.0;
+
 /// The start of the first step after an escape from `saddle` (the state
 /// left) to `escaped` (where the descent ended), for the step to `target`.
 /// Past a symmetric (pitchfork) bifurcation the amplitude grows like
@@ -196,8 +226,10 @@ pub(super) fn leave_saddle(
 /// d = escaped - saddle, split as a v + w (a = v . D d), becomes
 /// r a v + r^2 w: the escaped state moves by (r - 1) a v + (r^2 - 1) w, with
 /// r = sqrt(mu_1/mu_0), mu_0 at the saddle and mu_1 on the same branch carried
-/// to `target` (Newton from its tangent). None when that branch cannot be
-/// followed or mu is not negative at both ends (the step then predicts as usual).
+/// to `target` (Newton from its tangent); the lengths of the grown shape are
+/// then restored by two projections that keep v . D dx = 0 (the amplitude).
+/// None when that branch cannot be followed, mu is not negative at both ends,
+/// or r < 2 (an escape far from the bifurcation): the step then predicts as usual.
 pub(super) fn after_escape(
     sys: &mut System,
     saddle: &State,
@@ -223,6 +255,11 @@ pub(super) fn after_escape(
         return None;
     }
     let r = (mu1 / mu0).sqrt();
+    // far past the bifurcation (the escape a jump to another branch, mu
+    // barely changing) the normal form says nothing: predict as usual
+    if r < NEAR_ONSET {
+        return None;
+    }
     let ev = sys.evaluate(saddle, Derivatives::Hessian);
     let v = sys.lowest_mode(&ev, &saddle.multipliers, mu0 - 1e-3 * mu0.abs())?;
     let (dq, _) = secant(s, saddle, escaped, 1.0);
@@ -242,7 +279,10 @@ pub(super) fn after_escape(
         .collect();
     let mut out = EquilibriumProblem::apply(&*sys, escaped, &dy);
     out.set_lambda(s, target);
-    Some(out)
+    // the grown shape's lengths are off at fourth order in a (1.9% for the
+    // hinged column at 1.05 P_cr): restore them, the amplitude held
+    let row: Vec<f64> = v.iter().zip(&sys.metric).map(|(x, w)| x * w).collect();
+    Some(restore_keeping(sys, out, &row))
 }
 
 /// Rule 4 from one candidate start: the escape if Newton's descent converges
