@@ -192,7 +192,7 @@ fn a_hinged_column_follows_the_pinned_elastica() {
     assert!(worst <= 5e-3, "{worst}");
     let (lambda, _, _, iterations, _) = after.expect("an escape");
     assert!(
-        (lambda - 0.35).abs() < 1e-9 && iterations <= 15,
+        (lambda - 0.35).abs() < 1e-9 && iterations <= 8,
         "{after:?}"
     );
 }
