@@ -191,8 +191,5 @@ fn a_hinged_column_follows_the_pinned_elastica() {
     assert!(buckled >= 10, "{buckled}");
     assert!(worst <= 5e-3, "{worst}");
     let (lambda, _, _, iterations, _) = after.expect("an escape");
-    assert!(
-        (lambda - 0.35).abs() < 1e-9 && iterations <= 8,
-        "{after:?}"
-    );
+    assert!((lambda - 0.35).abs() < 1e-9 && iterations <= 8, "{after:?}");
 }
