@@ -43,6 +43,11 @@ pub enum Command {
         /// Also solve with twice the mesh and extrapolate the force.
         #[arg(long)]
         richardson: bool,
+        /// Also write the K lowest load factors of the linear buckling analysis
+        /// at the initial equilibrium (results.json `buckling`; the
+        /// continuation, not this linear estimate, decides).
+        #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=64))]
+        buckling: Option<u32>,
     },
     /// Reproduce the paper's figures from the shipped scenes.
     Reproduce {
@@ -150,6 +155,7 @@ pub fn run_scene(
     quiet: bool,
     states: bool,
     richardson: bool,
+    buckling: Option<u32>,
 ) -> i32 {
     let scene = match crate::scene::load(scene_path) {
         Ok(s) => s,
@@ -200,6 +206,26 @@ pub fn run_scene(
             Err(e) => eprintln!("richardson: {e}"),
         }
     }
+    if let (Some(k), Ok(res)) = (buckling, r.as_mut()) {
+        match driver::linear_buckling(&scene, k as usize) {
+            Ok(factors) => {
+                if !quiet {
+                    let list: Vec<String> =
+                        factors.iter().map(|f| format!("{:.6}", f.factor)).collect();
+                    eprintln!(
+                        "linear buckling: load factors {} (the linearized estimate; the path decides)",
+                        list.join(", ")
+                    );
+                }
+                res.buckling = factors;
+                if let Err(e) = crate::results::write_atomic(&out.join("results.json"), res) {
+                    eprintln!("{}: {e}", out.display());
+                    return EXIT_OTHER;
+                }
+            }
+            Err(e) => eprintln!("linear buckling: {e}"),
+        }
+    }
     if let (Ok(res), false) = (&r, quiet) {
         if let Some(w) = res.warnings.first() {
             let steps: std::collections::BTreeSet<usize> =
@@ -248,6 +274,7 @@ pub fn main_with(cli: Cli) -> i32 {
             quiet,
             states,
             richardson,
+            buckling,
         } => {
             if let Some(n) = threads {
                 if n == 0 {
@@ -262,7 +289,7 @@ pub fn main_with(cli: Cli) -> i32 {
             let _ = ctrlc::set_handler(|| {
                 driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
             });
-            run_scene(&scene, &out, quiet, states, richardson)
+            run_scene(&scene, &out, quiet, states, richardson, buckling)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
             driver::problem(&s)

@@ -6,7 +6,7 @@ use crate::evaluation::System;
 use crate::results::{self, Drive, Results, Statistics, StepOut};
 use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SolverDef, Steps, SymmetryDef};
 use crate::scene::{Scene, SceneError};
-use crate::solver::NewtonOptions;
+use crate::solver::{Mode, NewtonOptions};
 use crate::structure::{State, Structure};
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -155,6 +155,7 @@ pub fn solve_problem(
             ..Default::default()
         },
         warnings: vec![],
+        buckling: vec![],
     };
     let thickness = rod_thickness(scene, s.rods.len());
     let mut file = match out {
@@ -249,6 +250,32 @@ fn rod_thickness(scene: &Scene, n: usize) -> Vec<Option<f64>> {
             vec![t; n]
         }
     }
+}
+
+/// The linear buckling analysis of a scene (`rodnet run --buckling K`): its
+/// initial state brought to equilibrium at lambda = 0 (Newton), then the
+/// `count` lowest load factors of `continuation::linear_buckling`.
+pub fn linear_buckling(
+    scene: &Scene,
+    count: usize,
+) -> Result<Vec<crate::results::BucklingOut>, String> {
+    let pb = problem(scene).map_err(|e| e.to_string())?;
+    let mut sys = System::new(&pb.structure);
+    let opts = options(scene);
+    let (st, rep) = sys.solve(pb.state.clone(), &opts.newton, Mode::Equilibrium);
+    if !rep.converged {
+        return Err("the initial state does not reach equilibrium at lambda = 0".into());
+    }
+    let factors = continuation::linear_buckling::linear_buckling(&mut sys, &st, count)
+        .map_err(|e| e.to_string())?;
+    Ok(factors
+        .iter()
+        .enumerate()
+        .map(|(i, f)| crate::results::BucklingOut {
+            factor: f.factor,
+            mode: i + 1,
+        })
+        .collect())
 }
 
 /// The scene with every mesh size doubled (Richardson extrapolation), or why not.

@@ -40,6 +40,19 @@ pub struct Results {
     /// (no contact is modelled: they pass through each other).
     #[serde(default)]
     pub warnings: Vec<Warning>,
+    /// With `--buckling K`: the K lowest load factors of the linearized
+    /// problem at the initial equilibrium (`continuation::linear_buckling`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub buckling: Vec<BucklingOut>,
+}
+
+/// One load factor of the linear buckling analysis (results.json `buckling[]`).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct BucklingOut {
+    /// The critical load over the scene's load at lambda = 1 (the linearized estimate).
+    pub factor: f64,
+    /// Its rank, 1 the lowest.
+    pub mode: usize,
 }
 
 /// A warning about one accepted step: two rods (or one rod with itself) closer than the

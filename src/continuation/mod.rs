@@ -40,6 +40,7 @@
 //! descent from the same predictor (a branch of stable states may end at a
 //! bifurcation).
 
+pub mod linear_buckling;
 mod onset;
 mod predictor;
 mod record;

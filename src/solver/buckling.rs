@@ -302,11 +302,26 @@ pub fn buckling_modes<P: EquilibriumProblem>(
     count: usize,
     reference: &[Vec<f64>],
 ) -> Vec<BucklingMode> {
-    let n = p.n_unknowns();
-    let m = p.n_constraints();
     let Some((kvals, _)) = factor_regularized(p, ev, mult) else {
         return Vec::new();
     };
+    buckling_modes_factored(p, &kvals, g, count, reference)
+}
+
+/// [`buckling_modes`] with K already factored at `kvals` (the KKT values the
+/// factorization holds): with the compliance of the rate problem, or plain
+/// where K is regular on ker A (`continuation::linear_buckling`: the
+/// compliance's stiffness 1/eps grows like N^3 and its round-off spoils the
+/// solves on fine meshes).
+pub fn buckling_modes_factored<P: EquilibriumProblem>(
+    p: &mut P,
+    kvals: &[f64],
+    g: &[f64],
+    count: usize,
+    reference: &[Vec<f64>],
+) -> Vec<BucklingMode> {
+    let n = p.n_unknowns();
+    let m = p.n_constraints();
     let metric = p.metric().to_vec();
     let block = (count + 4).min(n);
     // fixed, independent start vectors (no random numbers)
@@ -326,7 +341,7 @@ pub fn buckling_modes<P: EquilibriumProblem>(
             .map(|v| {
                 let mut rhs: Vec<f64> = primal_product(p, g, v).iter().map(|x| -x).collect();
                 rhs.resize(n + m, 0.0);
-                let mut w = p.factorization().solve(&kvals, &rhs);
+                let mut w = p.factorization().solve(kvals, &rhs);
                 w.truncate(n);
                 w
             })
@@ -339,7 +354,7 @@ pub fn buckling_modes<P: EquilibriumProblem>(
         if b == 0 {
             return Vec::new();
         }
-        let kw: Vec<Vec<f64>> = ws.iter().map(|w| primal_product(p, &kvals, w)).collect();
+        let kw: Vec<Vec<f64>> = ws.iter().map(|w| primal_product(p, kvals, w)).collect();
         let gw: Vec<Vec<f64>> = ws.iter().map(|w| primal_product(p, g, w)).collect();
         let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
         let kr = DMatrix::from_fn(b, b, |i, j| {
