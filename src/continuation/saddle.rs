@@ -28,8 +28,9 @@ use super::predictor::secant;
 use super::ContinuationOptions;
 use crate::evaluation::Derivatives;
 use crate::evaluation::System;
+use crate::solver::bordered;
 use crate::solver::buckling::reference_sign;
-use crate::solver::newton::factor_with_shift;
+use crate::solver::newton::{factor_with_shift, phase_border};
 use crate::solver::{EquilibriumProblem, Mode};
 use crate::structure::State;
 
@@ -51,8 +52,16 @@ pub(super) struct Escape {
 
 /// Restore the constraints at `st`: two Newton projections dx = argmin
 /// 1/2 dx^T K dx subject to A dx = -c (K the descent-shifted KKT block).
-fn restore(sys: &mut System, mut st: State) -> State {
+fn restore(sys: &mut System, st: State) -> State {
+    restore_keeping(sys, st, &[])
+}
+
+/// Restore the constraints as [`restore`] does, with each step kept
+/// orthogonal to the `rows` (phase conditions: the amplitudes they measure
+/// stay; `newton::phase_border`); none: the plain projections.
+fn restore_keeping(sys: &mut System, mut st: State, rows: &[Vec<f64>]) -> State {
     let n = sys.n_unknowns();
+    let border = phase_border(&*sys, rows);
     for _ in 0..2 {
         let ev = sys.evaluate(&st, Derivatives::Hessian);
         let mult = st.multipliers.clone();
@@ -61,37 +70,19 @@ fn restore(sys: &mut System, mut st: State) -> State {
         };
         let mut rhs = vec![0.0; n];
         rhs.extend(ev.constraints.iter().map(|c| -c.value));
-        let dz = sys.factorization().solve(&vals, &rhs);
+        let dz = match &border {
+            None => sys.factorization().solve(&vals, &rhs),
+            Some(b) => {
+                match bordered::solve(sys.factorization(), &vals, b, &rhs, &vec![0.0; rows.len()]) {
+                    Some(sol) => sol.x,
+                    None => return st,
+                }
+            }
+        };
         if dz.iter().any(|v| !v.is_finite()) {
             return st;
         }
         st = EquilibriumProblem::apply(&*sys, &st, &dz[..n]);
-    }
-    st
-}
-
-/// Restore the constraints as [`restore`] does, with the step kept
-/// orthogonal to `row` (a phase condition: the amplitude it measures stays).
-fn restore_keeping(sys: &mut System, mut st: State, row: &[f64]) -> State {
-    let n = sys.n_unknowns();
-    let border = crate::solver::newton::phase_border(&*sys, &[row.to_vec()]).expect("one row");
-    for _ in 0..2 {
-        let ev = sys.evaluate(&st, Derivatives::Hessian);
-        let mult = st.multipliers.clone();
-        let Some(vals) = factor_with_shift(sys, &ev, &mult, Mode::Descent, 0.0) else {
-            return st;
-        };
-        let mut rhs = vec![0.0; n];
-        rhs.extend(ev.constraints.iter().map(|c| -c.value));
-        let Some(sol) =
-            crate::solver::bordered::solve(sys.factorization(), &vals, &border, &rhs, &[0.0])
-        else {
-            return st;
-        };
-        if sol.x.iter().any(|v| !v.is_finite()) {
-            return st;
-        }
-        st = EquilibriumProblem::apply(&*sys, &st, &sol.x[..n]);
     }
     st
 }
@@ -282,7 +273,7 @@ pub(super) fn after_escape(
     // the grown shape's lengths are off at fourth order in a (1.9% for the
     // hinged column at 1.05 P_cr): restore them, the amplitude held
     let row: Vec<f64> = v.iter().zip(&sys.metric).map(|(x, w)| x * w).collect();
-    Some(restore_keeping(sys, out, &row))
+    Some(restore_keeping(sys, out, &[row]))
 }
 
 /// Rule 4 from one candidate start: the escape if Newton's descent converges
