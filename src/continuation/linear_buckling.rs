@@ -57,21 +57,28 @@ pub fn linear_buckling(
     let n = sys.n_unknowns();
     // prescribed moves rate the constraints: the rate problem may be
     // inconsistent (`buckling::rate` tells); loads alone never make it so
-    let dz = if drhs[n..].iter().any(|v| *v != 0.0) {
+    let rated = if drhs[n..].iter().any(|v| *v != 0.0) {
         let rate = buckling::rate(sys, &ev, &st.multipliers, &drhs)
             .ok_or(LinearBucklingError::Singular)?;
         if rate.self_stress.is_some() {
             return Err(LinearBucklingError::Inconsistent);
         }
-        rate.dz
+        Some(rate.dz)
     } else {
-        let vals = factor_with_shift(sys, &ev, &st.multipliers, Mode::Equilibrium, 0.0)
-            .ok_or(LinearBucklingError::Singular)?;
-        let dz = sys.factorization().solve(&vals, &drhs);
-        if dz.iter().any(|v| !v.is_finite()) {
-            return Err(LinearBucklingError::Singular);
+        None
+    };
+    // K, factored once: the rate under loads and the pencil's solves use it
+    let kvals = factor_with_shift(sys, &ev, &st.multipliers, Mode::Equilibrium, 0.0)
+        .ok_or(LinearBucklingError::Singular)?;
+    let dz = match rated {
+        Some(dz) => dz,
+        None => {
+            let dz = sys.factorization().solve(&kvals, &drhs);
+            if dz.iter().any(|v| !v.is_finite()) {
+                return Err(LinearBucklingError::Singular);
+            }
+            dz
         }
-        dz
     };
     // G = dK/dlambda: the multipliers' part sum dmu_j Hess c_j exactly (it is
     // linear in them), the positions' and angles' part by a difference of the
@@ -83,8 +90,6 @@ pub fn linear_buckling(
     let moved = buckling::path_pencil(&*sys, st, &primal);
     let multipliers = buckling::multiplier_pencil(&*sys, &ev, &st.multipliers, &dz[n..]);
     let g: Vec<f64> = moved.iter().zip(&multipliers).map(|(a, b)| a + b).collect();
-    let kvals = factor_with_shift(sys, &ev, &st.multipliers, Mode::Equilibrium, 0.0)
-        .ok_or(LinearBucklingError::Singular)?;
     let reference = reference_fields(sys.s);
     let modes = buckling::buckling_modes_factored(sys, &kvals, &g, count, &reference);
     Ok(modes

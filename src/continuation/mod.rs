@@ -36,9 +36,10 @@
 //!
 //! Zero modes of the reduced Hessian at the last converged state are removed
 //! from every predictor and held by phase conditions in the corrector
-//! (`zero_modes`): continuation does not drift along them. With `leave`, a step on which Newton fails is retried by
-//! descent from the same predictor (a branch of stable states may end at a
-//! bifurcation).
+//! (`zero_modes`): continuation does not drift along them.
+//!
+//! With `leave`, a step on which Newton fails is retried by descent from the
+//! same predictor (a branch of stable states may end at a bifurcation).
 
 pub mod linear_buckling;
 mod onset;
@@ -333,7 +334,7 @@ pub fn run(
             } else {
                 None
             };
-            let phase = zero.phase_rows(sys);
+            let phase = zero.phase_rows().to_vec();
             let mut from_escape = false;
             // the predicted state, and the same without its zero-mode components
             let (mut raw, mut trial) = match seeded {
@@ -493,7 +494,7 @@ pub fn run(
             // the first step after an escape starts from the escape's mode, grown
             escaped = escape_from.map(|saddle| (saddle, sol.clone()));
             st = sol;
-            zero = zero_modes::ZeroModes::new(std::mem::take(&mut rec.zero_modes));
+            zero = zero_modes::ZeroModes::new(sys, std::mem::take(&mut rec.zero_modes));
             st_degenerate = steps::degenerate_cells(s, &st);
             steps.push(rec);
             if !on_step(&st, steps.last().unwrap(), &steps) {

@@ -104,6 +104,13 @@ pub(super) fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (V
     (dq, dm)
 }
 
+/// The increment from `from` to `to` on the unknowns (the full-DOF
+/// [`secant`] restricted to the free DOFs; rotations as body rotation vectors).
+pub(super) fn increment(s: &Structure, from: &State, to: &State) -> Vec<f64> {
+    let (dq, _) = secant(s, from, to, 1.0);
+    s.dofs.free.iter().map(|&f| dq[f]).collect()
+}
+
 /// The prescribed moves from `st` to `lambda` at one point.
 fn prescribed_move(s: &Structure, point: usize, dl: f64) -> nalgebra::Vector3<f64> {
     let mut v = nalgebra::Vector3::zeros();

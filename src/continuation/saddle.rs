@@ -24,13 +24,12 @@
 //! The escape reports which mode, sign and push it took and its iterations.
 
 use super::onset::{largest_displacement, reference_fields};
-use super::predictor::secant;
+use super::predictor::increment;
 use super::ContinuationOptions;
 use crate::evaluation::Derivatives;
 use crate::evaluation::System;
-use crate::solver::bordered;
-use crate::solver::buckling::reference_sign;
-use crate::solver::newton::{factor_with_shift, phase_border};
+use crate::solver::buckling::{dot_in, reference_sign};
+use crate::solver::newton::{factor_with_shift, newton_step, phase_border};
 use crate::solver::{EquilibriumProblem, Mode};
 use crate::structure::State;
 
@@ -70,15 +69,7 @@ fn restore_keeping(sys: &mut System, mut st: State, rows: &[Vec<f64>]) -> State 
         };
         let mut rhs = vec![0.0; n];
         rhs.extend(ev.constraints.iter().map(|c| -c.value));
-        let dz = match &border {
-            None => sys.factorization().solve(&vals, &rhs),
-            Some(b) => {
-                match bordered::solve(sys.factorization(), &vals, b, &rhs, &vec![0.0; rows.len()]) {
-                    Some(sol) => sol.x,
-                    None => return st,
-                }
-            }
-        };
+        let dz = newton_step(sys, &vals, &rhs, border.as_ref());
         if dz.iter().any(|v| !v.is_finite()) {
             return st;
         }
@@ -237,11 +228,10 @@ pub(super) fn after_escape(
     if !rep.converged {
         return None;
     }
-    let lowest = |sys: &mut System, st: &State| {
-        let ev = sys.evaluate(st, Derivatives::Hessian);
-        sys.min_eigenvalue(&ev, &st.multipliers)
-    };
-    let (mu0, mu1) = (lowest(sys, saddle)?, lowest(sys, &branch)?);
+    let ev = sys.evaluate(saddle, Derivatives::Hessian);
+    let mu0 = sys.min_eigenvalue(&ev, &saddle.multipliers)?;
+    let ev1 = sys.evaluate(&branch, Derivatives::Hessian);
+    let mu1 = sys.min_eigenvalue(&ev1, &branch.multipliers)?;
     if !(mu0 < 0.0 && mu1 < 0.0) {
         return None;
     }
@@ -251,16 +241,9 @@ pub(super) fn after_escape(
     if r < NEAR_ONSET {
         return None;
     }
-    let ev = sys.evaluate(saddle, Derivatives::Hessian);
     let v = sys.lowest_mode(&ev, &saddle.multipliers, mu0 - 1e-3 * mu0.abs())?;
-    let (dq, _) = secant(s, saddle, escaped, 1.0);
-    let d: Vec<f64> = s.dofs.free.iter().map(|&f| dq[f]).collect();
-    let a: f64 = v
-        .iter()
-        .zip(&d)
-        .zip(&sys.metric)
-        .map(|((x, y), w)| x * y * w)
-        .sum();
+    let d = increment(s, saddle, escaped);
+    let a = dot_in(&sys.metric, &v, &d);
     // the mode's part grows with the amplitude, the rest (the centre
     // manifold's graph: the end shortening, the axial strain) with its square
     let dy: Vec<f64> = v

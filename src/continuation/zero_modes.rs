@@ -26,16 +26,20 @@
 //! last one by an increment the rows do not see (to first order in the
 //! rotations). Their number is reported as before (`zero_eigenvalues`).
 
-use super::predictor::secant;
+use super::predictor::increment;
 use crate::evaluation::{Derivatives, System};
 use crate::structure::{DofKind, State};
 use nalgebra::{DMatrix, DVector};
 
 /// The zero modes of the reduced Hessian at a converged state: unknown-space,
-/// D-orthonormal (empty when it has none).
+/// D-orthonormal (empty when it has none), with their phase rows.
 #[derive(Clone, Debug, Default)]
 pub struct ZeroModes {
     modes: Vec<Vec<f64>>,
+    /// The phase rows b_i (module doc), one per mode.
+    rows: Vec<Vec<f64>>,
+    /// G_ij = b_i . t_j.
+    gram: DMatrix<f64>,
 }
 
 /// Below this smallest eigenvalue of the position rows' Gram matrix the
@@ -43,9 +47,45 @@ pub struct ZeroModes {
 const POSITION_SHARE: f64 = 1e-2;
 
 impl ZeroModes {
-    /// The modes computed for a step's record (`StepRecord::zero_modes`).
-    pub fn new(modes: Vec<Vec<f64>>) -> Self {
-        ZeroModes { modes }
+    /// The modes computed for a step's record (`StepRecord::zero_modes`), with
+    /// their phase rows: D t_i on the positions, or D t_i when the modes barely
+    /// move the nodes (module doc).
+    pub fn new(sys: &System, modes: Vec<Vec<f64>>) -> Self {
+        if modes.is_empty() {
+            return Self::default();
+        }
+        let d = &sys.s.dofs;
+        let position: Vec<bool> = d
+            .free
+            .iter()
+            .map(|&f| d.kind(f) == DofKind::Position)
+            .collect();
+        let rows = |all: bool| -> Vec<Vec<f64>> {
+            modes
+                .iter()
+                .map(|t| {
+                    t.iter()
+                        .zip(&sys.metric)
+                        .zip(&position)
+                        .map(|((a, w), &p)| if all || p { a * w } else { 0.0 })
+                        .collect()
+                })
+                .collect()
+        };
+        let gram_of = |rows: &[Vec<f64>]| {
+            let k = modes.len();
+            DMatrix::from_fn(k, k, |i, j| dot(&rows[i], &modes[j]))
+        };
+        let on_positions = rows(false);
+        let gram = gram_of(&on_positions);
+        let (rows, gram) = if gram.symmetric_eigenvalues().min() >= POSITION_SHARE {
+            (on_positions, gram)
+        } else {
+            let all = rows(true);
+            let gram = gram_of(&all);
+            (all, gram)
+        };
+        ZeroModes { modes, rows, gram }
     }
 
     /// The zero modes at `st`: its inertia in the zero band widened by its
@@ -58,7 +98,8 @@ impl ZeroModes {
         if zero == 0 {
             return Self::default();
         }
-        Self::new(sys.zero_modes(&ev, &st.multipliers, band, zero))
+        let modes = sys.zero_modes(&ev, &st.multipliers, band, zero);
+        Self::new(sys, modes)
     }
 
     /// The modes, unknown-space, D-orthonormal.
@@ -66,52 +107,16 @@ impl ZeroModes {
         &self.modes
     }
 
-    /// The phase rows b_i of the corrector (`NewtonOptions::phase`): D t_i on
-    /// the positions, or D t_i when the modes barely move the nodes (module doc).
-    pub fn phase_rows(&self, sys: &System) -> Vec<Vec<f64>> {
-        if self.modes.is_empty() {
-            return Vec::new();
-        }
-        let d = &sys.s.dofs;
-        let position: Vec<bool> = d
-            .free
-            .iter()
-            .map(|&f| d.kind(f) == DofKind::Position)
-            .collect();
-        let rows = |all: bool| -> Vec<Vec<f64>> {
-            self.modes
-                .iter()
-                .map(|t| {
-                    t.iter()
-                        .zip(&sys.metric)
-                        .zip(&position)
-                        .map(|((a, w), &p)| if all || p { a * w } else { 0.0 })
-                        .collect()
-                })
-                .collect()
-        };
-        let on_positions = rows(false);
-        let gram = self.gram(&on_positions);
-        if gram.symmetric_eigenvalues().min() >= POSITION_SHARE {
-            on_positions
-        } else {
-            rows(true)
-        }
-    }
-
-    /// G_ij = b_i . t_j.
-    fn gram(&self, rows: &[Vec<f64>]) -> DMatrix<f64> {
-        let k = self.modes.len();
-        DMatrix::from_fn(k, k, |i, j| dot(&rows[i], &self.modes[j]))
+    /// The phase rows b_i of the corrector (`NewtonOptions::phase`).
+    pub fn phase_rows(&self) -> &[Vec<f64>] {
+        &self.rows
     }
 
     /// The phase rows' measures b_i . u of the increment u = trial - base on
-    /// the unknowns (the increment of `predictor::secant`, rotations as body
-    /// rotation vectors); zero on the slice the corrector keeps.
+    /// the unknowns (`predictor::increment`); zero on the slice the corrector keeps.
     pub fn components(&self, sys: &System, base: &State, trial: &State) -> Vec<f64> {
-        let (dq, _) = secant(sys.s, base, trial, 1.0);
-        let u: Vec<f64> = sys.s.dofs.free.iter().map(|&f| dq[f]).collect();
-        self.phase_rows(sys).iter().map(|b| dot(b, &u)).collect()
+        let u = increment(sys.s, base, trial);
+        self.rows.iter().map(|b| dot(b, &u)).collect()
     }
 
     /// The predicted state `trial` for the step from `base` moved along the
@@ -122,7 +127,7 @@ impl ZeroModes {
             return trial;
         }
         let c = DVector::from_vec(self.components(sys, base, &trial));
-        let Some(a) = self.gram(&self.phase_rows(sys)).lu().solve(&c) else {
+        let Some(a) = self.gram.clone().lu().solve(&c) else {
             return trial;
         };
         let mut back = vec![0.0; sys.n_unknowns()];

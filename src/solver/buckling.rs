@@ -259,7 +259,8 @@ pub fn primal_product<P: EquilibriumProblem>(p: &mut P, vals: &[f64], v: &[f64])
     out
 }
 
-fn dot_in(metric: &[f64], a: &[f64], b: &[f64]) -> f64 {
+/// a . D b, D the diagonal metric `metric`.
+pub fn dot_in(metric: &[f64], a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .zip(metric)

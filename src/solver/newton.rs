@@ -96,8 +96,10 @@ pub fn trial<P: EquilibriumProblem>(p: &P, st: &P::State, dz: &[f64], alpha: f64
 /// phase conditions the solution of the bordered system
 /// [[J, B], [B^T, 0]] [dz; y] = [rhs; 0], B = [b_i; 0] (`bordered`): the step
 /// with b_i . dy = 0, the border's multipliers y absorbing the component of
-/// rhs along the near-null directions. None when the bordered system is singular.
-fn newton_step<P: EquilibriumProblem>(
+/// rhs along the near-null directions. A non-finite vector when the bordered
+/// system is singular. (Newton's steps, the tangent predictor and the
+/// saddle's constraint restoration all solve through it.)
+pub fn newton_step<P: EquilibriumProblem>(
     p: &mut P,
     vals: &[f64],
     rhs: &[f64],

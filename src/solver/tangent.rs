@@ -2,10 +2,9 @@
 //! equations F(z, lambda) = 0: dz/dlambda = -J^-1 dF/dlambda = J^-1 d(rhs)/dlambda,
 //! J the KKT matrix at the current solution.
 
-use super::bordered;
 use super::buckling::rhs_rate;
 use super::inertia::inertia;
-use super::newton::{factor_with_shift, phase_border, trial, Mode};
+use super::newton::{factor_with_shift, newton_step, phase_border, trial, Mode};
 use super::problem::{Derivatives, EquilibriumProblem};
 
 /// Tangent predictor from `st` to `target`: dz/dlambda = J^-1 d(rhs)/dlambda at
@@ -37,10 +36,8 @@ pub fn tangent_predictor<P: EquilibriumProblem>(
     }
     let vals = factor_with_shift(p, &ev0, &mult, Mode::Equilibrium, 0.0)?;
     let drhs = rhs_rate(p, st, dl);
-    let dz = match phase_border(p, phase) {
-        None => p.factorization().solve(&vals, &drhs),
-        Some(b) => bordered::solve(p.factorization(), &vals, &b, &drhs, &vec![0.0; phase.len()])?.x,
-    };
+    let border = phase_border(p, phase);
+    let dz = newton_step(p, &vals, &drhs, border.as_ref());
     if dz.iter().any(|v| !v.is_finite()) {
         return None;
     }
