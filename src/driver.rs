@@ -1,10 +1,15 @@
 //! Solving a scene end to end: build the structure, run the continuation,
 //! write results.json after every accepted step.
 
-use crate::continuation::{self, ContinuationOptions, Imperfection, Method, OnSaddle, Predictor};
+use crate::continuation::{
+    self, ContinuationOptions, CriticalMode, Imperfection, Method, OnSaddle, Predictor,
+};
 use crate::evaluation::System;
 use crate::results::{self, Drive, Results, Statistics, StepOut};
-use crate::scene::format::{MethodDef, OnSaddleDef, PredictorDef, SolverDef, Steps, SymmetryDef};
+use crate::scene::format::{
+    ContinuationMethodDef, CriticalPointsDef, MethodDef, OnSaddleDef, PredictorDef, SolverDef,
+    Steps, SymmetryDef,
+};
 use crate::scene::{Scene, SceneError};
 use crate::solver::{Mode, NewtonOptions};
 use crate::structure::{State, Structure};
@@ -64,12 +69,33 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
         Steps::Count(n) => vec![*n],
         Steps::PerStage(v) => v.clone(),
     };
+    let c = &scene.continuation;
+    let arclength = (c.method == Some(ContinuationMethodDef::Arclength)).then(|| {
+        continuation::ArclengthOptions {
+            first_step: 1.0 / counts[0] as f64,
+            min_step: c.min_step.unwrap_or(1e-6),
+            max_step: c.max_step.unwrap_or(0.1),
+            max_steps: c.max_steps.unwrap_or(2000),
+            target_iterations: c.target_iterations.unwrap_or(4),
+            lambda_min: c.lambda_min.unwrap_or(-0.5),
+            lambda_max: c.lambda_max.unwrap_or(1.0),
+        }
+    });
+    let critical = match (c.critical_points, &arclength) {
+        (Some(CriticalPointsDef::Off), _) => CriticalMode::Off,
+        (Some(CriticalPointsDef::Report), _) => CriticalMode::Report,
+        (Some(CriticalPointsDef::Locate), _) | (None, Some(_)) => CriticalMode::Locate,
+        (None, None) => CriticalMode::Report,
+    };
     ContinuationOptions {
         later_stages: counts[1..].to_vec(),
         imperfection: scene.imperfection.as_ref().map(|i| Imperfection {
             mode: i.mode,
             amplitude: i.amplitude,
         }),
+        arclength,
+        critical,
+        critical_tolerance: c.critical_tolerance.unwrap_or(1e-8),
         ..solver_options(&scene.solver, counts[0])
     }
 }
@@ -103,6 +129,9 @@ pub fn solver_options(sv: &SolverDef, steps: usize) -> ContinuationOptions {
             MethodDef::Lbfgs => Method::Lbfgs,
         },
         imperfection: None,
+        arclength: None,
+        critical: continuation::CriticalMode::Report,
+        critical_tolerance: 1e-8,
     }
 }
 

@@ -41,6 +41,8 @@
 //! With `leave`, a step on which Newton fails is retried by descent from the
 //! same predictor (a branch of stable states may end at a bifurcation).
 
+pub mod arclength;
+pub mod critical;
 pub mod linear_buckling;
 mod onset;
 mod predictor;
@@ -49,6 +51,8 @@ mod saddle;
 mod steps;
 pub mod zero_modes;
 
+pub use arclength::ArclengthOptions;
+pub use critical::{CriticalKind, CriticalMode, CriticalPoint, Located};
 pub use record::record;
 
 use crate::evaluation::System;
@@ -119,6 +123,12 @@ pub struct ContinuationOptions {
     /// The user's imperfection of the first step (scene `imperfection`),
     /// replacing the first-step rule (`onset`).
     pub imperfection: Option<Imperfection>,
+    /// Arc-length continuation instead of natural (`arclength`), with its options.
+    pub arclength: Option<ArclengthOptions>,
+    /// What is done where the count of negative eigenvalues changes between steps.
+    pub critical: CriticalMode,
+    /// The relative tolerance in lambda of a located critical point.
+    pub critical_tolerance: f64,
 }
 
 /// An imperfection added to the first step: a mode of the linear buckling
@@ -221,6 +231,8 @@ pub struct StepRecord {
     pub internal_forces: Vec<Vec<[f64; 3]>>,
     /// The saddle this step left (`on_saddle: leave`), None otherwise.
     pub left_saddle: Option<LeftSaddle>,
+    /// Arc-length continuation: the scaled arc length from the start.
+    pub arclength: Option<f64>,
     /// Wall-clock time of the step, all attempts and the record included, in seconds.
     pub seconds: f64,
 }
@@ -242,6 +254,22 @@ pub enum Failure {
     },
     /// The per-step observer asked to stop (SIGINT or SIGTERM in `rodnet run`).
     Interrupted,
+    /// Arc length: lambda left [lambda_min, lambda_max].
+    LeftRange {
+        /// The lambda reached (not recorded as a step).
+        lambda: f64,
+        /// The range's lower end.
+        lambda_min: f64,
+        /// The range's upper end.
+        lambda_max: f64,
+    },
+    /// Arc length: `max_steps` steps without reaching lambda = 1.
+    MaxSteps {
+        /// The limit.
+        steps: usize,
+        /// lambda at the last step.
+        lambda: f64,
+    },
 }
 
 impl std::fmt::Display for Failure {
@@ -257,6 +285,18 @@ impl std::fmt::Display for Failure {
                 "step to lambda = {target:.6} failed at the minimum step {step:.3e} ({consecutive} consecutive failures): {cause}"
             ),
             Self::Interrupted => write!(f, "interrupted"),
+            Self::LeftRange {
+                lambda,
+                lambda_min,
+                lambda_max,
+            } => write!(
+                f,
+                "lambda left [lambda_min, lambda_max] = [{lambda_min}, {lambda_max}] at lambda = {lambda:.6}"
+            ),
+            Self::MaxSteps { steps, lambda } => write!(
+                f,
+                "max_steps = {steps} steps taken without reaching lambda = 1 (at lambda = {lambda:.6})"
+            ),
         }
     }
 }
@@ -272,6 +312,9 @@ pub struct Outcome {
     pub state: State,
     /// Why the run stopped before lambda = 1; None if it reached 1.
     pub failure: Option<Failure>,
+    /// Where the count of negative eigenvalues changed between accepted steps
+    /// (bracketed, or located and classified: `ContinuationOptions::critical`).
+    pub critical_points: Vec<CriticalPoint>,
     /// Symbolic analyses of the KKT pattern over the run (the whole structure's
     /// and the symmetry cell's, one each when the pattern never changed).
     pub symbolic_factorizations: usize,
@@ -284,7 +327,11 @@ pub fn run(
     opts: &ContinuationOptions,
     mut on_step: impl FnMut(&State, &StepRecord, &[StepRecord]) -> bool,
 ) -> Outcome {
+    if let Some(arc) = &opts.arclength {
+        return arclength::run(sys, st, opts, arc, on_step);
+    }
     let s = sys.s;
+    let mut critical_points: Vec<CriticalPoint> = Vec::new();
     let mut prev: Option<State> = None;
     let mut prev2: Option<State> = None;
     let mut steps: Vec<StepRecord> = Vec::new();
@@ -302,6 +349,12 @@ pub fn run(
     // the zero modes of the current state: removed from each predictor, and
     // the corrector's phase conditions (`zero_modes`)
     let mut zero = zero_modes::ZeroModes::at(sys, &st);
+    // the count of negative eigenvalues at the current state (critical points)
+    let mut negative = if opts.critical == CriticalMode::Off {
+        0
+    } else {
+        critical_count(sys, &st)
+    };
     // the saddle last left and the escape's end, for the next step's start
     let mut escaped: Option<(State, State)> = None;
     // the regime count of the current state (kept, not recomputed per attempt)
@@ -487,6 +540,30 @@ pub fn run(
             // would extrapolate the sqrt growth linearly: the step after an
             // escape starts the branch afresh too)
             let jumped = rec.left_saddle.is_some() || descended || from_escape;
+            // a change of the count on the branch followed (with `leave`, the
+            // saddle's count, before the escape): a critical point between
+            if opts.critical != CriticalMode::Off && !descended && stage == 0 {
+                let (after, b) = match (&rec.left_saddle, &escape_from) {
+                    (Some(ls), Some(saddle)) => (ls.negative_eigenvalues, saddle),
+                    _ => (rec.negative_eigenvalues, &sol),
+                };
+                if after != negative {
+                    let located = (opts.critical == CriticalMode::Locate)
+                        .then(|| {
+                            critical::locate(sys, &critical::Segment::Natural, &st, b, &zero, opts)
+                        })
+                        .flatten();
+                    critical_points.push(CriticalPoint {
+                        step: steps.len(),
+                        lambda_before: st.lambda,
+                        lambda_after: b.lambda,
+                        negative_before: negative,
+                        negative_after: after,
+                        located,
+                    });
+                }
+            }
+            negative = rec.negative_eigenvalues;
             if !jumped {
                 prev2 = prev.take();
                 prev = Some(st.clone());
@@ -512,6 +589,15 @@ pub fn run(
         steps,
         state: st,
         failure,
+        critical_points,
         symbolic_factorizations: sys.symbolic_factorizations(),
     }
+}
+
+/// The count of negative eigenvalues at a state (the record's rule).
+pub(super) fn critical_count(sys: &mut System, st: &State) -> usize {
+    let ev = sys.evaluate(st, crate::evaluation::Derivatives::Hessian);
+    let r = sys.residual(&ev, &st.multipliers);
+    let band = sys.zero_band(&r);
+    sys.inertia_within(&ev, &st.multipliers, band).0
 }

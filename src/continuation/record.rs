@@ -57,6 +57,7 @@ pub fn record(
         joint_reactions: response::joint_reactions(s, st, &ev, &grads),
         internal_forces: response::internal_forces(s, st, &ev),
         left_saddle: None,
+        arclength: None,
         seconds: 0.0,
     }
 }

@@ -635,6 +635,88 @@ pub struct Continuation {
     /// Assemblies: final height.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub to_height: Option<f64>,
+    /// `natural` (default: lambda on the grid of `steps`) or `arclength` (lambda an unknown,
+    /// the path followed round folds; the first step is 1/steps of scaled arc length).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<ContinuationMethodDef>,
+    /// Arc length: the smallest step (default 1e-6), scaled arc length (positions over L,
+    /// angles in radians, lambda with weight 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_step: Option<f64>,
+    /// Arc length: the largest step (default 0.1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_step: Option<f64>,
+    /// Arc length: the most steps (default 2000).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<usize>,
+    /// Arc length: the Newton iterations per step the step adaptation aims at (default 4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_iterations: Option<usize>,
+    /// Arc length: the run stops when lambda falls below this (default -0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lambda_min: Option<f64>,
+    /// Arc length: ... or rises above this (default 1; the run ends at lambda = 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lambda_max: Option<f64>,
+    /// The quantity of diagrams: a displacement component of a point of a rod (default:
+    /// `force` where it is defined, else lambda).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measure: Option<MeasureDef>,
+    /// Where the count of negative eigenvalues changes between steps: `report` the bracket
+    /// (the default of natural continuation), `locate` and classify the point (the default of
+    /// arc length), or `off`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub critical_points: Option<CriticalPointsDef>,
+    /// The relative tolerance in lambda of a located critical point (default 1e-8).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub critical_tolerance: Option<f64>,
+}
+
+/// How lambda advances.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ContinuationMethodDef {
+    /// lambda on the grid k/steps (halved on failure).
+    #[default]
+    Natural,
+    /// Pseudo-arclength: lambda an unknown, through folds.
+    Arclength,
+}
+
+/// What is done at a change of the count of negative eigenvalues.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum CriticalPointsDef {
+    /// Record the bracket: the two steps' lambdas and counts.
+    Report,
+    /// Locate the point to `critical_tolerance` and classify it.
+    Locate,
+    /// Nothing.
+    Off,
+}
+
+/// A displacement component of a point of a rod (scene `continuation.measure`).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MeasureDef {
+    /// The rod's name.
+    pub rod: String,
+    /// The arc length of the point (0..the rod's length; interpolated between nodes).
+    pub s: f64,
+    /// `x`, `y` or `z`: the component of its displacement from the initial state.
+    pub component: ComponentDef,
+}
+
+/// A component along a world axis.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ComponentDef {
+    /// Along e1.
+    X,
+    /// Along e2.
+    Y,
+    /// Along e3.
+    Z,
 }
 
 fn default_steps() -> Steps {
@@ -691,6 +773,16 @@ impl Default for Continuation {
             steps: default_steps(),
             to_strain: None,
             to_height: None,
+            method: None,
+            min_step: None,
+            max_step: None,
+            max_steps: None,
+            target_iterations: None,
+            lambda_min: None,
+            lambda_max: None,
+            measure: None,
+            critical_points: None,
+            critical_tolerance: None,
         }
     }
 }

@@ -95,6 +95,7 @@ pub fn validate(s: &Scene) -> R {
             );
         }
     }
+    validate_path_following(s, stages)?;
     let sv = &s.solver;
     positive("solver.tolerance", sv.tolerance)?;
     if sv.max_iterations == 0 {
@@ -106,6 +107,107 @@ pub fn validate(s: &Scene) -> R {
         (Some(a), None) => validate_assembly(s, a),
         (None, Some(r)) => validate_rods(s, r),
     }
+}
+
+/// The keys of path following (`continuation.method` and the arc-length
+/// options, `measure`, `critical_points`): ranges, and what goes with arc length.
+fn validate_path_following(s: &Scene, stages: usize) -> R {
+    let c = &s.continuation;
+    let arclength = c.method == Some(ContinuationMethodDef::Arclength);
+    let arc_keys = [
+        ("min_step", c.min_step.is_some()),
+        ("max_step", c.max_step.is_some()),
+        ("max_steps", c.max_steps.is_some()),
+        ("target_iterations", c.target_iterations.is_some()),
+        ("lambda_min", c.lambda_min.is_some()),
+        ("lambda_max", c.lambda_max.is_some()),
+    ];
+    if !arclength {
+        if let Some((k, _)) = arc_keys.iter().find(|(_, given)| *given) {
+            return err(
+                format!("continuation.{k}"),
+                "is an option of `\"method\": \"arclength\"`",
+            );
+        }
+    }
+    let (min_step, max_step) = (c.min_step.unwrap_or(1e-6), c.max_step.unwrap_or(0.1));
+    positive("continuation.min_step", min_step)?;
+    positive("continuation.max_step", max_step)?;
+    if min_step > max_step {
+        return err(
+            "continuation.min_step",
+            format!("expected min_step <= max_step, got {min_step} > {max_step}"),
+        );
+    }
+    if c.max_steps == Some(0) || c.max_steps.is_some_and(|n| n > MAX_STEPS) {
+        return err(
+            "continuation.max_steps",
+            format!("expected 1..{MAX_STEPS}, got {}", c.max_steps.unwrap_or(0)),
+        );
+    }
+    if c.target_iterations == Some(0) {
+        return err("continuation.target_iterations", "expected at least 1");
+    }
+    let (lo, hi) = (c.lambda_min.unwrap_or(-0.5), c.lambda_max.unwrap_or(1.0));
+    finite("continuation.lambda_min", lo)?;
+    finite("continuation.lambda_max", hi)?;
+    if lo >= hi {
+        return err(
+            "continuation.lambda_min",
+            format!("expected lambda_min < lambda_max, got {lo} >= {hi}"),
+        );
+    }
+    if lo > 0.0 {
+        return err(
+            "continuation.lambda_min",
+            format!("the path starts at lambda = 0: expected lambda_min <= 0, got {lo}"),
+        );
+    }
+    if let Some(t) = c.critical_tolerance {
+        finite("continuation.critical_tolerance", t)?;
+        if !(t > 0.0 && t < 1.0) {
+            return err(
+                "continuation.critical_tolerance",
+                format!("expected a relative tolerance in (0, 1), got {t}"),
+            );
+        }
+    }
+    if let Some(m) = &c.measure {
+        finite("continuation.measure.s", m.s)?;
+        if m.s < 0.0 {
+            return err(
+                "continuation.measure.s",
+                format!("expected an arc length >= 0, got {}", m.s),
+            );
+        }
+    }
+    if arclength {
+        if s.solver.on_saddle == OnSaddleDef::Leave {
+            return err(
+                "solver.on_saddle",
+                "`\"method\": \"arclength\"` follows the path through unstable states: use `stay`",
+            );
+        }
+        if s.solver.method == MethodDef::Lbfgs {
+            return err(
+                "solver.method",
+                "`\"method\": \"arclength\"` needs Newton's bordered system: use `newton`",
+            );
+        }
+        if stages > 1 {
+            return err(
+                "continuation.method",
+                "arc length follows one load stage: a scene with stages takes `natural`",
+            );
+        }
+        if s.imperfection.is_some() {
+            return err(
+                "imperfection",
+                "an imperfection seeds natural continuation's first step: use `natural`",
+            );
+        }
+    }
+    Ok(())
 }
 
 /// A material definition at JSON path `at`: B1, B2, B3 given directly, or E

@@ -2,12 +2,18 @@
 //!
 //! ```text
 //!   [ J    B ] [x]   [f]
-//!   [ B^T  C ] [y] = [g],     B: dim x k dense, C: k x k symmetric,
+//!   [ R^T  C ] [y] = [g],     B, R: dim x k dense, C: k x k,
 //! ```
 //!
-//! solved by block elimination with J's factorization: X = J^-1 B (k solves),
-//! w = J^-1 f, the Schur complement S = C - B^T X, y = S^-1 (g - B^T w),
-//! x = w - X y. This is how arc-length continuation (lambda as an unknown,
+//! R = B and C symmetric for a symmetric border (phase conditions), R != B for
+//! arc length (the column is the load rate, the row the tangent). Solved by
+//! block elimination with J's factorization: X = J^-1 B (k solves),
+//! w = J^-1 f, the Schur complement S = C - R^T X, y = S^-1 (g - R^T w),
+//! x = w - X y. Near a fold J is nearly singular while the bordered matrix is
+//! not: X and w are then large along J's null vector and the elimination
+//! loses digits, which [`solve_refined`] recovers by iterative refinement on
+//! the whole bordered residual (Govaerts' BEC+k, SIAM J. Matrix Anal. Appl.
+//! 12, 1991). This is how arc-length continuation (lambda as an unknown,
 //! k = 1) or an extended system for critical points (a null vector, k = 1 or
 //! 2) uses a problem without changing its pattern. By Haynsworth's inertia
 //! additivity, the negative eigenvalues of the bordered matrix are J's
@@ -21,8 +27,17 @@ use nalgebra::{DMatrix, DVector};
 pub struct Border {
     /// The columns of B, each with one entry per row of J.
     pub columns: Vec<Vec<f64>>,
-    /// C, row-major k x k (symmetric).
+    /// The rows R^T, each with one entry per column of J; None for R = B.
+    pub rows: Option<Vec<Vec<f64>>>,
+    /// C, row-major k x k (symmetric when `rows` is None).
     pub corner: Vec<f64>,
+}
+
+impl Border {
+    /// The rows R^T of the border (B^T when it is symmetric).
+    pub fn rows(&self) -> &[Vec<f64>] {
+        self.rows.as_deref().unwrap_or(&self.columns)
+    }
 }
 
 /// The solution of a bordered system and the inertia of its Schur complement.
@@ -32,8 +47,11 @@ pub struct BorderedSolution {
     pub x: Vec<f64>,
     /// The border unknowns y (k values).
     pub y: Vec<f64>,
-    /// Negative eigenvalues of the Schur complement S = C - B^T J^-1 B.
+    /// Negative eigenvalues of the Schur complement S = C - B^T J^-1 B
+    /// (of its symmetric part for an unsymmetric border).
     pub schur_negative: usize,
+    /// The sign of det S (+1 or -1): sign det M = sign det J * sign det S.
+    pub schur_determinant_sign: f64,
 }
 
 /// Solve the bordered system with `fact` already factored at `vals` (J's
@@ -51,19 +69,25 @@ pub fn solve(
     let xs: Vec<Vec<f64>> = border.columns.iter().map(|b| fact.solve(vals, b)).collect();
     let w = fact.solve(vals, f);
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-    let s = DMatrix::from_fn(k, k, |i, j| {
-        border.corner[i * k + j]
-            - 0.5 * (dot(&border.columns[i], &xs[j]) + dot(&border.columns[j], &xs[i]))
+    let rows = border.rows();
+    let s = DMatrix::from_fn(k, k, |i, j| match border.rows {
+        None => {
+            border.corner[i * k + j]
+                - 0.5 * (dot(&border.columns[i], &xs[j]) + dot(&border.columns[j], &xs[i]))
+        }
+        Some(_) => border.corner[i * k + j] - dot(&rows[i], &xs[j]),
     });
-    let rhs = DVector::from_fn(k, |i, _| g[i] - dot(&border.columns[i], &w));
-    let y = s.clone().lu().solve(&rhs)?;
+    let rhs = DVector::from_fn(k, |i, _| g[i] - dot(&rows[i], &w));
+    let lu = s.clone().lu();
+    let schur_determinant_sign = lu.determinant().signum();
+    let y = lu.solve(&rhs)?;
     let mut x = w;
     for (j, xj) in xs.iter().enumerate() {
         for (a, b) in x.iter_mut().zip(xj) {
             *a -= b * y[j];
         }
     }
-    let schur_negative = s
+    let schur_negative = (s.clone() + s.transpose())
         .symmetric_eigenvalues()
         .iter()
         .filter(|&&e| e < 0.0)
@@ -73,7 +97,48 @@ pub fn solve(
         x,
         y,
         schur_negative,
+        schur_determinant_sign,
     })
+}
+
+/// [`solve`] followed by `rounds` steps of iterative refinement on the
+/// residual of the whole bordered system (J x + B y - f, R^T x + C y - g,
+/// with J's values `vals`), each one more block elimination with the same
+/// factorization: stable where J is nearly singular and M is not.
+pub fn solve_refined(
+    fact: &mut Factorization,
+    vals: &[f64],
+    border: &Border,
+    f: &[f64],
+    g: &[f64],
+    rounds: usize,
+) -> Option<BorderedSolution> {
+    let mut sol = solve(fact, vals, border, f, g)?;
+    let k = border.columns.len();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    for _ in 0..rounds {
+        let (jx, _) = fact.pattern.sym_matvec_with_abs(vals, &sol.x);
+        let mut rf: Vec<f64> = f.iter().zip(&jx).map(|(a, b)| a - b).collect();
+        for (col, yj) in border.columns.iter().zip(&sol.y) {
+            for (r, c) in rf.iter_mut().zip(col) {
+                *r -= c * yj;
+            }
+        }
+        let rg: Vec<f64> = (0..k)
+            .map(|i| {
+                g[i] - dot(&border.rows()[i], &sol.x)
+                    - (0..k).map(|j| border.corner[i * k + j] * sol.y[j]).sum::<f64>()
+            })
+            .collect();
+        let d = solve(fact, vals, border, &rf, &rg)?;
+        for (a, b) in sol.x.iter_mut().zip(&d.x) {
+            *a += b;
+        }
+        for (a, b) in sol.y.iter_mut().zip(&d.y) {
+            *a += b;
+        }
+    }
+    Some(sol)
 }
 
 #[cfg(test)]
@@ -113,6 +178,7 @@ mod tests {
             .collect();
         let border = Border {
             columns: columns.clone(),
+            rows: None,
             corner: vec![0.5, 0.2, 0.2, -0.8],
         };
         let f: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * i as f64).collect();

@@ -241,3 +241,68 @@ fn inverse_iteration<P: EquilibriumProblem>(
     }
     modes
 }
+
+/// The eigenvalue of the reduced Hessian nearest zero and its mode
+/// (unknown-space, unit D-norm), by inverse iteration without shift on the
+/// KKT matrix bordered by the phase rows `phase` (`newton::phase_border`):
+/// the directions those rows measure (persistent zero modes) are excluded,
+/// so their zero eigenvalues neither attract the iteration nor spoil it.
+/// Iterates until the mode changes by less than 1e-10 (at most 50 times);
+/// the eigenvalue is the estimate 1/(v . D z), z the solve of D v. Near a
+/// critical point the crossing eigenvalue is far nearer zero than the next,
+/// so two or three solves suffice. None if the matrix cannot be factored.
+pub fn nearest_eigenpair<P: EquilibriumProblem>(
+    p: &mut P,
+    ev: &P::Evaluation,
+    mult: &[f64],
+    phase: &[Vec<f64>],
+) -> Option<(f64, Vec<f64>)> {
+    use super::newton::{newton_step, phase_border};
+    let n = p.n_unknowns();
+    let m = p.n_constraints();
+    let rho = p.penalty();
+    let mut vals = None;
+    for sigma in [0.0, -1e-12, 1e-12] {
+        let v = p.kkt_values(ev, mult, sigma, rho);
+        if p.factorization().factor(&v).is_ok() {
+            vals = Some(v);
+            break;
+        }
+    }
+    let vals = vals?;
+    let border = phase_border(p, phase);
+    let metric = p.metric().to_vec();
+    let dot = |a: &[f64], b: &[f64]| -> f64 {
+        a.iter()
+            .zip(b)
+            .zip(&metric)
+            .map(|((x, y), d)| x * y * d)
+            .sum()
+    };
+    let mut v: Vec<f64> = (0..n)
+        .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin())
+        .collect();
+    let nv = dot(&v, &v).sqrt();
+    v.iter_mut().for_each(|x| *x /= nv);
+    let mut estimate = f64::NAN;
+    for _ in 0..50 {
+        let mut rhs: Vec<f64> = v.iter().zip(&metric).map(|(a, d)| a * d).collect();
+        rhs.extend(std::iter::repeat_n(0.0, m));
+        let mut z = newton_step(p, &vals, &rhs, border.as_ref());
+        z.truncate(n);
+        let nz = dot(&z, &z).sqrt();
+        if !(nz.is_finite() && nz > 0.0) || z.len() < n {
+            return None;
+        }
+        estimate = 1.0 / dot(&v, &z);
+        let next: Vec<f64> = z.iter().map(|a| a / nz).collect();
+        let d: Vec<f64> = next.iter().zip(&v).map(|(a, b)| a - b).collect();
+        let s: Vec<f64> = next.iter().zip(&v).map(|(a, b)| a + b).collect();
+        let change = dot(&d, &d).min(dot(&s, &s)).sqrt();
+        v = next;
+        if change < 1e-10 {
+            break;
+        }
+    }
+    estimate.is_finite().then_some((estimate, v))
+}

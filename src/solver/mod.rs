@@ -4,6 +4,7 @@
 //! Lagrangian. Nothing here knows rods: the rod structure is one
 //! implementation of the interface (`evaluation::System`).
 
+pub mod arclength;
 pub mod bordered;
 pub mod buckling;
 pub mod failure;

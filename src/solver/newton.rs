@@ -125,6 +125,7 @@ pub fn phase_border<P: EquilibriumProblem>(p: &P, phase: &[Vec<f64>]) -> Option<
     let m = p.n_constraints();
     let k = phase.len();
     Some(Border {
+        rows: None,
         columns: phase
             .iter()
             .map(|b| {

@@ -1,0 +1,221 @@
+//! Pseudo-arclength continuation (`continuation.method: "arclength"`): lambda
+//! is an unknown, closed by the arc-length equation in the scaled unknowns
+//! (`solver::arclength`: positions over L, angles in radians, lambda with
+//! weight [`LAMBDA_WEIGHT`]), so the path goes round folds (lambda may
+//! decrease).
+//!
+//! Each step predicts along the unit tangent at the last state (the bordered
+//! system [J, -d(rhs)/dlambda; tau_old^T W, w tau_old_lambda] v = [0; 1],
+//! oriented by <tau_new, tau_old> > 0), corrects on the hyperplane normal to
+//! it, and adapts the step to Newton's iterations: ds <- ds clamp(target /
+//! iterations, 1/2, 2) within [`ArclengthOptions::min_step`, `max_step`]; a
+//! failed corrector, or a step over which the tangent turns by more than 60
+//! degrees (the inner-product orientation would be fooled), halves ds down to
+//! `min_step`. The run ends at lambda = 1 (the step that crosses it is landed
+//! on 1 by Newton in lambda), after `max_steps` steps, or when lambda leaves
+//! [`lambda_min`, `lambda_max`] (incomplete, with the reason). Zero modes are
+//! held by phase conditions, as in natural continuation. Only `on_saddle:
+//! stay` is allowed (a saddle on the path is followed, not left).
+
+use super::critical::{self, CriticalMode, CriticalPoint, Segment};
+use super::zero_modes::ZeroModes;
+use super::{record, ContinuationOptions, Failure, Outcome, StepRecord};
+use crate::evaluation::System;
+use crate::solver::arclength::{self, Tangent};
+use crate::solver::{EquilibriumProblem, Mode, NewtonOptions, SolverFailure};
+use crate::structure::State;
+use std::time::Instant;
+
+pub use crate::solver::arclength::LAMBDA_WEIGHT;
+
+/// The options of arc-length continuation (scene `continuation`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArclengthOptions {
+    /// The first step's arc length (1/steps).
+    pub first_step: f64,
+    /// The smallest step (a failure there ends the run).
+    pub min_step: f64,
+    /// The largest step.
+    pub max_step: f64,
+    /// The most steps.
+    pub max_steps: usize,
+    /// Newton iterations the step adaptation aims at.
+    pub target_iterations: usize,
+    /// The run stops when lambda falls below this.
+    pub lambda_min: f64,
+    /// ... or rises above this (and ends at lambda = 1 when it crosses it upwards).
+    pub lambda_max: f64,
+}
+
+/// The cosine of the largest turn of the tangent accepted over one step (60 degrees).
+const MAX_TURN_COSINE: f64 = 0.5;
+
+/// Run arc-length continuation from `st` (module doc); `on_step` sees every
+/// accepted step and may stop the run.
+pub fn run(
+    sys: &mut System,
+    mut st: State,
+    opts: &ContinuationOptions,
+    arc: &ArclengthOptions,
+    mut on_step: impl FnMut(&State, &StepRecord, &[StepRecord]) -> bool,
+) -> Outcome {
+    let s = sys.s;
+    let mut steps: Vec<StepRecord> = Vec::new();
+    let mut critical_points: Vec<CriticalPoint> = Vec::new();
+    let mut failure = None;
+    let plain = NewtonOptions {
+        phase: Vec::new(),
+        ..opts.newton.clone()
+    };
+    let (sol, rep) = sys.solve(st.clone(), &plain, Mode::Equilibrium);
+    if rep.converged {
+        st = sol;
+    }
+    let start_record = record(sys, &st, opts, None);
+    let mut count = start_record.negative_eigenvalues;
+    let mut zero = ZeroModes::new(sys, start_record.zero_modes);
+    let dim = sys.n_unknowns() + sys.n_constraints();
+    let Some((mut tau, _)) =
+        arclength::tangent(sys, &st, &Tangent::along_lambda(dim), zero.phase_rows())
+    else {
+        return Outcome {
+            steps,
+            state: st,
+            failure: Some(Failure::StepFailed {
+                target: 0.0,
+                step: arc.first_step,
+                consecutive: 1,
+                cause: SolverFailure::Singular,
+            }),
+            critical_points,
+            symbolic_factorizations: sys.symbolic_factorizations(),
+        };
+    };
+    let mut ds = arc.first_step.clamp(arc.min_step, arc.max_step);
+    let mut arclength_so_far = 0.0;
+    let mut failures = 0usize;
+    while steps.len() < arc.max_steps {
+        let t0 = Instant::now();
+        let phase = zero.phase_rows().to_vec();
+        let newton = NewtonOptions {
+            phase: phase.clone(),
+            ..opts.newton.clone()
+        };
+        let mut predicted = st.clone();
+        predicted.set_lambda(s, st.lambda + ds * tau.lambda);
+        let predicted = crate::solver::newton::trial(&*sys, &predicted, &tau.z, ds);
+        let (mut sol, mut rep) = arclength::correct(sys, predicted.clone(), 0.0, &tau, &newton);
+        if !rep.converged && !phase.is_empty() {
+            (sol, rep) = arclength::correct(sys, predicted, 0.0, &tau, &plain);
+        }
+        let mut next = None;
+        if rep.converged {
+            let mut rec = record(sys, &sol, opts, rep.evaluation.take());
+            let next_zero = ZeroModes::new(sys, std::mem::take(&mut rec.zero_modes));
+            if let Some((t, _)) = arclength::tangent(sys, &sol, &tau, next_zero.phase_rows()) {
+                let turn = t.dot(&tau, &arclength::weights(&*sys));
+                if turn >= MAX_TURN_COSINE || ds <= arc.min_step * (1.0 + 1e-9) {
+                    next = Some((rec, next_zero, t));
+                }
+            }
+        }
+        let Some((mut rec, next_zero, next_tau)) = next else {
+            failures += 1;
+            if ds <= arc.min_step * (1.0 + 1e-9) {
+                failure = Some(Failure::StepFailed {
+                    target: st.lambda + ds * tau.lambda,
+                    step: ds,
+                    consecutive: failures,
+                    cause: rep.failure.clone().unwrap_or(SolverFailure::Singular),
+                });
+                break;
+            }
+            ds = (0.5 * ds).max(arc.min_step);
+            continue;
+        };
+        failures = 0;
+        // the step that crosses lambda = 1 upwards is landed on it by Newton in lambda
+        let crosses_target = st.lambda < 1.0 - 1e-12 && sol.lambda >= 1.0 - 1e-12;
+        if crosses_target {
+            let t = (1.0 - st.lambda) / (sol.lambda - st.lambda);
+            let (dq, dm) = super::predictor::secant(s, &st, &sol, t);
+            let mut start = st.apply(s, &dq);
+            for (m, d) in start.multipliers.iter_mut().zip(dm) {
+                *m += d;
+            }
+            start.set_lambda(s, 1.0);
+            let (landed, lrep) = sys.solve(start, &newton, Mode::Equilibrium);
+            if lrep.converged {
+                let step = ds * t;
+                sol = landed;
+                rec = record(sys, &sol, opts, None);
+                rec.zero_modes.clear();
+                rec.iterations = lrep.iterations;
+                rec.residual_history = lrep.residuals.clone();
+                arclength_so_far += step;
+            } else {
+                rec.iterations = rep.iterations;
+                rec.residual_history = rep.residuals.clone();
+                arclength_so_far += ds;
+            }
+        } else {
+            rec.iterations = rep.iterations;
+            rec.residual_history = rep.residuals.clone();
+            arclength_so_far += ds;
+        }
+        if sol.lambda < arc.lambda_min || sol.lambda > arc.lambda_max {
+            failure = Some(Failure::LeftRange {
+                lambda: sol.lambda,
+                lambda_min: arc.lambda_min,
+                lambda_max: arc.lambda_max,
+            });
+            break;
+        }
+        rec.arclength = Some(arclength_so_far);
+        rec.seconds = t0.elapsed().as_secs_f64();
+        if opts.critical != CriticalMode::Off && rec.negative_eigenvalues != count {
+            let located = (opts.critical == CriticalMode::Locate)
+                .then(|| {
+                    let seg = Segment::Arc { tangent: &tau, ds };
+                    critical::locate(sys, &seg, &st, &sol, &zero, opts)
+                })
+                .flatten();
+            critical_points.push(CriticalPoint {
+                step: steps.len(),
+                lambda_before: st.lambda,
+                lambda_after: sol.lambda,
+                negative_before: count,
+                negative_after: rec.negative_eigenvalues,
+                located,
+            });
+        }
+        count = rec.negative_eigenvalues;
+        let iterations = rec.iterations;
+        st = sol;
+        zero = next_zero;
+        tau = next_tau;
+        steps.push(rec);
+        if !on_step(&st, steps.last().unwrap(), &steps) {
+            failure = Some(Failure::Interrupted);
+            break;
+        }
+        if crosses_target {
+            break;
+        }
+        let factor = (arc.target_iterations as f64 / iterations.max(1) as f64).clamp(0.5, 2.0);
+        ds = (ds * factor).clamp(arc.min_step, arc.max_step);
+    }
+    if failure.is_none() && (st.lambda - 1.0).abs() > 1e-12 {
+        failure = Some(Failure::MaxSteps {
+            steps: arc.max_steps,
+            lambda: st.lambda,
+        });
+    }
+    Outcome {
+        steps,
+        state: st,
+        failure,
+        critical_points,
+        symbolic_factorizations: sys.symbolic_factorizations(),
+    }
+}

@@ -1,0 +1,308 @@
+//! Critical points between two accepted steps: where the count of negative
+//! eigenvalues of the reduced Hessian changes, the point where an eigenvalue
+//! crosses zero, located and classified.
+//!
+//! **Location.** The segment of the path between the steps a and b is
+//! parametrized by sigma in [0, sigma_b]: lambda - lambda_a for natural
+//! continuation, the arc length along a's tangent (the same hyperplanes as
+//! the step's corrector) for arc length. The test function f(sigma) is the
+//! eigenvalue of the reduced Hessian nearest zero at the solved state, from
+//! inverse iteration without shift on the KKT matrix bordered by a's phase
+//! rows (`solver::inertia::nearest_eigenpair`): persistent zero modes (a
+//! ring's rotation about its clamp, the bending plane of an isotropic rod)
+//! are excluded from it, as they are from the count (they lie in the zero
+//! band). f changes sign across the bracket; the Illinois variant of regula
+//! falsi keeps the bracket and converges superlinearly where f is smooth (in
+//! one step where it is linear, as on the straight column's path). It stops
+//! when two successive points differ in lambda by at most `tolerance`
+//! relative (and in sigma by at most 1e-3 of the bracket, since at a fold
+//! lambda is flat in sigma). Where f has the same sign at both ends (two
+//! eigenvalues crossed, or a crossing undone), the bracket is bisected on
+//! the inertia instead.
+//!
+//! **Classification.** With phi the null vector (unit in D) and g =
+//! d(rhs)/dlambda on the unknowns at the point, the load cosine
+//! a = (g . phi)/(|g|_(D^-1) |phi|_D) measures whether the load does work on
+//! the mode: |a| > [`FOLD_COSINE`] is a fold (limit point: dlambda/ds changes
+//! sign there), else a bifurcation (the mode is orthogonal to the load, as
+//! every symmetric buckling). Where f jumps through zero without crossing it
+//! (the Sadowsky kink |kappa1| = |Omega|, a C^1 energy), the bracket shrinks
+//! onto the jump while |f| stays of the order of the jump: |f| at the final
+//! point above [`SMOOTH_RESIDUE`] of its values at the steps makes it
+//! `nonsmooth`. The multiplicity is the number of eigenvalues within
+//! +-1e-3 min(|f_a|, |f_b|) at the point (two inertia counts), less the
+//! persistent zero modes.
+
+use super::predictor::{increment, secant};
+use super::zero_modes::ZeroModes;
+use super::{critical_count as count, ContinuationOptions, StepRecord};
+use crate::evaluation::{Derivatives, System};
+use crate::solver::arclength::{self, Tangent, LAMBDA_WEIGHT};
+use crate::solver::buckling::rhs_rate;
+use crate::solver::inertia::nearest_eigenpair;
+use crate::solver::{EquilibriumProblem, Mode, NewtonOptions};
+use crate::structure::State;
+
+/// The load cosine above which a critical point is a fold.
+pub const FOLD_COSINE: f64 = 1e-3;
+
+/// |f| at the located point, relative to max(|f_a|, |f_b|), above which the
+/// crossing is a jump (nonsmooth).
+pub const SMOOTH_RESIDUE: f64 = 1e-4;
+
+/// What is done where the count of negative eigenvalues changes (scene
+/// `continuation.critical_points`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CriticalMode {
+    /// Nothing.
+    Off,
+    /// Record the bracket (the two steps' lambdas and counts), no extra solves.
+    Report,
+    /// Locate the crossing and classify it.
+    Locate,
+}
+
+/// The kind of a located critical point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CriticalKind {
+    /// A limit point of the load: the null vector does work with the load.
+    Fold,
+    /// A bifurcation: the null vector is orthogonal to the load rate.
+    Bifurcation,
+    /// The eigenvalue jumps through zero (a kink of the energy density).
+    Nonsmooth,
+}
+
+/// A critical point located on the segment between two steps.
+#[derive(Clone, Debug)]
+pub struct Located {
+    /// lambda at the point.
+    pub lambda: f64,
+    /// Its kind.
+    pub kind: CriticalKind,
+    /// Eigenvalues within the slice at the point, persistent zero modes excluded.
+    pub multiplicity: usize,
+    /// The test function there: the eigenvalue nearest zero (units B/L, metric D).
+    pub eigenvalue: f64,
+    /// The load cosine a (module doc).
+    pub load_cosine: f64,
+    /// The null vector phi on the unknowns (unit in D).
+    pub null_vector: Vec<f64>,
+    /// The state at the point.
+    pub state: State,
+    /// Its record (force, reactions, ...).
+    pub record: StepRecord,
+    /// Numeric factorizations spent locating it (the record's excluded).
+    pub factorizations: usize,
+    /// Solves of the path (points of the test function) used.
+    pub evaluations: usize,
+}
+
+/// A change of the count between two accepted steps (results.json `critical_points[]`).
+#[derive(Clone, Debug)]
+pub struct CriticalPoint {
+    /// The index (from 0) in `steps` of the step after the point.
+    pub step: usize,
+    /// lambda of the step before and of the step after.
+    pub lambda_before: f64,
+    /// lambda of the step after.
+    pub lambda_after: f64,
+    /// Negative eigenvalues at the step before.
+    pub negative_before: usize,
+    /// Negative eigenvalues at the step after.
+    pub negative_after: usize,
+    /// The located point (`locate` mode), None in `report` mode or if locating failed.
+    pub located: Option<Located>,
+}
+
+/// The segment of the path between two accepted steps.
+pub(super) enum Segment<'a> {
+    /// Natural continuation: sigma = lambda - lambda_a.
+    Natural,
+    /// Arc length: sigma the arc length along `tangent` (a's), b at `ds`.
+    Arc {
+        /// The unit tangent at a.
+        tangent: &'a Tangent,
+        /// b's arc length from a.
+        ds: f64,
+    },
+}
+
+/// Where the segment ends in sigma.
+fn sigma_end(seg: &Segment, a: &State, b: &State) -> f64 {
+    match seg {
+        Segment::Natural => b.lambda - a.lambda,
+        Segment::Arc { ds, .. } => *ds,
+    }
+}
+
+/// The state at sigma on the segment: from the blend of a and b, Newton at
+/// lambda_a + sigma (natural) or the arc-length corrector on the hyperplane
+/// at sigma (arc length), with a's phase rows.
+fn point_at(
+    sys: &mut System,
+    seg: &Segment,
+    a: &State,
+    b: &State,
+    sigma: f64,
+    newton: &NewtonOptions,
+) -> Option<State> {
+    let s = sys.s;
+    let sb = sigma_end(seg, a, b);
+    let t = sigma / sb;
+    let (dq, dm) = secant(s, a, b, t);
+    let mut start = a.apply(s, &dq);
+    for (m, d) in start.multipliers.iter_mut().zip(dm) {
+        *m += d;
+    }
+    match seg {
+        Segment::Natural => {
+            start.set_lambda(s, a.lambda + sigma);
+            let (sol, rep) = sys.solve(start, newton, Mode::Equilibrium);
+            rep.converged.then_some(sol)
+        }
+        Segment::Arc { tangent, .. } => {
+            start.set_lambda(s, a.lambda + t * (b.lambda - a.lambda));
+            let u = increment(s, a, &start);
+            let w = arclength::weights(&*sys);
+            let n0 = w
+                .iter()
+                .zip(&tangent.z)
+                .zip(&u)
+                .map(|((w, t), u)| w * t * u)
+                .sum::<f64>()
+                + LAMBDA_WEIGHT * tangent.lambda * (start.lambda - a.lambda)
+                - sigma;
+            let (sol, rep) = arclength::correct(sys, start, n0, tangent, newton);
+            rep.converged.then_some(sol)
+        }
+    }
+}
+
+/// The test function at a converged state: the eigenvalue nearest zero and its mode.
+fn test_function(sys: &mut System, st: &State, phase: &[Vec<f64>]) -> Option<(f64, Vec<f64>)> {
+    let ev = sys.evaluate(st, Derivatives::Hessian);
+    nearest_eigenpair(sys, &ev, &st.multipliers, phase)
+}
+
+
+/// Locate and classify the crossing between the accepted steps `a` and `b`
+/// (module doc); `zero` holds a's zero modes. None if a point of the segment
+/// cannot be solved or the test function cannot be evaluated.
+pub(super) fn locate(
+    sys: &mut System,
+    seg: &Segment,
+    a: &State,
+    b: &State,
+    zero: &ZeroModes,
+    opts: &ContinuationOptions,
+) -> Option<Located> {
+    let f0 = sys.numeric_factorizations();
+    let phase = zero.phase_rows().to_vec();
+    let newton = NewtonOptions {
+        phase: phase.clone(),
+        ..opts.newton.clone()
+    };
+    let tol = opts.critical_tolerance;
+    let neg_a = count(sys, a);
+    let (fa, _) = test_function(sys, a, &phase)?;
+    let (fb, _) = test_function(sys, b, &phase)?;
+    let sb = sigma_end(seg, a, b);
+    let (mut lo, mut hi) = (0.0, sb);
+    let (mut flo, mut fhi) = (fa, fb);
+    let by_inertia = fa.signum() == fb.signum();
+    let mut side = 0i32;
+    let mut last: Option<(f64, f64)> = None;
+    let mut found: Option<(State, f64, Vec<f64>)> = None;
+    let mut evaluations = 0;
+    for _ in 0..80 {
+        let sigma = if by_inertia {
+            0.5 * (lo + hi)
+        } else {
+            (lo * fhi - hi * flo) / (fhi - flo)
+        };
+        let st = point_at(sys, seg, a, b, sigma, &newton)?;
+        evaluations += 1;
+        let (f, phi) = test_function(sys, &st, &phase)?;
+        let at_a_side = if by_inertia {
+            count(sys, &st) == neg_a
+        } else {
+            f.signum() == fa.signum()
+        };
+        let lambda = st.lambda;
+        let done = last.is_some_and(|(l, s)| {
+            (lambda - l).abs() <= tol * lambda.abs().max(f64::MIN_POSITIVE)
+                && (sigma - s).abs() <= 1e-3 * sb.abs()
+        }) || (hi - lo).abs() <= 1e-14 * sb.abs();
+        last = Some((lambda, sigma));
+        found = Some((st, f, phi));
+        if done {
+            break;
+        }
+        if at_a_side {
+            lo = sigma;
+            flo = f;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = sigma;
+            fhi = f;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    let (st, f, phi) = found?;
+    let factorizations = sys.numeric_factorizations() - f0;
+    // classification: the load cosine, the residue of f, the slice count
+    let rate = rhs_rate(&*sys, &st, 1.0);
+    let metric = sys.metric().to_vec();
+    let n = sys.n_unknowns();
+    let g_phi: f64 = (0..n).map(|i| rate[i] * phi[i]).sum();
+    let g_norm = (0..n)
+        .map(|i| rate[i] * rate[i] / metric[i])
+        .sum::<f64>()
+        .sqrt();
+    let phi_norm = (0..n)
+        .map(|i| phi[i] * phi[i] * metric[i])
+        .sum::<f64>()
+        .sqrt();
+    let load_cosine = if g_norm > 0.0 {
+        g_phi / (g_norm * phi_norm)
+    } else {
+        0.0
+    };
+    let scale = fa.abs().max(fb.abs());
+    let kind = if f.abs() > SMOOTH_RESIDUE * scale {
+        CriticalKind::Nonsmooth
+    } else if load_cosine.abs() > FOLD_COSINE {
+        CriticalKind::Fold
+    } else {
+        CriticalKind::Bifurcation
+    };
+    let slice = 1e-3 * fa.abs().min(fb.abs());
+    let ev = sys.evaluate(&st, Derivatives::Hessian);
+    let below = sys.count_below(&ev, &st.multipliers, slice);
+    let above = sys.count_below(&ev, &st.multipliers, -slice);
+    let multiplicity = match (below, above) {
+        (Some(b), Some(a)) => b.saturating_sub(a).saturating_sub(phase.len()).max(1),
+        _ => 1,
+    };
+    let record = super::record(sys, &st, opts, None);
+    Some(Located {
+        lambda: st.lambda,
+        kind,
+        multiplicity,
+        eigenvalue: f,
+        load_cosine,
+        null_vector: phi,
+        state: st,
+        record,
+        factorizations,
+        evaluations,
+    })
+}
