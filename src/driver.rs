@@ -5,7 +5,8 @@ use crate::continuation::{
     self, ContinuationOptions, CriticalMode, Imperfection, Method, OnSaddle, Predictor,
 };
 use crate::evaluation::System;
-use crate::results::{self, Drive, Results, Statistics, StepOut};
+use crate::measure::Measure;
+use crate::results::{self, CriticalOut, Drive, Results, Statistics, StepOut};
 use crate::scene::format::{
     ContinuationMethodDef, CriticalPointsDef, MethodDef, OnSaddleDef, PredictorDef, SolverDef,
     Steps, SymmetryDef,
@@ -31,6 +32,8 @@ pub struct Problem {
     pub state: State,
     /// How lambda maps to a height (an assembly) or not (explicit rods).
     pub drive: Drive,
+    /// The scene's `continuation.measure`, resolved on the structure.
+    pub measure: Option<Measure>,
 }
 
 /// Why a solve returned no results.
@@ -56,10 +59,17 @@ pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
         },
         None => Drive::Rods,
     };
+    let measure = scene
+        .continuation
+        .measure
+        .as_ref()
+        .map(|m| Measure::new(m, &structure, &state))
+        .transpose()?;
     Ok(Problem {
         structure,
         state,
         drive,
+        measure,
     })
 }
 
@@ -185,6 +195,7 @@ pub fn solve_problem(
         },
         warnings: vec![],
         buckling: vec![],
+        critical_points: vec![],
     };
     let thickness = rod_thickness(scene, s.rods.len());
     let mut file = match out {
@@ -201,7 +212,8 @@ pub fn solve_problem(
     // the last accepted step's reactions, for the final state
     let mut last_reactions = None;
     let outcome = continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
-        let so = results::step_out(s, st, pb.drive, rec);
+        let mut so = results::step_out(s, st, pb.drive, rec);
+        so.measure = pb.measure.as_ref().map(|m| m.value(st));
         let go_on = observer(&so).is_continue();
         results.steps.push(so);
         for c in crate::proximity::near_contacts(s, st, &thickness) {
@@ -244,6 +256,14 @@ pub fn solve_problem(
         results.final_state =
             results::final_out(s, &outcome.state, end_forces, joint_reactions, internal);
     }
+    results.critical_points = critical_out(&pb, &outcome.critical_points);
+    if let (Some(dir), true) = (out, states) {
+        for (i, c) in outcome.critical_points.iter().enumerate() {
+            if let Some(l) = &c.located {
+                crate::vtk::write_critical(dir, i, s, &l.state, &l.null_vector)?;
+            }
+        }
+    }
     results.statistics.symbolic_factorizations = outcome.symbolic_factorizations;
     results.statistics.numeric_factorizations = sys.numeric_factorizations();
     results.statistics.seconds = t0.elapsed().as_secs_f64();
@@ -261,6 +281,40 @@ pub fn solve_problem(
         f.write(&mut results)?;
     }
     Ok(results)
+}
+
+/// results.json's `critical_points` from the continuation's.
+fn critical_out(pb: &Problem, points: &[continuation::CriticalPoint]) -> Vec<CriticalOut> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(id, c)| {
+            let at = c.located.as_ref().map(|l| {
+                let so = results::step_out(&pb.structure, &l.state, pb.drive, &l.record);
+                (l, so)
+            });
+            CriticalOut {
+                id,
+                branch: 0,
+                step: c.step + 1,
+                lambda: at.as_ref().map(|(l, _)| l.lambda),
+                lambda_before: c.lambda_before,
+                lambda_after: c.lambda_after,
+                kind: at.as_ref().map(|(l, _)| l.kind),
+                multiplicity: at.as_ref().map(|(l, _)| l.multiplicity),
+                negative_eigenvalues_before: c.negative_before,
+                negative_eigenvalues_after: c.negative_after,
+                force: at.as_ref().and_then(|(_, so)| so.force),
+                measure: at
+                    .as_ref()
+                    .and_then(|(l, _)| pb.measure.as_ref().map(|m| m.value(&l.state))),
+                height: at.as_ref().and_then(|(_, so)| so.height),
+                eigenvalue: at.as_ref().map(|(l, _)| l.eigenvalue),
+                load_cosine: at.as_ref().map(|(l, _)| l.load_cosine),
+                factorizations: at.as_ref().map(|(l, _)| l.factorizations),
+            }
+        })
+        .collect()
 }
 
 /// Each of the `n` rods' thickness for the proximity warning (its material's

@@ -31,6 +31,7 @@ pub mod evaluation;
 pub mod exit;
 pub mod geometry;
 pub mod loads;
+pub mod measure;
 pub mod proximity;
 #[cfg(feature = "cli")]
 pub mod report;

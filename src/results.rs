@@ -44,6 +44,50 @@ pub struct Results {
     /// problem at the initial equilibrium (`continuation::linear_buckling`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub buckling: Vec<BucklingOut>,
+    /// Where the count of negative eigenvalues changed between steps
+    /// (`continuation.critical_points`): the bracket, or the located point.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub critical_points: Vec<CriticalOut>,
+}
+
+/// A critical point (results.json `critical_points[]`): in `report` mode the
+/// bracket (`lambda_before`, `lambda_after`) with `kind` null; in `locate` mode
+/// also the point itself.
+#[derive(Clone, Debug, Serialize)]
+pub struct CriticalOut {
+    /// Its index in the list.
+    pub id: usize,
+    /// The branch it lies on (0 the primary path, `steps`).
+    pub branch: usize,
+    /// The step after it (1-based index in `steps`).
+    pub step: usize,
+    /// lambda at the point (null when not located).
+    pub lambda: Option<f64>,
+    /// lambda of the step before.
+    pub lambda_before: f64,
+    /// lambda of the step after.
+    pub lambda_after: f64,
+    /// `fold`, `bifurcation` or `nonsmooth`; null when not located.
+    pub kind: Option<crate::continuation::CriticalKind>,
+    /// The zero eigenvalue's multiplicity (persistent zero modes excluded); null when not located.
+    pub multiplicity: Option<usize>,
+    /// Negative eigenvalues at the step before.
+    pub negative_eigenvalues_before: usize,
+    /// Negative eigenvalues at the step after.
+    pub negative_eigenvalues_after: usize,
+    /// The force (as `steps[].force`) at the point.
+    pub force: Option<f64>,
+    /// The measure (as `steps[].measure`) at the point.
+    pub measure: Option<f64>,
+    /// Assemblies: the height at the point.
+    pub height: Option<f64>,
+    /// The eigenvalue nearest zero at the point (units of `min_eigenvalue`): its distance from
+    /// the exact crossing.
+    pub eigenvalue: Option<f64>,
+    /// (d rhs/dlambda . phi)/(|d rhs/dlambda| |phi|): nonzero at a fold, zero at a bifurcation.
+    pub load_cosine: Option<f64>,
+    /// Numeric factorizations spent locating the point.
+    pub factorizations: Option<usize>,
 }
 
 /// One load factor of the linear buckling analysis (results.json `buckling[]`).
@@ -151,6 +195,12 @@ pub struct StepOut {
     pub reactions: Vec<Reaction>,
     /// Per rod: the internal force in its last cell.
     pub end_force: Vec<NamedVector>,
+    /// Arc-length continuation: the scaled arc length from the start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arclength: Option<f64>,
+    /// With `continuation.measure`: the displacement component it names.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measure: Option<f64>,
     /// Present only when `on_saddle: leave` left a saddle at this step: its count of negative
     /// eigenvalues and its energy; the step's other fields describe the state it ended in.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -346,6 +396,8 @@ pub fn step_out(s: &Structure, st: &State, drive: Drive, rec: &StepRecord) -> St
                 force: *f,
             })
             .collect(),
+        arclength: rec.arclength,
+        measure: None,
         left_saddle: rec.left_saddle.clone(),
         joint_curvatures: joint_curvatures(s, st),
         seconds: rec.seconds,

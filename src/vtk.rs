@@ -13,6 +13,12 @@ use std::path::Path;
 /// (the mean of the strain samples at the node; an end node without one takes its
 /// neighbour's) and `rod` (the rod's index in the structure).
 pub fn polydata(s: &Structure, st: &State) -> String {
+    polydata_with(s, st, &[])
+}
+
+/// [`polydata`] with further per-point vector fields (name, one value per
+/// point of the structure, world axes).
+pub fn polydata_with(s: &Structure, st: &State, vectors: &[(&str, Vec<[f64; 3]>)]) -> String {
     let mut pts = String::new();
     let mut conn = String::new();
     let mut offs = String::new();
@@ -65,6 +71,19 @@ pub fn polydata(s: &Structure, st: &State) -> String {
         "<DataArray type=\"Int32\" Name=\"rod\" format=\"ascii\">{}</DataArray>",
         fields[3]
     );
+    for (name, values) in vectors {
+        let mut v = String::new();
+        for rod in &s.rods {
+            for &p in &rod.points {
+                let x = values[p];
+                let _ = write!(v, "{} {} {} ", x[0], x[1], x[2]);
+            }
+        }
+        let _ = writeln!(
+            pd,
+            "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"3\" format=\"ascii\">{v}</DataArray>"
+        );
+    }
     format!(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n\
 <Piece NumberOfPoints=\"{count}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n\
@@ -82,4 +101,26 @@ pub fn write_step(dir: &Path, index: usize, s: &Structure, st: &State) -> std::i
     let d = dir.join("states");
     std::fs::create_dir_all(&d)?;
     std::fs::write(d.join(format!("step_{index:04}.vtp")), polydata(s, st))
+}
+
+/// Write DIR/states/critical_NN.vtp: the state at critical point `index` with
+/// its null vector (on the unknowns) as the point field `null_vector` (the
+/// nodes' displacement components; prescribed ones zero).
+pub fn write_critical(
+    dir: &Path,
+    index: usize,
+    s: &Structure,
+    st: &State,
+    null_vector: &[f64],
+) -> std::io::Result<()> {
+    let d = &s.dofs;
+    let field: Vec<[f64; 3]> = (0..s.n_points)
+        .map(|p| std::array::from_fn(|k| d.unknown[d.pos(p, k)].map_or(0.0, |i| null_vector[i])))
+        .collect();
+    let dir = dir.join("states");
+    std::fs::create_dir_all(&dir)?;
+    std::fs::write(
+        dir.join(format!("critical_{index:02}.vtp")),
+        polydata_with(s, st, &[("null_vector", field)]),
+    )
 }

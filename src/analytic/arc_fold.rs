@@ -210,8 +210,14 @@ impl ArcFold {
         let problem = Problem::new(self);
         let nodes = problem.trace(&|nodes| problem.restabilized(nodes));
         let turns = problem.turning_points(&nodes);
-        let first = turns.iter().find(|p| p.kind == TurningKind::LoadMaximum)?.point;
-        let minimum = turns.iter().find(|p| p.kind == TurningKind::LoadMinimum)?.point;
+        let first = turns
+            .iter()
+            .find(|p| p.kind == TurningKind::LoadMaximum)?
+            .point;
+        let minimum = turns
+            .iter()
+            .find(|p| p.kind == TurningKind::LoadMinimum)?
+            .point;
         let target = first.load / problem.force;
         // the last step crossing the first limit load upwards, past the minimum
         let pair = nodes.windows(2).rev().find(|p| {
@@ -239,6 +245,36 @@ impl ArcFold {
             }
         }
         Some(b)
+    }
+
+    /// The number of unstable modes of the equilibrium under load control:
+    /// the Morse index of the second variation of the energy with the load
+    /// dead, counted as the conjugate points in (0, L], the zeros of
+    /// det d(x, y, theta)(s)/d(n_x(0), n_y(0), m(0)) (Jacobi's test for the
+    /// clamped rod; an equilibrium is stable when it is 0). The determinant
+    /// vanishes like a high power of s at s = 0, where the first steps do not
+    /// resolve its sign, so s < L/50 is skipped: a conjugate point there would
+    /// need forces of order (50 pi)^2 B/L^2.
+    pub fn unstable_modes(&self, point: &PathPoint) -> usize {
+        let [nx, ny, m0] = point.unknowns;
+        let (mut count, mut sign) = (0, 0.0);
+        let skip = self.length() / 50.0;
+        self.shoot_with([nx, ny, m0, point.load], &mut |s, z| {
+            if s < skip {
+                return;
+            }
+            let c = |j: usize| [z[5 + 4 * j], z[6 + 4 * j], z[7 + 4 * j]];
+            let (a, b, e) = (c(0), c(1), c(2));
+            let d = a[0] * (b[1] * e[2] - b[2] * e[1]) - a[1] * (b[0] * e[2] - b[2] * e[0])
+                + a[2] * (b[0] * e[1] - b[1] * e[0]);
+            if d != 0.0 {
+                if sign * d < 0.0 {
+                    count += 1;
+                }
+                sign = d.signum();
+            }
+        });
+        count
     }
 
     /// The number of steps before s0.
@@ -287,6 +323,12 @@ impl ArcFold {
 
     /// Integrates from s = 0 with v = (n_x(0), n_y(0), m(0), P).
     fn shoot(&self, v: [f64; 4]) -> Shot {
+        self.shoot_with(v, &mut |_, _| {})
+    }
+
+    /// [`ArcFold::shoot`], calling `visit` with s and the state after every
+    /// step.
+    fn shoot_with(&self, v: [f64; 4], visit: &mut dyn FnMut(f64, &[f64; STATE])) -> Shot {
         let [nx, ny, m0, p] = v;
         let l = self.length();
         let s0 = self.s0_fraction * l;
@@ -299,14 +341,16 @@ impl ArcFold {
         z[3] = m0;
         z[5 + 4 * 2 + 3] = 1.0;
         let h1 = s0 / n1 as f64;
-        for _ in 0..n1 {
+        for k in 1..=n1 {
             self.step(&mut z, h1, nx, ny, false);
+            visit(k as f64 * h1, &z);
         }
         let load_point = [z[0], z[1]];
         let dy0: [f64; 4] = std::array::from_fn(|j| z[5 + 4 * j + 1]);
         let h2 = (l - s0) / n2 as f64;
-        for _ in 0..n2 {
+        for k in 1..=n2 {
             self.step(&mut z, h2, nx, ny + p, true);
+            visit(s0 + k as f64 * h2, &z);
         }
         let mut jacobian = [[0.0; 4]; 4];
         for (i, row) in jacobian.iter_mut().take(3).enumerate() {
@@ -434,11 +478,13 @@ impl<'a> Problem<'a> {
         let mut ds = 0.05;
         while !stop(&nodes) && nodes.len() < 100_000 && ds > ds_min {
             let predictor: [f64; 5] = std::array::from_fn(|k| w[k] + ds * t[k]);
-            let accepted = self.correct(&predictor, &t, 1e-11).and_then(|(wn, jn, it)| {
-                let tn = normalize(Self::tangent(&jn, &t)?);
-                let cos: f64 = (0..5).map(|k| t[k] * tn[k]).sum();
-                (it <= 6 && cos > 0.97).then_some((wn, tn, it, cos))
-            });
+            let accepted = self
+                .correct(&predictor, &t, 1e-11)
+                .and_then(|(wn, jn, it)| {
+                    let tn = normalize(Self::tangent(&jn, &t)?);
+                    let cos: f64 = (0..5).map(|k| t[k] * tn[k]).sum();
+                    (it <= 6 && cos > 0.97).then_some((wn, tn, it, cos))
+                });
             match accepted {
                 Some((wn, tn, it, cos)) => {
                     w = wn;
@@ -469,7 +515,9 @@ impl<'a> Problem<'a> {
         let Some(up) = nodes[down..].iter().position(|(_, t)| t[3] > 0.0) else {
             return false;
         };
-        let peak = nodes[..down + up].iter().fold(f64::NEG_INFINITY, |m, (v, _)| m.max(v[3]));
+        let peak = nodes[..down + up]
+            .iter()
+            .fold(f64::NEG_INFINITY, |m, (v, _)| m.max(v[3]));
         w[3] > peak
     }
 
@@ -502,7 +550,13 @@ impl<'a> Problem<'a> {
     /// The point between the nodes (w0, t0) and w1 where component `comp` of
     /// the tangent vanishes, on the hyperplanes t0 . (w - w0) = sigma; returns
     /// (sigma, w).
-    fn refine(&self, w0: &[f64; 5], t0: &[f64; 5], w1: &[f64; 5], comp: usize) -> Option<(f64, [f64; 5])> {
+    fn refine(
+        &self,
+        w0: &[f64; 5],
+        t0: &[f64; 5],
+        w1: &[f64; 5],
+        comp: usize,
+    ) -> Option<(f64, [f64; 5])> {
         let eval = |sigma: f64, guess: &[f64; 5]| -> Option<(f64, [f64; 5])> {
             // the predictor on the hyperplane through the guess's projection
             let off: f64 = sigma - (0..5).map(|k| t0[k] * (guess[k] - w0[k])).sum::<f64>();
@@ -524,7 +578,11 @@ impl<'a> Problem<'a> {
         }
         for _ in 0..200 {
             let c = b - fb * (b - a) / (fb - fa);
-            let guess = if (c - a).abs() < (c - b).abs() { wa } else { wb };
+            let guess = if (c - a).abs() < (c - b).abs() {
+                wa
+            } else {
+                wb
+            };
             let (fc, wc) = eval(c, &guess)?;
             if fc == 0.0 {
                 return Some((c, wc));
@@ -577,8 +635,9 @@ fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; 
         b.swap(c, p);
         for r in c + 1..N {
             let f = a[r][c] / a[c][c];
-            for k in c..N {
-                a[r][k] -= f * a[c][k];
+            let pivot = a[c];
+            for (x, y) in a[r][c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * y;
             }
             b[r] -= f * b[c];
         }
@@ -591,3 +650,156 @@ fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; 
     Some(x)
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn arc(steps: usize) -> ArcFold {
+        ArcFold {
+            steps,
+            ..ArcFold::new(1.0, 1.0, 1.0, 0.3)
+        }
+    }
+
+    const ZERO: PathPoint = PathPoint {
+        load: 0.0,
+        deflection: 0.0,
+        unknowns: [0.0; 3],
+    };
+
+    #[test]
+    fn small_deflections_are_linear_from_the_stress_free_arc() {
+        let a = arc(2000);
+        let rest = a.solve_at_deflection(0.0, &ZERO).unwrap();
+        assert!(rest.load.abs() < 1e-12, "{rest:?}");
+        assert!(rest.unknowns.iter().all(|u| u.abs() < 1e-12), "{rest:?}");
+        let path = a.trace(1e-3, f64::INFINITY);
+        assert_eq!(path[0], ZERO);
+        assert!(path[1].load > 0.0 && path[1].deflection > 0.0);
+        // P, n and m proportional to the deflection to first order
+        let p1 = a.solve_at_deflection(1e-6, &rest).unwrap();
+        let p2 = a.solve_at_deflection(2e-6, &p1).unwrap();
+        let (k1, k2) = (p1.load / 1e-6, p2.load / 2e-6);
+        println!("initial stiffness {k1} B/L^3");
+        assert!(k1 > 0.0 && (k2 - k1).abs() < 1e-4 * k1, "{k1} {k2}");
+        for (u1, u2) in p1.unknowns.iter().zip(&p2.unknowns) {
+            assert!((u2 - 2.0 * u1).abs() < 1e-4 * u2.abs(), "{u1} {u2}");
+        }
+        // and the traced path starts on the same line
+        assert!((path[1].load / path[1].deflection - k1).abs() < 1e-2 * k1);
+    }
+
+    #[test]
+    fn solved_points_meet_the_clamps_and_balance() {
+        let a = arc(2000);
+        let (r, half) = (a.radius, 0.5 * a.angle);
+        let s0 = a.s0_fraction * a.length();
+        // on the unstable branch, between the two turning points
+        let d = 0.11;
+        let guess = *a.trace(d, f64::INFINITY).last().unwrap();
+        let p = a.solve_at_deflection(d, &guess).unwrap();
+        assert_eq!(p.deflection, d);
+        let t = a.integrate(&p);
+        // the clamp at s = L and the deflection, against the closed forms
+        let y_rest = r * ((half - s0 / r).cos() - half.cos());
+        let errors = [
+            t.end[0] + r * half.sin(),
+            t.end[1],
+            t.end[2] - (std::f64::consts::PI + half),
+            y_rest - t.load_point[1] - d,
+        ];
+        assert!(errors.iter().all(|e| e.abs() < 1e-10), "{errors:?}");
+        // the supports exert (-n(0), -m(0)) at s = 0 and (n(L), m(L)) at s = L
+        let [nx, ny, m0] = p.unknowns;
+        let (n0, nl, f) = ([nx, ny], [nx, ny + p.load], [0.0, -p.load]);
+        let (r0, rl) = ([r * half.sin(), 0.0], [t.end[0], t.end[1]]);
+        let forces = [nl[0] - n0[0] + f[0], nl[1] - n0[1] + f[1]];
+        assert!(
+            forces.iter().all(|e| e.abs() < 1e-12 * p.load),
+            "{forces:?}"
+        );
+        for o in [[0.0, 0.0], t.load_point, [0.3, -0.7]] {
+            let cross = |x: [f64; 2], v: [f64; 2]| (x[0] - o[0]) * v[1] - (x[1] - o[1]) * v[0];
+            let moments = -m0 - cross(r0, n0) + t.end[3] + cross(rl, nl) + cross(t.load_point, f);
+            assert!(moments.abs() < 1e-10 * p.load * a.length(), "{moments}");
+        }
+        // virtual work: dE/d(delta) = P (fourth-order central difference)
+        let h = 1e-4;
+        let energy = |d: f64| a.integrate(&a.solve_at_deflection(d, &p).unwrap()).energy;
+        let de = (8.0 * (energy(d + h) - energy(d - h))
+            - (energy(d + 2.0 * h) - energy(d - 2.0 * h)))
+            / (12.0 * h);
+        assert!((de - p.load).abs() < 1e-8 * p.load, "{de} {}", p.load);
+    }
+
+    #[test]
+    fn limit_loads_converge_at_fourth_order() {
+        let loads: Vec<Vec<f64>> = [500, 1000, 2000, 4000]
+            .iter()
+            .map(|&n| arc(n).limit_loads())
+            .collect();
+        for (i, name) in ["first limit load", "second turning load"]
+            .iter()
+            .enumerate()
+        {
+            let p: Vec<f64> = loads.iter().map(|l| l[i]).collect();
+            println!("{name} at 500, 1000, 2000, 4000 steps: {p:?}");
+            assert!((p[2] - p[3]).abs() < 1e-9 * p[3], "{p:?}");
+            if i == 0 {
+                // the error constant of the minimum is too small to see the rate
+                let ratio = (p[0] - p[1]) / (p[1] - p[2]);
+                assert!((12.0..20.0).contains(&ratio), "{ratio}");
+            }
+        }
+    }
+
+    #[test]
+    fn snap_through_of_the_unit_arc() {
+        let a = arc(2000);
+        let problem = Problem::new(&a);
+        let nodes = problem.trace(&|nodes| problem.restabilized(nodes));
+        let turns = problem.turning_points(&nodes);
+        for t in &turns {
+            println!(
+                "{:?} P = {:.12} at deflection {:.12}",
+                t.kind, t.point.load, t.point.deflection
+            );
+        }
+        let loads = a.limit_loads();
+        assert_eq!(
+            loads,
+            turns.iter().map(|t| t.point.load).collect::<Vec<_>>()
+        );
+        let [p_max, p_min] = loads[..] else {
+            panic!("{loads:?}")
+        };
+        assert_eq!(turns[0].kind, TurningKind::LoadMaximum);
+        assert_eq!(turns[1].kind, TurningKind::LoadMinimum);
+        // the discrete-rod reference: the in-plane fold near 32.6
+        assert!((p_max / 32.6 - 1.0).abs() < 0.01, "{p_max}");
+        assert!(0.0 < p_min && p_min < p_max);
+        // no snap-back: the deflection increases all along the path
+        assert!(nodes.iter().all(|(_, t)| t[4] > 0.0));
+        // under dead load, stable up to the maximum, one unstable mode until
+        // the minimum, stable again after it
+        let (d_max, d_min) = (turns[0].point.deflection, turns[1].point.deflection);
+        for (w, _) in &nodes {
+            let p = problem.unscale(w);
+            let expected = usize::from(p.deflection > d_max && p.deflection < d_min);
+            let near = (p.deflection - d_max)
+                .abs()
+                .min((p.deflection - d_min).abs());
+            if near > 1e-6 {
+                assert_eq!(a.unstable_modes(&p), expected, "{p:?}");
+            }
+        }
+        let landing = a.snap_landing().unwrap();
+        println!(
+            "snap-through under load control lands at deflection {:.12}",
+            landing.deflection
+        );
+        assert!((landing.load - p_max).abs() < 1e-10 * p_max);
+        assert!(landing.deflection > d_min);
+        assert_eq!(a.unstable_modes(&landing), 0);
+    }
+}

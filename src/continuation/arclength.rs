@@ -177,7 +177,7 @@ pub fn run(
             let located = (opts.critical == CriticalMode::Locate)
                 .then(|| {
                     let seg = Segment::Arc { tangent: &tau, ds };
-                    critical::locate(sys, &seg, &st, &sol, &zero, opts)
+                    critical::locate(sys, &seg, &st, &sol, count, &zero, opts)
                 })
                 .flatten();
             critical_points.push(CriticalPoint {

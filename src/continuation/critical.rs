@@ -46,7 +46,7 @@ use crate::structure::State;
 /// The load cosine above which a critical point is a fold.
 pub const FOLD_COSINE: f64 = 1e-3;
 
-/// |f| at the located point, relative to max(|f_a|, |f_b|), above which the
+/// |f| at the located point, relative to max(|f_lo|, |f_hi|), above which the
 /// crossing is a jump (nonsmooth).
 pub const SMOOTH_RESIDUE: f64 = 1e-4;
 
@@ -188,13 +188,14 @@ fn test_function(sys: &mut System, st: &State, phase: &[Vec<f64>]) -> Option<(f6
 
 
 /// Locate and classify the crossing between the accepted steps `a` and `b`
-/// (module doc); `zero` holds a's zero modes. None if a point of the segment
+/// (module doc); `negative_before` is a's count, `zero` holds a's zero modes. None if a point of the segment
 /// cannot be solved or the test function cannot be evaluated.
 pub(super) fn locate(
     sys: &mut System,
     seg: &Segment,
     a: &State,
     b: &State,
+    negative_before: usize,
     zero: &ZeroModes,
     opts: &ContinuationOptions,
 ) -> Option<Located> {
@@ -205,30 +206,37 @@ pub(super) fn locate(
         ..opts.newton.clone()
     };
     let tol = opts.critical_tolerance;
-    let neg_a = count(sys, a);
     let (fa, _) = test_function(sys, a, &phase)?;
     let (fb, _) = test_function(sys, b, &phase)?;
     let sb = sigma_end(seg, a, b);
     let (mut lo, mut hi) = (0.0, sb);
     let (mut flo, mut fhi) = (fa, fb);
-    let by_inertia = fa.signum() == fb.signum();
     let mut side = 0i32;
     let mut last: Option<(f64, f64)> = None;
     let mut found: Option<(State, f64, Vec<f64>)> = None;
     let mut evaluations = 0;
+    // the crossing eigenvalue at the ends of the bracket where regula falsi starts
+    let mut ends: Option<(f64, f64)> = None;
     for _ in 0..80 {
-        let sigma = if by_inertia {
-            0.5 * (lo + hi)
-        } else {
+        // regula falsi while the ends' nearest eigenvalues have opposite
+        // signs; bisection on the inertia while they do not (far from the
+        // crossing another eigenvalue can be nearer zero)
+        let secant = flo.signum() != fhi.signum();
+        if secant && ends.is_none() {
+            ends = Some((flo.abs().min(fhi.abs()), flo.abs().max(fhi.abs())));
+        }
+        let sigma = if secant {
             (lo * fhi - hi * flo) / (fhi - flo)
+        } else {
+            0.5 * (lo + hi)
         };
         let st = point_at(sys, seg, a, b, sigma, &newton)?;
         evaluations += 1;
         let (f, phi) = test_function(sys, &st, &phase)?;
-        let at_a_side = if by_inertia {
-            count(sys, &st) == neg_a
+        let at_a_side = if secant {
+            f.signum() == flo.signum()
         } else {
-            f.signum() == fa.signum()
+            count(sys, &st) == negative_before
         };
         let lambda = st.lambda;
         let done = last.is_some_and(|(l, s)| {
@@ -243,14 +251,14 @@ pub(super) fn locate(
         if at_a_side {
             lo = sigma;
             flo = f;
-            if side == -1 {
+            if side == -1 && secant {
                 fhi *= 0.5;
             }
             side = -1;
         } else {
             hi = sigma;
             fhi = f;
-            if side == 1 {
+            if side == 1 && secant {
                 flo *= 0.5;
             }
             side = 1;
@@ -276,15 +284,15 @@ pub(super) fn locate(
     } else {
         0.0
     };
-    let scale = fa.abs().max(fb.abs());
-    let kind = if f.abs() > SMOOTH_RESIDUE * scale {
+    let (small, large) = ends.unwrap_or((flo.abs().min(fhi.abs()), flo.abs().max(fhi.abs())));
+    let kind = if f.abs() > SMOOTH_RESIDUE * large {
         CriticalKind::Nonsmooth
     } else if load_cosine.abs() > FOLD_COSINE {
         CriticalKind::Fold
     } else {
         CriticalKind::Bifurcation
     };
-    let slice = 1e-3 * fa.abs().min(fb.abs());
+    let slice = (1e-3 * small).max(10.0 * f.abs());
     let ev = sys.evaluate(&st, Derivatives::Hessian);
     let below = sys.count_below(&ev, &st.multipliers, slice);
     let above = sys.count_below(&ev, &st.multipliers, -slice);

@@ -550,7 +550,15 @@ pub fn run(
                 if after != negative {
                     let located = (opts.critical == CriticalMode::Locate)
                         .then(|| {
-                            critical::locate(sys, &critical::Segment::Natural, &st, b, &zero, opts)
+                            critical::locate(
+                                sys,
+                                &critical::Segment::Natural,
+                                &st,
+                                b,
+                                negative,
+                                &zero,
+                                opts,
+                            )
                         })
                         .flatten();
                     critical_points.push(CriticalPoint {
