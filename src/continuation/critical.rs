@@ -14,9 +14,10 @@
 //! band). f changes sign across the bracket; the Illinois variant of regula
 //! falsi keeps the bracket and converges superlinearly where f is smooth (in
 //! one step where it is linear, as on the straight column's path). It stops
-//! when two successive points differ in lambda by at most `tolerance`
-//! relative (and in sigma by at most 1e-3 of the bracket, since at a fold
-//! lambda is flat in sigma). Where f has the same sign at both ends (two
+//! when two successive points differ by at most `tolerance` relative, in
+//! lambda and in sigma (over the segment; at a fold lambda is flat in sigma,
+//! and the test function must still come to zero to tell a smooth crossing
+//! from a jump), or the bracket has shrunk to that. Where f has the same sign at both ends (two
 //! eigenvalues crossed, or a crossing undone), the bracket is bisected on
 //! the inertia instead.
 //!
@@ -241,8 +242,8 @@ pub(super) fn locate(
         let lambda = st.lambda;
         let done = last.is_some_and(|(l, s)| {
             (lambda - l).abs() <= tol * lambda.abs().max(f64::MIN_POSITIVE)
-                && (sigma - s).abs() <= 1e-3 * sb.abs()
-        }) || (hi - lo).abs() <= 1e-14 * sb.abs();
+                && (sigma - s).abs() <= tol * sb.abs()
+        }) || (hi - lo).abs() <= tol * sb.abs();
         last = Some((lambda, sigma));
         found = Some((st, f, phi));
         if done {

@@ -18,7 +18,7 @@
 //! ```
 //!
 //! (B the phase conditions, if any) by block elimination with J's LDL^T and
-//! one round of iterative refinement on the whole bordered residual
+//! two rounds of iterative refinement on the whole bordered residual
 //! (`bordered::solve_refined`), which stays accurate at folds where J is
 //! singular. N is linear in the increments, so it is tracked exactly as
 //! N <- N + <tau_y, alpha dy>_W + w_lambda tau_lambda alpha dlambda.
@@ -26,15 +26,17 @@
 use super::bordered::{self, Border, BorderedSolution};
 use super::buckling::rhs_rate;
 use super::failure::SolverFailure;
-use super::newton::{factor_with_shift, max_norm, norm2, stop, Mode, NewtonOptions, NewtonReport};
+use super::newton::{
+    factor_with_shift, max_norm, norm2, residual_floor, stop, Mode, NewtonOptions, NewtonReport,
+};
 use super::problem::{Derivatives, EquilibriumProblem};
 
 /// The weight w_lambda of lambda in the arc length (lambda is dimensionless,
 /// like the scaled unknowns): ds^2 = |dz|_W^2 + w_lambda dlambda^2.
 pub const LAMBDA_WEIGHT: f64 = 1.0;
 
-/// Rounds of iterative refinement of each bordered solve (BEC+1).
-const REFINEMENT_ROUNDS: usize = 1;
+/// Rounds of iterative refinement of each bordered solve (BEC+2).
+const REFINEMENT_ROUNDS: usize = 2;
 
 /// A unit tangent of the path, (tau_z, tau_lambda): tau_z on the KKT unknowns
 /// (the unknowns, then the multipliers' rates), |tau_y|_W^2 + w_lambda tau_lambda^2 = 1.
@@ -252,7 +254,14 @@ pub fn correct<P: EquilibriumProblem>(
                 pending = e;
             }
             None => {
-                rep.failure = Some(SolverFailure::NoDecrease { residual: rn });
+                // no decrease: converged if the residual is at its round-off floor
+                rep.floor = residual_floor(p, &st, &ev);
+                if rn <= rep.floor && big_n.abs() <= opts.tolerance {
+                    rep.converged = true;
+                    rep.evaluation = Some(ev);
+                } else {
+                    rep.failure = Some(SolverFailure::NoDecrease { residual: rn });
+                }
                 return (st, rep);
             }
         }
