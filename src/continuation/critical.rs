@@ -187,7 +187,6 @@ fn test_function(sys: &mut System, st: &State, phase: &[Vec<f64>]) -> Option<(f6
     nearest_eigenpair(sys, &ev, &st.multipliers, phase)
 }
 
-
 /// Locate and classify the crossing between the accepted steps `a` and `b`
 /// (module doc); `negative_before` is a's count, `zero` holds a's zero modes. None if a point of the segment
 /// cannot be solved or the test function cannot be evaluated.

@@ -127,7 +127,9 @@ pub fn solve_refined(
         let rg: Vec<f64> = (0..k)
             .map(|i| {
                 g[i] - dot(&border.rows()[i], &sol.x)
-                    - (0..k).map(|j| border.corner[i * k + j] * sol.y[j]).sum::<f64>()
+                    - (0..k)
+                        .map(|j| border.corner[i * k + j] * sol.y[j])
+                        .sum::<f64>()
             })
             .collect();
         let d = solve(fact, vals, border, &rf, &rg)?;

@@ -118,7 +118,10 @@ pub fn rate<P: EquilibriumProblem>(
     // the multiplier part is -y/eps + regular: y the self-stress part
     let y: Vec<f64> = dz[n..].iter().map(|v| -eps * v).collect();
     let size = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    let inconsistent = size(&y) > INCONSISTENT * size(&drhs[n..]).max(f64::MIN_POSITIVE);
+    // a zero constraint rate (nothing prescribed moves: dead loads only) is
+    // consistent; y is then round-off, which no fraction of zero may measure
+    let constraint_rate = size(&drhs[n..]);
+    let inconsistent = constraint_rate > 0.0 && size(&y) > INCONSISTENT * constraint_rate;
     if !inconsistent {
         return Some(Rate {
             dz,
