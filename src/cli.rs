@@ -48,6 +48,11 @@ pub enum Command {
         /// continuation, not this linear estimate, decides).
         #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=64))]
         buckling: Option<u32>,
+        /// Also draw the bifurcation diagram, DIR/diagram.png and .svg (the measure or
+        /// the force against lambda or the strain; stable solid, unstable dashed,
+        /// critical points marked by kind).
+        #[arg(long)]
+        diagram: bool,
     },
     /// Reproduce the paper's figures from the shipped scenes.
     Reproduce {
@@ -156,6 +161,7 @@ pub fn run_scene(
     states: bool,
     richardson: bool,
     buckling: Option<u32>,
+    diagram: bool,
 ) -> i32 {
     let scene = match crate::scene::load(scene_path) {
         Ok(s) => s,
@@ -226,6 +232,12 @@ pub fn run_scene(
             Err(e) => eprintln!("linear buckling: {e}"),
         }
     }
+    if let (true, Ok(res)) = (diagram, &r) {
+        if let Err(e) = crate::report::diagram::write(out, res) {
+            eprintln!("{}: diagram: {e}", out.display());
+            return EXIT_OTHER;
+        }
+    }
     if let (Ok(res), false) = (&r, quiet) {
         if let Some(w) = res.warnings.first() {
             let steps: std::collections::BTreeSet<usize> =
@@ -275,6 +287,7 @@ pub fn main_with(cli: Cli) -> i32 {
             states,
             richardson,
             buckling,
+            diagram,
         } => {
             if let Some(n) = threads {
                 if n == 0 {
@@ -289,7 +302,7 @@ pub fn main_with(cli: Cli) -> i32 {
             let _ = ctrlc::set_handler(|| {
                 driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
             });
-            run_scene(&scene, &out, quiet, states, richardson, buckling)
+            run_scene(&scene, &out, quiet, states, richardson, buckling, diagram)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
             driver::problem(&s)

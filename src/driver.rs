@@ -309,6 +309,7 @@ fn critical_out(pb: &Problem, points: &[continuation::CriticalPoint]) -> Vec<Cri
                     .as_ref()
                     .and_then(|(l, _)| pb.measure.as_ref().map(|m| m.value(&l.state))),
                 height: at.as_ref().and_then(|(_, so)| so.height),
+                energy: at.as_ref().map(|(_, so)| so.energy),
                 eigenvalue: at.as_ref().map(|(l, _)| l.eigenvalue),
                 load_cosine: at.as_ref().map(|(l, _)| l.load_cosine),
                 factorizations: at.as_ref().map(|(l, _)| l.factorizations),

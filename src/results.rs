@@ -81,6 +81,8 @@ pub struct CriticalOut {
     pub measure: Option<f64>,
     /// Assemblies: the height at the point.
     pub height: Option<f64>,
+    /// The elastic energy at the point.
+    pub energy: Option<f64>,
     /// The eigenvalue nearest zero at the point (units of `min_eigenvalue`): its distance from
     /// the exact crossing.
     pub eigenvalue: Option<f64>,

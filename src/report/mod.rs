@@ -2,6 +2,7 @@
 //! (`rodnet bench`: speed against error, in [`bench`].)
 
 pub mod bench;
+pub mod diagram;
 pub mod figures;
 pub mod plot;
 

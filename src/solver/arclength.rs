@@ -111,24 +111,28 @@ fn border<P: EquilibriumProblem>(
     }
 }
 
+/// The arc-length equation's row: the tangent, the metric and the phase rows.
+struct Hyperplane<'a> {
+    tangent: &'a Tangent,
+    weights: &'a [f64],
+    phase: &'a [Vec<f64>],
+}
+
 /// Solve the arc-length step's bordered system at `st` (evaluated in `ev`)
 /// for the right-hand sides (f, g_N): the KKT increment and dlambda.
 fn bordered_step<P: EquilibriumProblem>(
     p: &mut P,
     st: &P::State,
     ev: &P::Evaluation,
-    tangent: &Tangent,
-    weights: &[f64],
-    phase: &[Vec<f64>],
-    f: &[f64],
-    g_n: f64,
+    plane: &Hyperplane,
+    (f, g_n): (&[f64], f64),
     proximal: f64,
 ) -> Option<(Vec<f64>, f64, BorderedSolution)> {
     let mult = p.multipliers(st).to_vec();
     let vals = factor_with_shift(p, ev, &mult, Mode::Equilibrium, proximal)?;
     let rate = rhs_rate(p, st, 1.0);
-    let b = border(p, &rate, tangent, weights, phase);
-    let mut g = vec![0.0; phase.len()];
+    let b = border(p, &rate, plane.tangent, plane.weights, plane.phase);
+    let mut g = vec![0.0; plane.phase.len()];
     g.push(g_n);
     let sol = bordered::solve_refined(p.factorization(), &vals, &b, f, &g, REFINEMENT_ROUNDS)?;
     let dl = *sol.y.last()?;
@@ -152,12 +156,17 @@ pub fn tangent<P: EquilibriumProblem>(
     let ev = p.evaluate(st, Derivatives::Hessian);
     let dim = p.n_unknowns() + p.n_constraints();
     let zero = vec![0.0; dim];
-    let (dz, dl, sol) = bordered_step(p, st, &ev, previous, &w, phase, &zero, 1.0, 0.0)?;
+    let plane = Hyperplane {
+        tangent: previous,
+        weights: &w,
+        phase,
+    };
+    let (dz, dl, sol) = bordered_step(p, st, &ev, &plane, (&zero, 1.0), 0.0)?;
     let norm = (weighted(&w, &dz, &dz) + LAMBDA_WEIGHT * dl * dl).sqrt();
     if !(norm.is_finite() && norm > 0.0) {
         return None;
     }
-    let det_j = if p.factorization().negative_pivots() % 2 == 0 {
+    let det_j = if p.factorization().negative_pivots().is_multiple_of(2) {
         1.0
     } else {
         -1.0
@@ -187,6 +196,11 @@ pub fn correct<P: EquilibriumProblem>(
     let n = p.n_unknowns();
     let mut rep = NewtonReport::default();
     let mut big_n = n0;
+    let plane = Hyperplane {
+        tangent,
+        weights: &w,
+        phase: &opts.phase,
+    };
     let mut pending: Option<P::Evaluation> = None;
     loop {
         let ev = pending
@@ -214,9 +228,7 @@ pub fn correct<P: EquilibriumProblem>(
         rep.iterations += 1;
         let prox = if p.degenerate() { rn.min(1.0) } else { 0.0 };
         let rhs = p.rhs(&ev, p.multipliers(&st));
-        let Some((dz, dl, _)) =
-            bordered_step(p, &st, &ev, tangent, &w, &opts.phase, &rhs, -big_n, prox)
-        else {
+        let Some((dz, dl, _)) = bordered_step(p, &st, &ev, &plane, (&rhs, -big_n), prox) else {
             rep.failure = Some(SolverFailure::Singular);
             return (st, rep);
         };

@@ -212,4 +212,74 @@ mod tests {
             "the test exercises the Schur inertia"
         );
     }
+
+    /// An unsymmetric border (arc length's row differs from its column) on a
+    /// J with an eigenvalue 1e-13 (a fold): plain block elimination loses
+    /// digits, the refined solve matches the dense solution to 1e-12.
+    #[test]
+    fn refinement_recovers_the_unsymmetric_border_at_a_singular_j() {
+        let n = 10;
+        let entries = (0..n).flat_map(|i| [(i, i), (i, (i + 1).min(n - 1))]);
+        let pattern = Pattern::new(n, n, entries);
+        // J = Q diag Q^T is not tridiagonal; use a tridiagonal J shifted to a
+        // near-singular one by its smallest eigenvalue
+        let (d, o) = (2.0, -1.0);
+        let dense_j = |shift: f64| {
+            DMatrix::from_fn(n, n, |i, j| {
+                if i == j {
+                    d - shift
+                } else if i.abs_diff(j) == 1 {
+                    o
+                } else {
+                    0.0
+                }
+            })
+        };
+        let lowest = dense_j(0.0).symmetric_eigenvalues().min();
+        let shift = lowest - 1e-13;
+        let mut vals = vec![0.0; pattern.row_idx.len()];
+        for i in 0..n {
+            vals[pattern.slot(i, i)] = d - shift;
+            if i + 1 < n {
+                vals[pattern.slot(i, i + 1)] = o;
+            }
+        }
+        let mut fact = Factorization::new(pattern);
+        fact.factor(&vals).unwrap();
+        let column: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin() + 0.5).collect();
+        let row: Vec<f64> = (0..n).map(|i| (0.2 * i as f64).cos()).collect();
+        let border = Border {
+            columns: vec![column.clone()],
+            rows: Some(vec![row.clone()]),
+            corner: vec![0.25],
+        };
+        let f: Vec<f64> = (0..n).map(|i| 1.0 - 0.05 * i as f64).collect();
+        let g = vec![0.7];
+        let full = DMatrix::from_fn(n + 1, n + 1, |i, j| match (i < n, j < n) {
+            (true, true) => dense_j(shift)[(i, j)],
+            (true, false) => column[i],
+            (false, true) => row[j],
+            (false, false) => 0.25,
+        });
+        let rhs = DVector::from_iterator(n + 1, f.iter().chain(&g).copied());
+        let exact = full.lu().solve(&rhs).unwrap();
+        let error = |sol: &BorderedSolution| {
+            sol.x
+                .iter()
+                .chain(&sol.y)
+                .zip(exact.iter())
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+                / exact.amax()
+        };
+        let plain = solve(&mut fact, &vals, &border, &f, &g).unwrap();
+        let refined = solve_refined(&mut fact, &vals, &border, &f, &g, 2).unwrap();
+        assert!(error(&refined) <= 1e-12, "refined {:e}", error(&refined));
+        assert!(
+            error(&plain) > 10.0 * error(&refined),
+            "plain {:e} refined {:e}",
+            error(&plain),
+            error(&refined)
+        );
+    }
 }
