@@ -189,13 +189,7 @@ fn inverse_iteration<P: EquilibriumProblem>(
         return Vec::new();
     }
     let metric = p.metric().to_vec();
-    let dot = |a: &[f64], b: &[f64]| -> f64 {
-        a.iter()
-            .zip(b)
-            .zip(&metric)
-            .map(|((x, y), d)| x * y * d)
-            .sum()
-    };
+    let dot = |a: &[f64], b: &[f64]| super::buckling::dot_in(&metric, a, b);
     let mut modes: Vec<(Vec<f64>, f64)> = Vec::new();
     for j in 0..count {
         // fixed, non-symmetric start vector
@@ -272,13 +266,7 @@ pub fn nearest_eigenpair<P: EquilibriumProblem>(
     let vals = vals?;
     let border = phase_border(p, phase);
     let metric = p.metric().to_vec();
-    let dot = |a: &[f64], b: &[f64]| -> f64 {
-        a.iter()
-            .zip(b)
-            .zip(&metric)
-            .map(|((x, y), d)| x * y * d)
-            .sum()
-    };
+    let dot = |a: &[f64], b: &[f64]| super::buckling::dot_in(&metric, a, b);
     let mut v: Vec<f64> = (0..n)
         .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin())
         .collect();
