@@ -138,11 +138,7 @@ pub fn run(
         let crosses_target = st.lambda < 1.0 - 1e-12 && sol.lambda >= 1.0 - 1e-12;
         if crosses_target {
             let t = (1.0 - st.lambda) / (sol.lambda - st.lambda);
-            let (dq, dm) = super::predictor::secant(s, &st, &sol, t);
-            let mut start = st.apply(s, &dq);
-            for (m, d) in start.multipliers.iter_mut().zip(dm) {
-                *m += d;
-            }
+            let mut start = super::predictor::blend(s, &st, &sol, t);
             start.set_lambda(s, 1.0);
             let (landed, lrep) = sys.solve(start, &newton, Mode::Equilibrium);
             if lrep.converged {

@@ -34,7 +34,7 @@
 //! +-1e-3 min(|f_a|, |f_b|) at the point (two inertia counts), less the
 //! persistent zero modes.
 
-use super::predictor::{increment, secant};
+use super::predictor::{blend, increment};
 use super::zero_modes::ZeroModes;
 use super::{critical_count as count, ContinuationOptions, StepRecord};
 use crate::evaluation::{Derivatives, System};
@@ -152,11 +152,7 @@ fn point_at(
     let s = sys.s;
     let sb = sigma_end(seg, a, b);
     let t = sigma / sb;
-    let (dq, dm) = secant(s, a, b, t);
-    let mut start = a.apply(s, &dq);
-    for (m, d) in start.multipliers.iter_mut().zip(dm) {
-        *m += d;
-    }
+    let mut start = blend(s, a, b, t);
     match seg {
         Segment::Natural => {
             start.set_lambda(s, a.lambda + sigma);

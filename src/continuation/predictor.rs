@@ -44,10 +44,7 @@ pub(super) fn predict(
                     }
                     None => secant(s, p, st, x / h1),
                 };
-                trial = st.apply(s, &dq);
-                for (m, d) in trial.multipliers.iter_mut().zip(dm) {
-                    *m += d;
-                }
+                trial = shifted(s, st, (&dq, &dm));
             }
             None => {
                 // the tangent, unless the simple predictor starts closer to
@@ -102,6 +99,23 @@ pub(super) fn secant(s: &Structure, prev: &State, cur: &State, ratio: f64) -> (V
         .map(|(c, p)| ratio * (c - p))
         .collect();
     (dq, dm)
+}
+
+/// The state `base` moved by a full-DOF increment and a multiplier increment
+/// (as [`secant`] returns them).
+pub(super) fn shifted(s: &Structure, base: &State, (dq, dm): (&[f64], &[f64])) -> State {
+    let mut out = base.apply(s, dq);
+    for (m, d) in out.multipliers.iter_mut().zip(dm) {
+        *m += d;
+    }
+    out
+}
+
+/// The state a fraction `t` of the way from `from` to `to` along their
+/// secant (positions, angles, body rotations and multipliers), lambda as `from`'s.
+pub(super) fn blend(s: &Structure, from: &State, to: &State, t: f64) -> State {
+    let (dq, dm) = secant(s, from, to, t);
+    shifted(s, from, (&dq, &dm))
 }
 
 /// The increment from `from` to `to` on the unknowns (the full-DOF

@@ -27,7 +27,8 @@ use super::bordered::{self, Border, BorderedSolution};
 use super::buckling::rhs_rate;
 use super::failure::SolverFailure;
 use super::newton::{
-    factor_with_shift, max_norm, norm2, residual_floor, stop, Mode, NewtonOptions, NewtonReport,
+    factor_with_shift, max_norm, norm2, proximal_shift, residual_floor, stop, Mode, NewtonOptions,
+    NewtonReport,
 };
 use super::problem::{Derivatives, EquilibriumProblem};
 
@@ -226,7 +227,7 @@ pub fn correct<P: EquilibriumProblem>(
             return (st, rep);
         }
         rep.iterations += 1;
-        let prox = if p.degenerate() { rn.min(1.0) } else { 0.0 };
+        let prox = proximal_shift(p, rn);
         let rhs = p.rhs(&ev, p.multipliers(&st));
         let Some((dz, dl, _)) = bordered_step(p, &st, &ev, &plane, (&rhs, -big_n), prox) else {
             rep.failure = Some(SolverFailure::Singular);

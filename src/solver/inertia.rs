@@ -10,6 +10,8 @@
 //! The smallest eigenvalue is found by bisection on count_below, and its mode by
 //! inverse iteration from a fixed start vector (no random numbers).
 
+use super::bordered::Border;
+use super::newton::{newton_step, phase_border};
 use super::problem::EquilibriumProblem;
 
 /// Eigenvalues within +-tau (in units of B/L per (unit length/L)^2 in the D metric) count as zero.
@@ -142,7 +144,7 @@ pub fn lowest_modes<P: EquilibriumProblem>(
     sigma: f64,
     count: usize,
 ) -> Vec<Vec<f64>> {
-    inverse_iteration(p, ev, mult, sigma, count, 0.0)
+    inverse_iteration(p, ev, mult, sigma, count, 0.0, None)
         .into_iter()
         .map(|(v, _)| v)
         .collect()
@@ -161,7 +163,7 @@ pub fn zero_modes<P: EquilibriumProblem>(
     band: f64,
     count: usize,
 ) -> Vec<Vec<f64>> {
-    inverse_iteration(p, ev, mult, -band, count, 1e-12)
+    inverse_iteration(p, ev, mult, -band, count, 1e-12, None)
         .into_iter()
         .take_while(|(_, lambda)| lambda.abs() <= band)
         .map(|(v, _)| v)
@@ -169,9 +171,10 @@ pub fn zero_modes<P: EquilibriumProblem>(
 }
 
 /// Inverse iteration on K - sigma D (reduced by the constraints through the
-/// KKT matrix) for `count` modes in turn, each deflated against the ones
-/// before; each mode iterates 30 times, or until it changes (up to sign) by
-/// less than `tol` in the D-norm when `tol` > 0. Returns the modes with their
+/// KKT matrix, and by the rows of `border` when given: `newton::newton_step`)
+/// for `count` modes in turn, each deflated against the ones before; each
+/// mode iterates 30 times, or until it changes (up to sign) by less than
+/// `tol` in the D-norm when `tol` > 0. Returns the modes with their
 /// eigenvalue estimates sigma + 1/(v . D z), z = (K - sigma D)^-1 D v.
 fn inverse_iteration<P: EquilibriumProblem>(
     p: &mut P,
@@ -180,6 +183,7 @@ fn inverse_iteration<P: EquilibriumProblem>(
     sigma: f64,
     count: usize,
     tol: f64,
+    border: Option<&Border>,
 ) -> Vec<(Vec<f64>, f64)> {
     let n = p.n_unknowns();
     let m = p.n_constraints();
@@ -201,7 +205,7 @@ fn inverse_iteration<P: EquilibriumProblem>(
         for _ in 0..30 {
             let mut rhs: Vec<f64> = v.iter().zip(&metric).map(|(a, d)| a * d).collect();
             rhs.extend(std::iter::repeat_n(0.0, m));
-            let mut z = p.factorization().solve(&vals, &rhs);
+            let mut z = newton_step(p, &vals, &rhs, border);
             z.truncate(n);
             for (u, _) in &modes {
                 let c = dot(u, &z);
@@ -237,60 +241,25 @@ fn inverse_iteration<P: EquilibriumProblem>(
 }
 
 /// The eigenvalue of the reduced Hessian nearest zero and its mode
-/// (unknown-space, unit D-norm), by inverse iteration without shift on the
-/// KKT matrix bordered by the phase rows `phase` (`newton::phase_border`):
-/// the directions those rows measure (persistent zero modes) are excluded,
-/// so their zero eigenvalues neither attract the iteration nor spoil it.
-/// Iterates until the mode changes by less than 1e-10 (at most 50 times);
-/// the eigenvalue is the estimate 1/(v . D z), z the solve of D v. Near a
-/// critical point the crossing eigenvalue is far nearer zero than the next,
-/// so two or three solves suffice. None if the matrix cannot be factored.
+/// (unknown-space, unit D-norm), by inverse iteration without shift (or
+/// +-1e-12 where the matrix cannot be factored at zero) on the KKT matrix
+/// bordered by the phase rows `phase` (`newton::phase_border`): the
+/// directions those rows measure (persistent zero modes) are excluded, so
+/// their zero eigenvalues neither attract the iteration nor spoil it. It
+/// stops when the mode changes by less than 1e-10. Near a critical point the
+/// crossing eigenvalue is far nearer zero than the next, so two or three
+/// solves suffice. None if the matrix cannot be factored.
 pub fn nearest_eigenpair<P: EquilibriumProblem>(
     p: &mut P,
     ev: &P::Evaluation,
     mult: &[f64],
     phase: &[Vec<f64>],
 ) -> Option<(f64, Vec<f64>)> {
-    use super::newton::{newton_step, phase_border};
-    let n = p.n_unknowns();
-    let m = p.n_constraints();
-    let rho = p.penalty();
-    let mut vals = None;
-    for sigma in [0.0, -1e-12, 1e-12] {
-        let v = p.kkt_values(ev, mult, sigma, rho);
-        if p.factorization().factor(&v).is_ok() {
-            vals = Some(v);
-            break;
-        }
-    }
-    let vals = vals?;
     let border = phase_border(p, phase);
-    let metric = p.metric().to_vec();
-    let dot = |a: &[f64], b: &[f64]| super::buckling::dot_in(&metric, a, b);
-    let mut v: Vec<f64> = (0..n)
-        .map(|i| 1.0 + 0.5 * (0.7 * i as f64 + 0.3).sin())
-        .collect();
-    let nv = dot(&v, &v).sqrt();
-    v.iter_mut().for_each(|x| *x /= nv);
-    let mut estimate = f64::NAN;
-    for _ in 0..50 {
-        let mut rhs: Vec<f64> = v.iter().zip(&metric).map(|(a, d)| a * d).collect();
-        rhs.extend(std::iter::repeat_n(0.0, m));
-        let mut z = newton_step(p, &vals, &rhs, border.as_ref());
-        z.truncate(n);
-        let nz = dot(&z, &z).sqrt();
-        if !(nz.is_finite() && nz > 0.0) || z.len() < n {
-            return None;
-        }
-        estimate = 1.0 / dot(&v, &z);
-        let next: Vec<f64> = z.iter().map(|a| a / nz).collect();
-        let d: Vec<f64> = next.iter().zip(&v).map(|(a, b)| a - b).collect();
-        let s: Vec<f64> = next.iter().zip(&v).map(|(a, b)| a + b).collect();
-        let change = dot(&d, &d).min(dot(&s, &s)).sqrt();
-        v = next;
-        if change < 1e-10 {
-            break;
-        }
-    }
-    estimate.is_finite().then_some((estimate, v))
+    [0.0, -1e-12, 1e-12].into_iter().find_map(|sigma| {
+        let (v, estimate) = inverse_iteration(p, ev, mult, sigma, 1, 1e-10, border.as_ref())
+            .into_iter()
+            .next()?;
+        (estimate.is_finite() && v.len() == p.n_unknowns()).then_some((estimate, v))
+    })
 }

@@ -170,7 +170,7 @@ pub fn factor_with_shift<P: EquilibriumProblem>(
 /// keeps the Newton matrix regular and vanishes at convergence
 /// (Yamashita-Fukushima: quadratic convergence to the solution set when the
 /// shift is proportional to the residual).
-fn proximal_shift<P: EquilibriumProblem>(p: &P, rn: f64) -> f64 {
+pub(crate) fn proximal_shift<P: EquilibriumProblem>(p: &P, rn: f64) -> f64 {
     if p.degenerate() {
         rn.min(1.0)
     } else {
