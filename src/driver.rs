@@ -8,8 +8,8 @@ use crate::evaluation::System;
 use crate::measure::Measure;
 use crate::results::{self, CriticalOut, Drive, Results, Statistics, StepOut};
 use crate::scene::format::{
-    ContinuationMethodDef, CriticalPointsDef, MethodDef, OnSaddleDef, PredictorDef, SolverDef,
-    Steps, SymmetryDef,
+    BranchModeDef, ContinuationMethodDef, CriticalPointsDef, MethodDef, OnSaddleDef, PredictorDef,
+    SolverDef, Steps, SymmetryDef,
 };
 use crate::scene::{Scene, SceneError};
 use crate::solver::{Mode, NewtonOptions};
@@ -80,22 +80,15 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
         Steps::PerStage(v) => v.clone(),
     };
     let c = &scene.continuation;
-    let arclength = (c.method == Some(ContinuationMethodDef::Arclength)).then(|| {
-        continuation::ArclengthOptions {
-            first_step: 1.0 / counts[0] as f64,
-            min_step: c.min_step.unwrap_or(1e-6),
-            max_step: c.max_step.unwrap_or(0.1),
-            max_steps: c.max_steps.unwrap_or(2000),
-            target_iterations: c.target_iterations.unwrap_or(4),
-            lambda_min: c.lambda_min.unwrap_or(-0.5),
-            lambda_max: c.lambda_max.unwrap_or(1.0),
-        }
-    });
-    let critical = match (c.critical_points, &arclength) {
-        (Some(CriticalPointsDef::Off), _) => CriticalMode::Off,
-        (Some(CriticalPointsDef::Report), _) => CriticalMode::Report,
-        (Some(CriticalPointsDef::Locate), _) | (None, Some(_)) => CriticalMode::Locate,
-        (None, None) => CriticalMode::Report,
+    let arclength =
+        (c.method == Some(ContinuationMethodDef::Arclength)).then(|| arclength_options(scene));
+    let locate_by_default = arclength.is_some() || branching(scene).is_some();
+    let critical = match c.critical_points {
+        Some(CriticalPointsDef::Off) => CriticalMode::Off,
+        Some(CriticalPointsDef::Report) => CriticalMode::Report,
+        Some(CriticalPointsDef::Locate) => CriticalMode::Locate,
+        None if locate_by_default => CriticalMode::Locate,
+        None => CriticalMode::Report,
     };
     ContinuationOptions {
         later_stages: counts[1..].to_vec(),
@@ -107,6 +100,25 @@ pub fn options(scene: &Scene) -> ContinuationOptions {
         critical,
         critical_tolerance: c.critical_tolerance.unwrap_or(1e-8),
         ..solver_options(&scene.solver, counts[0])
+    }
+}
+
+/// The arc-length options of the scene's `continuation` (the path's with
+/// `"method": "arclength"`, the branches' with `branches`).
+fn arclength_options(scene: &Scene) -> continuation::ArclengthOptions {
+    let c = &scene.continuation;
+    let first = match &c.steps {
+        Steps::Count(n) => *n,
+        Steps::PerStage(v) => v[0],
+    };
+    continuation::ArclengthOptions {
+        first_step: 1.0 / first as f64,
+        min_step: c.min_step.unwrap_or(1e-6),
+        max_step: c.max_step.unwrap_or(0.1),
+        max_steps: c.max_steps.unwrap_or(2000),
+        target_iterations: c.target_iterations.unwrap_or(4),
+        lambda_min: c.lambda_min.unwrap_or(-0.5),
+        lambda_max: c.lambda_max.unwrap_or(1.0),
     }
 }
 
@@ -196,6 +208,7 @@ pub fn solve_problem(
         warnings: vec![],
         buckling: vec![],
         critical_points: vec![],
+        branches: vec![],
     };
     let thickness = rod_thickness(scene, s.rods.len());
     let mut file = match out {
@@ -256,12 +269,23 @@ pub fn solve_problem(
         results.final_state =
             results::final_out(s, &outcome.state, end_forces, joint_reactions, internal);
     }
-    results.critical_points = critical_out(&pb, &outcome.critical_points);
+    results.critical_points = critical_out(&pb, 0, 0, &outcome.critical_points);
     if let (Some(dir), true) = (out, states) {
-        for (i, c) in outcome.critical_points.iter().enumerate() {
-            if let Some(l) = &c.located {
-                crate::vtk::write_critical(dir, i, s, &l.state, &l.null_vector)?;
-            }
+        write_critical_states(dir, s, 0, &outcome.critical_points)?;
+    }
+    if let Some((branching, arc)) = branching(scene) {
+        if !INTERRUPTED.load(Ordering::SeqCst) {
+            trace_branches(
+                &mut sys,
+                &pb,
+                &outcome,
+                &opts,
+                &arc,
+                branching,
+                &mut results,
+                file.as_mut(),
+                out.filter(|_| states),
+            )?;
         }
     }
     results.statistics.symbolic_factorizations = outcome.symbolic_factorizations;
@@ -283,19 +307,141 @@ pub fn solve_problem(
     Ok(results)
 }
 
-/// results.json's `critical_points` from the continuation's.
-fn critical_out(pb: &Problem, points: &[continuation::CriticalPoint]) -> Vec<CriticalOut> {
+/// Each located critical point's state and null vector as DIR/states/critical_NN.vtp,
+/// NN its id (`first` the id of the first of `points`).
+fn write_critical_states(
+    dir: &Path,
+    s: &Structure,
+    first: usize,
+    points: &[continuation::CriticalPoint],
+) -> std::io::Result<()> {
+    for (i, c) in points.iter().enumerate() {
+        if let Some(l) = &c.located {
+            crate::vtk::write_critical(dir, first + i, s, &l.state, &l.null_vector)?;
+        }
+    }
+    Ok(())
+}
+
+/// The scene's branch switching, with the arc-length options of its branches.
+pub fn branching(
+    scene: &Scene,
+) -> Option<(continuation::BranchOptions, continuation::ArclengthOptions)> {
+    let c = &scene.continuation;
+    let b = c.branches.as_ref()?;
+    (b.mode == BranchModeDef::Switch).then(|| {
+        (
+            continuation::BranchOptions {
+                depth: b.depth.max(0) as usize,
+                max: b.max.max(1) as usize,
+            },
+            arclength_options(scene),
+        )
+    })
+}
+
+/// Trace the bifurcated branches of the primary `outcome` into `results.branches`
+/// (and their critical points into `results.critical_points`), rewriting results.json
+/// after each branch; `states`: the directory of the critical points' .vtp files.
+#[allow(clippy::too_many_arguments)]
+fn trace_branches(
+    sys: &mut System,
+    pb: &Problem,
+    outcome: &continuation::Outcome,
+    opts: &ContinuationOptions,
+    arc: &continuation::ArclengthOptions,
+    branching: continuation::BranchOptions,
+    results: &mut Results,
+    mut file: Option<&mut results::ResultsFile>,
+    states: Option<&Path>,
+) -> Result<(), RunError> {
+    let s = &pb.structure;
+    // the id of the first critical point of each branch (0: the primary path)
+    let mut first_point: Vec<usize> = vec![0];
+    let steps: std::cell::RefCell<Vec<StepOut>> = Default::default();
+    let mut io_error: Option<std::io::Error> = None;
+    continuation::branches::trace_branches(
+        sys,
+        outcome,
+        opts,
+        arc,
+        branching,
+        |_, st, rec| {
+            let mut so = results::step_out(s, st, pb.drive, rec);
+            so.measure = pb.measure.as_ref().map(|m| m.value(st));
+            steps.borrow_mut().push(so);
+            !INTERRUPTED.load(Ordering::SeqCst)
+        },
+        |b| {
+            let first = results.critical_points.len();
+            first_point.push(first);
+            results.critical_points.extend(critical_out(
+                pb,
+                b.id,
+                first,
+                &b.outcome.critical_points,
+            ));
+            let last = b.outcome.steps.last();
+            results.branches.push(results::BranchOut {
+                id: b.id,
+                parent: b.parent,
+                from_critical_point: first_point[b.parent] + b.from_critical_point,
+                sign: b.sign,
+                multiplicity: b.multiplicity,
+                representative: b.multiplicity > 1,
+                depth: b.depth,
+                status: if b.outcome.failure.is_none() {
+                    "complete"
+                } else {
+                    "incomplete"
+                },
+                failure: b.outcome.failure.as_ref().map(|f| f.to_string()),
+                steps: steps.take(),
+                final_state: match last {
+                    Some(rec) => results::final_out(
+                        s,
+                        &b.outcome.state,
+                        &rec.end_forces,
+                        &rec.joint_reactions,
+                        &rec.internal_forces,
+                    ),
+                    None => results::final_out(s, &b.outcome.state, &[], &[], &[]),
+                },
+            });
+            let written = states
+                .map(|dir| write_critical_states(dir, s, first, &b.outcome.critical_points))
+                .transpose()
+                .and_then(|_| file.as_mut().map(|f| f.write(results)).transpose());
+            if let Err(e) = written {
+                io_error.get_or_insert(e);
+            }
+        },
+    );
+    match io_error {
+        Some(e) => Err(RunError::Io(e)),
+        None => Ok(()),
+    }
+}
+
+/// results.json's `critical_points` of branch `branch` from the continuation's;
+/// `first` is the id of the first.
+fn critical_out(
+    pb: &Problem,
+    branch: usize,
+    first: usize,
+    points: &[continuation::CriticalPoint],
+) -> Vec<CriticalOut> {
     points
         .iter()
         .enumerate()
-        .map(|(id, c)| {
+        .map(|(i, c)| {
             let at = c.located.as_ref().map(|l| {
                 let so = results::step_out(&pb.structure, &l.state, pb.drive, &l.record);
                 (l, so)
             });
             CriticalOut {
-                id,
-                branch: 0,
+                id: first + i,
+                branch,
                 step: c.step + 1,
                 lambda: at.as_ref().map(|(l, _)| l.lambda),
                 lambda_before: c.lambda_before,

@@ -48,6 +48,39 @@ pub struct Results {
     /// (`continuation.critical_points`): the bracket, or the located point.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub critical_points: Vec<CriticalOut>,
+    /// With `continuation.branches: {"mode": "switch"}`: the bifurcated branches traced,
+    /// each with its own steps (`steps` stays the primary path, branch 0).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub branches: Vec<BranchOut>,
+}
+
+/// A bifurcated branch (results.json `branches[]`).
+#[derive(Clone, Debug, Serialize)]
+pub struct BranchOut {
+    /// Its id (1, 2, ...; 0 is the primary path).
+    pub id: usize,
+    /// The branch it bifurcates from.
+    pub parent: usize,
+    /// The id (in `critical_points`) of the bifurcation it starts at.
+    pub from_critical_point: usize,
+    /// +1 along the null vector (its largest component positive), -1 against it.
+    pub sign: i32,
+    /// The bifurcation's multiplicity; above 1 the branch is one representative of the
+    /// kernel (the others are its images under the symmetry).
+    pub multiplicity: usize,
+    /// True at a multiple point: one branch of several traced (`multiplicity`).
+    pub representative: bool,
+    /// Its level: 1 for a branch of the primary path.
+    pub depth: usize,
+    /// `complete` (it reached lambda = 1) or `incomplete`.
+    pub status: &'static str,
+    /// Why it ended elsewhere (max_steps, the lambda range, a failed step).
+    pub failure: Option<String>,
+    /// Its steps, as `steps[]` (the first is one step from the bifurcation).
+    pub steps: Vec<StepOut>,
+    /// Its last state.
+    #[serde(rename = "final")]
+    pub final_state: FinalOut,
 }
 
 /// A critical point (results.json `critical_points[]`): in `report` mode the

@@ -28,6 +28,18 @@ use std::time::Instant;
 
 pub use crate::solver::arclength::LAMBDA_WEIGHT;
 
+/// The rest of an arc-length path's state at an accepted step, beyond the
+/// state itself: what the next step starts from.
+#[derive(Clone, Debug)]
+pub struct PathPoint {
+    /// The oriented unit tangent there.
+    pub tangent: Tangent,
+    /// The next step's arc length (adapted to this step's iterations).
+    pub next_step: f64,
+    /// The zero modes held by phase conditions on the next step.
+    pub zero: ZeroModes,
+}
+
 /// The options of arc-length continuation (scene `continuation`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ArclengthOptions {
@@ -50,11 +62,81 @@ pub struct ArclengthOptions {
 /// The cosine of the largest turn of the tangent accepted over one step (60 degrees).
 const MAX_TURN_COSINE: f64 = 0.5;
 
+/// Where a traced path starts (the equilibrium at lambda = 0 of [`run`], a
+/// bifurcation point for a branch, or a checkpoint).
+#[derive(Clone, Debug)]
+pub struct PathStart {
+    /// A converged state on the path.
+    pub state: State,
+    /// The direction of the first predictor (unit in the arc-length metric);
+    /// it also orients the first tangent.
+    pub tangent: Tangent,
+    /// The first step's arc length.
+    pub ds: f64,
+    /// The zero modes held by phase conditions on the first step.
+    pub zero: ZeroModes,
+    /// Negative eigenvalues at the start; None at a singular start (a
+    /// bifurcation point): the first step's count is taken, and no critical
+    /// point is sought over the first step, nor its tangent's turn checked.
+    pub count: Option<usize>,
+    /// The scaled arc length already run to the start.
+    pub arclength: f64,
+}
+
 /// Run arc-length continuation from `st` (module doc); `on_step` sees every
 /// accepted step and may stop the run.
 pub fn run(
     sys: &mut System,
     mut st: State,
+    opts: &ContinuationOptions,
+    arc: &ArclengthOptions,
+    on_step: impl FnMut(&State, &StepRecord, &[StepRecord]) -> bool,
+) -> Outcome {
+    let plain = NewtonOptions {
+        phase: Vec::new(),
+        ..opts.newton.clone()
+    };
+    let (sol, rep) = sys.solve(st.clone(), &plain, Mode::Equilibrium);
+    if rep.converged {
+        st = sol;
+    }
+    let start_record = record(sys, &st, opts, None);
+    let zero = ZeroModes::new(sys, start_record.zero_modes);
+    let dim = sys.n_unknowns() + sys.n_constraints();
+    let Some((tangent, _)) =
+        arclength::tangent(sys, &st, &Tangent::along_lambda(dim), zero.phase_rows())
+    else {
+        return Outcome {
+            steps: Vec::new(),
+            state: st,
+            failure: Some(Failure::StepFailed {
+                target: 0.0,
+                step: arc.first_step,
+                consecutive: 1,
+                cause: SolverFailure::Singular,
+            }),
+            critical_points: Vec::new(),
+            symbolic_factorizations: sys.symbolic_factorizations(),
+        };
+    };
+    let start = PathStart {
+        state: st,
+        tangent,
+        ds: arc.first_step,
+        zero,
+        count: Some(start_record.negative_eigenvalues),
+        arclength: 0.0,
+    };
+    trace(sys, start, opts, arc, on_step)
+}
+
+/// Trace the path from `start` by arc length (module doc) until lambda = 1,
+/// `max_steps`, or lambda leaves its range; `on_step` sees every accepted
+/// step (its record's `path` holds the tangent there and the next step's
+/// length, the restartable rest of the state; only the last record keeps it).
+pub fn trace(
+    sys: &mut System,
+    start: PathStart,
     opts: &ContinuationOptions,
     arc: &ArclengthOptions,
     mut on_step: impl FnMut(&State, &StepRecord, &[StepRecord]) -> bool,
@@ -67,32 +149,17 @@ pub fn run(
         phase: Vec::new(),
         ..opts.newton.clone()
     };
-    let (sol, rep) = sys.solve(st.clone(), &plain, Mode::Equilibrium);
-    if rep.converged {
-        st = sol;
-    }
-    let start_record = record(sys, &st, opts, None);
-    let mut count = start_record.negative_eigenvalues;
-    let mut zero = ZeroModes::new(sys, start_record.zero_modes);
-    let dim = sys.n_unknowns() + sys.n_constraints();
-    let Some((mut tau, _)) =
-        arclength::tangent(sys, &st, &Tangent::along_lambda(dim), zero.phase_rows())
-    else {
-        return Outcome {
-            steps,
-            state: st,
-            failure: Some(Failure::StepFailed {
-                target: 0.0,
-                step: arc.first_step,
-                consecutive: 1,
-                cause: SolverFailure::Singular,
-            }),
-            critical_points,
-            symbolic_factorizations: sys.symbolic_factorizations(),
-        };
-    };
-    let mut ds = arc.first_step.clamp(arc.min_step, arc.max_step);
-    let mut arclength_so_far = 0.0;
+    let PathStart {
+        state: mut st,
+        tangent: mut tau,
+        ds,
+        mut zero,
+        count,
+        arclength: mut arclength_so_far,
+    } = start;
+    let singular_start = count.is_none();
+    let mut count = count.unwrap_or(0);
+    let mut ds = ds.clamp(arc.min_step, arc.max_step);
     let mut failures = 0usize;
     while steps.len() < arc.max_steps {
         let t0 = Instant::now();
@@ -114,7 +181,8 @@ pub fn run(
             let next_zero = ZeroModes::new(sys, std::mem::take(&mut rec.zero_modes));
             if let Some((t, _)) = arclength::tangent(sys, &sol, &tau, next_zero.phase_rows()) {
                 let turn = t.dot(&tau, &arclength::weights(&*sys));
-                if turn >= MAX_TURN_COSINE || ds <= arc.min_step * (1.0 + 1e-9) {
+                let first_of_branch = singular_start && steps.is_empty();
+                if first_of_branch || turn >= MAX_TURN_COSINE || ds <= arc.min_step * (1.0 + 1e-9) {
                     next = Some((rec, next_zero, t));
                 }
             }
@@ -169,6 +237,9 @@ pub fn run(
         }
         rec.arclength = Some(arclength_so_far);
         rec.seconds = t0.elapsed().as_secs_f64();
+        if singular_start && steps.is_empty() {
+            count = rec.negative_eigenvalues;
+        }
         if opts.critical != CriticalMode::Off && rec.negative_eigenvalues != count {
             let located = (opts.critical == CriticalMode::Locate)
                 .then(|| {
@@ -186,10 +257,19 @@ pub fn run(
             });
         }
         count = rec.negative_eigenvalues;
-        let iterations = rec.iterations;
+        let factor = (arc.target_iterations as f64 / rec.iterations.max(1) as f64).clamp(0.5, 2.0);
+        ds = (ds * factor).clamp(arc.min_step, arc.max_step);
         st = sol;
         zero = next_zero;
         tau = next_tau;
+        rec.path = Some(PathPoint {
+            tangent: tau.clone(),
+            next_step: ds,
+            zero: zero.clone(),
+        });
+        if let Some(last) = steps.last_mut() {
+            last.path = None;
+        }
         steps.push(rec);
         if !on_step(&st, steps.last().unwrap(), &steps) {
             failure = Some(Failure::Interrupted);
@@ -198,8 +278,6 @@ pub fn run(
         if crosses_target {
             break;
         }
-        let factor = (arc.target_iterations as f64 / iterations.max(1) as f64).clamp(0.5, 2.0);
-        ds = (ds * factor).clamp(arc.min_step, arc.max_step);
     }
     if failure.is_none() && (st.lambda - 1.0).abs() > 1e-12 {
         failure = Some(Failure::MaxSteps {

@@ -98,6 +98,13 @@ pub struct Located {
     pub factorizations: usize,
     /// Solves of the path (points of the test function) used.
     pub evaluations: usize,
+    /// The path's direction across the point: the unit secant from the step
+    /// before to the step after (arc-length metric).
+    pub path_direction: Tangent,
+    /// The scaled arc length of that secant (the bracketing step's length).
+    pub step_length: f64,
+    /// The zero modes of the step before (persistent: the null vector is not among them).
+    pub persistent_modes: ZeroModes,
 }
 
 /// A change of the count between two accepted steps (results.json `critical_points[]`).
@@ -297,6 +304,7 @@ pub(super) fn locate(
         _ => 1,
     };
     let record = super::record(sys, &st, opts, None);
+    let (path_direction, step_length) = secant_direction(sys, a, b);
     Some(Located {
         lambda: st.lambda,
         kind,
@@ -308,5 +316,23 @@ pub(super) fn locate(
         record,
         factorizations,
         evaluations,
+        path_direction,
+        step_length,
+        persistent_modes: zero.clone(),
     })
+}
+
+/// The unit secant from `a` to `b` in the arc-length metric (unknowns by W,
+/// lambda by w_lambda; the multipliers' rates carried along) and its length.
+fn secant_direction(sys: &System, a: &State, b: &State) -> (Tangent, f64) {
+    let mut z = increment(sys.s, a, b);
+    z.extend(b.multipliers.iter().zip(&a.multipliers).map(|(b, a)| b - a));
+    let mut t = Tangent {
+        z,
+        lambda: b.lambda - a.lambda,
+    };
+    let w = arclength::weights(sys);
+    let length = t.dot(&t, &w).sqrt();
+    t.scale(1.0 / length);
+    (t, length)
 }

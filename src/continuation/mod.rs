@@ -42,6 +42,7 @@
 //! same predictor (a branch of stable states may end at a bifurcation).
 
 pub mod arclength;
+pub mod branches;
 pub mod critical;
 pub mod linear_buckling;
 mod onset;
@@ -51,7 +52,8 @@ mod saddle;
 mod steps;
 pub mod zero_modes;
 
-pub use arclength::ArclengthOptions;
+pub use arclength::{ArclengthOptions, PathPoint, PathStart};
+pub use branches::{Branch, BranchOptions};
 pub use critical::{CriticalKind, CriticalMode, CriticalPoint, Located};
 pub use record::record;
 
@@ -233,6 +235,9 @@ pub struct StepRecord {
     pub left_saddle: Option<LeftSaddle>,
     /// Arc-length continuation: the scaled arc length from the start.
     pub arclength: Option<f64>,
+    /// Arc length: the tangent and the next step there (what a restart needs
+    /// beyond the state); only the last accepted step keeps it.
+    pub path: Option<arclength::PathPoint>,
     /// Wall-clock time of the step, all attempts and the record included, in seconds.
     pub seconds: f64,
 }

@@ -58,6 +58,7 @@ pub fn record(
         internal_forces: response::internal_forces(s, st, &ev),
         left_saddle: None,
         arclength: None,
+        path: None,
         seconds: 0.0,
     }
 }

@@ -5,11 +5,13 @@
 //! drawn solid where its states are stable (no negative eigenvalue of the
 //! reduced Hessian) and dashed where they are not, each change of stability
 //! joined at the step where it is seen; located critical points are marked
-//! by kind (fold, bifurcation, nonsmooth).
+//! by kind (fold, bifurcation, nonsmooth). Each bifurcated branch
+//! (`branches[]`) is drawn the same way in a colour of its own.
 
 use super::plot::{Chart, Figure, Panel, Series, Style, BLUE_C, GREEN_C, ORANGE, RED_C};
 use crate::continuation::CriticalKind;
-use crate::results::{Results, StepOut};
+use crate::results::{CriticalOut, Results, StepOut};
+use plotters::style::RGBColor;
 use std::path::Path;
 
 /// The quantity on the vertical axis, its label, and its value at a step.
@@ -36,34 +38,20 @@ pub fn figure(r: &Results) -> Figure {
     } else {
         "lambda"
     };
-    // runs of equal stability, each joined to the next at its first step
-    let mut series: Vec<Series> = Vec::new();
-    let mut current: Vec<(f64, f64)> = Vec::new();
-    let mut stable: Option<bool> = None;
-    for s in &r.steps {
-        let Some(v) = y(s) else { continue };
-        let p = (abscissa(s), v);
-        let here = s.negative_eigenvalues == 0;
-        if stable.is_some_and(|st| st != here) {
-            current.push(p);
-            series.push(run_series(std::mem::take(&mut current), stable.unwrap()));
+    let mut series = path_series(&r.steps, y, BLUE_C, "");
+    for (i, b) in r.branches.iter().enumerate() {
+        let colour = BRANCH_COLOURS[i % BRANCH_COLOURS.len()];
+        let mut runs = path_series(&b.steps, y, colour, &format!("branch {}: ", b.id));
+        // the branch starts at its bifurcation point
+        let start = r
+            .critical_points
+            .iter()
+            .find(|c| c.id == b.from_critical_point)
+            .and_then(|c| critical_xy(r, c, y_label));
+        if let (Some(p), Some(first)) = (start, runs.first_mut()) {
+            first.points.insert(0, p);
         }
-        stable = Some(here);
-        current.push(p);
-    }
-    if let Some(st) = stable {
-        series.push(run_series(current, st));
-    }
-    // label each style once
-    let mut seen = (false, false);
-    for s in &mut series {
-        let first = match s.style {
-            Style::Line => !std::mem::replace(&mut seen.0, true),
-            _ => !std::mem::replace(&mut seen.1, true),
-        };
-        if !first {
-            s.label.clear();
-        }
+        series.extend(runs);
     }
     for (kind, colour, label) in [
         (CriticalKind::Fold, RED_C, "fold"),
@@ -74,22 +62,7 @@ pub fn figure(r: &Results) -> Figure {
             .critical_points
             .iter()
             .filter(|c| c.kind == Some(kind))
-            .filter_map(|c| {
-                let lambda = c.lambda?;
-                let x = match (
-                    c.height,
-                    r.steps.first().and_then(|s| s.height.zip(s.strain)),
-                ) {
-                    (Some(h), Some((h1, e1))) => h / (h1 / (1.0 + e1)) - 1.0,
-                    _ => lambda,
-                };
-                let v = match y_label {
-                    "force" => c.force,
-                    "elastic energy" => c.energy,
-                    _ => c.measure,
-                }?;
-                Some((x, v))
-            })
+            .filter_map(|c| critical_xy(r, c, y_label))
             .collect();
         if !points.is_empty() {
             series.push(Series::new(label, points, colour, Style::Markers));
@@ -111,13 +84,75 @@ pub fn figure(r: &Results) -> Figure {
     }
 }
 
-/// One run of equal stability.
-fn run_series(points: Vec<(f64, f64)>, stable: bool) -> Series {
-    if stable {
-        Series::new("stable", points, BLUE_C, Style::Line)
-    } else {
-        Series::new("unstable", points, BLUE_C, Style::Dashed)
+/// A located critical point in the diagram's axes (`y_label` names the ordinate).
+fn critical_xy(r: &Results, c: &CriticalOut, y_label: &str) -> Option<(f64, f64)> {
+    let lambda = c.lambda?;
+    let x = match (
+        c.height,
+        r.steps.first().and_then(|s| s.height.zip(s.strain)),
+    ) {
+        (Some(h), Some((h1, e1))) => h / (h1 / (1.0 + e1)) - 1.0,
+        _ => lambda,
+    };
+    let v = match y_label {
+        "force" => c.force,
+        "elastic energy" => c.energy,
+        _ => c.measure,
+    }?;
+    Some((x, v))
+}
+
+/// The colours of the branches, in turn (the primary path is blue).
+const BRANCH_COLOURS: [RGBColor; 4] = [
+    RGBColor(120, 60, 170),
+    RGBColor(20, 150, 150),
+    RGBColor(150, 110, 40),
+    RGBColor(200, 60, 140),
+];
+
+/// A path's runs of equal stability, each joined to the next at its first
+/// step; each style labelled once ("stable", "unstable", after `prefix`).
+fn path_series(
+    steps: &[StepOut],
+    y: fn(&StepOut) -> Option<f64>,
+    colour: RGBColor,
+    prefix: &str,
+) -> Vec<Series> {
+    let mut series: Vec<Series> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    let mut stable: Option<bool> = None;
+    let run = |points, stable: bool| {
+        if stable {
+            Series::new(&format!("{prefix}stable"), points, colour, Style::Line)
+        } else {
+            Series::new(&format!("{prefix}unstable"), points, colour, Style::Dashed)
+        }
+    };
+    for s in steps {
+        let Some(v) = y(s) else { continue };
+        let p = (abscissa(s), v);
+        let here = s.negative_eigenvalues == 0;
+        if stable.is_some_and(|st| st != here) {
+            current.push(p);
+            series.push(run(std::mem::take(&mut current), stable.unwrap()));
+        }
+        stable = Some(here);
+        current.push(p);
     }
+    if let Some(st) = stable {
+        series.push(run(current, st));
+    }
+    let mut seen = (false, false);
+    for s in &mut series {
+        let first = match s.style {
+            Style::Line => !std::mem::replace(&mut seen.0, true),
+            _ => !std::mem::replace(&mut seen.1, true),
+        };
+        if !first {
+            s.label.clear();
+        }
+    }
+    series
 }
 
 /// Write DIR/diagram.png and DIR/diagram.svg.
@@ -155,5 +190,34 @@ mod tests {
         write(dir.path(), &r).unwrap();
         assert!(dir.path().join("diagram.png").exists());
         assert!(dir.path().join("diagram.svg").exists());
+    }
+
+    /// Each branch is drawn from its bifurcation point, in its own colour.
+    #[test]
+    fn branches_start_at_their_bifurcation() {
+        let scene = crate::scene::load::parse(
+            br#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1,0,0]}}}],
+ "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}],
+ "loads": [{"rod": "A", "end": "end", "force": [-3.0, 0, 0]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.5, "B3": 0.77, "rest": "straight"},
+ "mesh": {"edges": 8}, "continuation": {"steps": 6, "branches": {"mode": "switch", "max": 1},
+ "measure": {"rod": "A", "s": 1.0, "component": "x"}}}"#,
+        )
+        .unwrap();
+        let r = crate::driver::solve(&scene, None, false, |_| {}).unwrap();
+        assert_eq!(r.branches.len(), 1);
+        let f = figure(&r);
+        let Panel::Chart(c) = &f.panels[0] else {
+            panic!("a chart")
+        };
+        let b = c
+            .series
+            .iter()
+            .find(|s| s.label == "branch 1: stable")
+            .expect("the branch drawn");
+        let point = &r.critical_points[r.branches[0].from_critical_point];
+        assert_eq!(b.points[0], (point.lambda.unwrap(), point.measure.unwrap()));
+        assert_eq!(b.points.len(), r.branches[0].steps.len() + 1);
+        assert_ne!(b.colour, BLUE_C);
     }
 }

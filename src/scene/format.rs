@@ -670,6 +670,45 @@ pub struct Continuation {
     /// The relative tolerance in lambda of a located critical point (default 1e-8).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub critical_tolerance: Option<f64>,
+    /// Branch switching at located bifurcations: `{"mode": "switch", "depth": 1, "max": 8}`
+    /// (default: none). The branches are traced by arc length (the arc-length keys set
+    /// their steps) and recorded in results.json's `branches`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub branches: Option<BranchesDef>,
+}
+
+/// Branch switching (scene `continuation.branches`).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BranchesDef {
+    /// `none` (the default) or `switch`.
+    #[serde(default)]
+    pub mode: BranchModeDef,
+    /// Levels of branches (1: the primary path's bifurcated branches; default 1).
+    #[serde(default = "default_branch_depth")]
+    pub depth: i64,
+    /// Branches traced in all (default 8).
+    #[serde(default = "default_branch_max")]
+    pub max: i64,
+}
+
+fn default_branch_depth() -> i64 {
+    1
+}
+
+fn default_branch_max() -> i64 {
+    8
+}
+
+/// Whether bifurcated branches are traced.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum BranchModeDef {
+    /// The primary path only.
+    #[default]
+    None,
+    /// Switch at every located bifurcation, both signs of the null vector.
+    Switch,
 }
 
 /// How lambda advances.
@@ -783,6 +822,7 @@ impl Default for Continuation {
             measure: None,
             critical_points: None,
             critical_tolerance: None,
+            branches: None,
         }
     }
 }

@@ -114,6 +114,10 @@ pub fn validate(s: &Scene) -> R {
 fn validate_path_following(s: &Scene, stages: usize) -> R {
     let c = &s.continuation;
     let arclength = c.method == Some(ContinuationMethodDef::Arclength);
+    let switching = c
+        .branches
+        .as_ref()
+        .is_some_and(|b| b.mode == BranchModeDef::Switch);
     let arc_keys = [
         ("min_step", c.min_step.is_some()),
         ("max_step", c.max_step.is_some()),
@@ -122,11 +126,11 @@ fn validate_path_following(s: &Scene, stages: usize) -> R {
         ("lambda_min", c.lambda_min.is_some()),
         ("lambda_max", c.lambda_max.is_some()),
     ];
-    if !arclength {
+    if !arclength && !switching {
         if let Some((k, _)) = arc_keys.iter().find(|(_, given)| *given) {
             return err(
                 format!("continuation.{k}"),
-                "is an option of `\"method\": \"arclength\"`",
+                "is an option of `\"method\": \"arclength\"` (or of the branches of `\"branches\": {\"mode\": \"switch\"}`)",
             );
         }
     }
@@ -181,7 +185,32 @@ fn validate_path_following(s: &Scene, stages: usize) -> R {
             );
         }
     }
-    if arclength {
+    if let Some(b) = &c.branches {
+        if b.depth < 0 {
+            return err(
+                "continuation.branches.depth",
+                format!("expected a number of levels >= 0, got {}", b.depth),
+            );
+        }
+        if b.max < 1 {
+            return err(
+                "continuation.branches.max",
+                format!("expected at least 1 branch, got {}", b.max),
+            );
+        }
+        if switching
+            && matches!(
+                c.critical_points,
+                Some(CriticalPointsDef::Report | CriticalPointsDef::Off)
+            )
+        {
+            return err(
+                "continuation.critical_points",
+                "branch switching starts at located bifurcations: use `locate` (the default with `branches`)",
+            );
+        }
+    }
+    if arclength || switching {
         if s.solver.on_saddle == OnSaddleDef::Leave {
             return err(
                 "solver.on_saddle",

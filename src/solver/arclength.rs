@@ -59,6 +59,12 @@ impl Tangent {
         }
     }
 
+    /// Multiply every component by `c`.
+    pub fn scale(&mut self, c: f64) {
+        self.z.iter_mut().for_each(|v| *v *= c);
+        self.lambda *= c;
+    }
+
     /// <self, other> in the arc-length metric (unknowns by W, lambda by w_lambda).
     pub fn dot(&self, other: &Tangent, weights: &[f64]) -> f64 {
         weighted(weights, &self.z, &other.z) + LAMBDA_WEIGHT * self.lambda * other.lambda

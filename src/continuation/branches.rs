@@ -1,0 +1,175 @@
+//! Branch switching (`continuation.branches: {"mode": "switch"}`): at each
+//! located bifurcation point of a path, the bifurcated branch is started
+//! along the null vector, both signs, and traced by arc length.
+//!
+//! **The switch (a perturbation rule, no bifurcation equation).** With phi
+//! the null vector at the point x_c (unit in D, its sign fixed so that its
+//! largest component is positive) and t the path's unit secant across the
+//! point, the branch direction is b = (phi, 0) - <(phi, 0), t> t, the part of
+//! phi orthogonal to the path, normalized in the arc-length metric. The
+//! branch's first step predicts x_c + sign ds b and corrects on the
+//! hyperplane <b, x - x_c> = sign ds, which the path crosses only at a
+//! distance ds/|<b, t>| (never, to first order): the corrector can only land
+//! on the other branch. This finds the bifurcated branch of a pitchfork
+//! (tangent phi) and of a transcritical point (tangent in the plane of t and
+//! phi) alike. ds is the bracketing step's length, capped by `max_step`, so
+//! the branch's first state is one step from the point (no jump).
+//!
+//! The first step holds the zero modes of the step before the point (not the
+//! null vector). Its tangent is oriented by b, and from it the branch is an
+//! ordinary arc-length path: it ends at lambda = 1, at `max_steps`, or when
+//! lambda leaves its range, and its own critical points are located
+//! (the first step's count is the branch's start, so the point it came from
+//! is not found again).
+//!
+//! **Double points** (multiplicity 2, the isotropic modes of B1 = B2 rods):
+//! the kernel is a plane; the branch along the inverse iteration's null
+//! vector is traced as a representative (by symmetry the others are its
+//! rotations) and marked `representative`. Folds and nonsmooth points are
+//! never switched at.
+//!
+//! **Order and limits.** Branches are traced breadth first: the primary
+//! path's bifurcations in order of lambda, + before -, then their own
+//! bifurcations, down to `depth` levels (the primary path is level 0), at
+//! most `max` branches in all.
+
+use super::arclength::{trace, ArclengthOptions, PathStart};
+use super::critical::{CriticalKind, CriticalPoint, Located};
+use super::{ContinuationOptions, Outcome, StepRecord};
+use crate::evaluation::System;
+use crate::solver::arclength::{weights, Tangent};
+use crate::structure::State;
+
+/// The options of branch switching (scene `continuation.branches`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BranchOptions {
+    /// Levels of branches traced (1: the primary path's bifurcated branches).
+    pub depth: usize,
+    /// Branches traced in all.
+    pub max: usize,
+}
+
+/// A traced bifurcated branch.
+pub struct Branch {
+    /// Its id (1, 2, ...; the primary path is 0).
+    pub id: usize,
+    /// The branch it bifurcates from.
+    pub parent: usize,
+    /// The critical point it starts at: its index in the parent's
+    /// `critical_points`.
+    pub from_critical_point: usize,
+    /// +1 along the null vector, -1 against it.
+    pub sign: i32,
+    /// The point's multiplicity (above 1: a representative branch of the kernel).
+    pub multiplicity: usize,
+    /// Its level (1 for a branch of the primary path).
+    pub depth: usize,
+    /// Its steps, critical points and end.
+    pub outcome: Outcome,
+}
+
+/// The branch's first predictor direction at a located point (module doc).
+pub fn switch_direction(sys: &System, at: &Located) -> Tangent {
+    let n = sys.n_unknowns();
+    let w = weights(sys);
+    let phi = &at.null_vector;
+    let largest = (0..n).fold(0, |k, i| if phi[i].abs() > phi[k].abs() { i } else { k });
+    let sign = if phi[largest] < 0.0 { -1.0 } else { 1.0 };
+    let mut b = Tangent {
+        z: phi[..n].iter().map(|v| sign * v).collect(),
+        lambda: 0.0,
+    };
+    b.z.resize(at.path_direction.z.len(), 0.0);
+    let t = &at.path_direction;
+    let c = b.dot(t, &w);
+    for (bz, tz) in b.z.iter_mut().zip(&t.z) {
+        *bz -= c * tz;
+    }
+    b.lambda -= c * t.lambda;
+    let norm = b.dot(&b, &w).sqrt();
+    b.scale(1.0 / norm);
+    b
+}
+
+/// The start of the branch at `at` with `sign` (module doc).
+fn branch_start(sys: &System, at: &Located, sign: i32, arc: &ArclengthOptions) -> PathStart {
+    let mut tangent = switch_direction(sys, at);
+    tangent.scale(sign as f64);
+    PathStart {
+        state: at.state.clone(),
+        tangent,
+        ds: at.step_length.min(arc.max_step),
+        zero: at.persistent_modes.clone(),
+        count: None,
+        arclength: 0.0,
+    }
+}
+
+/// The critical points of `outcome` a branch is started at: located bifurcations.
+fn switchable(outcome: &Outcome) -> Vec<(usize, &Located)> {
+    outcome
+        .critical_points
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c): (usize, &CriticalPoint)| {
+            let l = c.located.as_ref()?;
+            (l.kind == CriticalKind::Bifurcation).then_some((i, l))
+        })
+        .collect()
+}
+
+/// A traced path's bifurcations waiting for their branches: the path's id,
+/// the children's level, and (index in the path's critical points, the point).
+type Pending = (usize, usize, Vec<(usize, Located)>);
+
+/// Trace the bifurcated branches of `primary` (module doc); `on_step` sees
+/// each accepted step of each branch with the branch's id and may stop the
+/// branch; `on_branch` sees each finished branch.
+pub fn trace_branches(
+    sys: &mut System,
+    primary: &Outcome,
+    opts: &ContinuationOptions,
+    arc: &ArclengthOptions,
+    branching: BranchOptions,
+    mut on_step: impl FnMut(usize, &State, &StepRecord) -> bool,
+    mut on_branch: impl FnMut(&Branch),
+) -> Vec<Branch> {
+    let mut branches: Vec<Branch> = Vec::new();
+    // (parent id, depth of the children, the parent's switchable points), breadth first
+    let mut queue: std::collections::VecDeque<Pending> = std::collections::VecDeque::new();
+    let own = |o: &Outcome| {
+        switchable(o)
+            .into_iter()
+            .map(|(i, l)| (i, l.clone()))
+            .collect::<Vec<_>>()
+    };
+    queue.push_back((0, 1, own(primary)));
+    while let Some((parent, depth, points)) = queue.pop_front() {
+        if depth > branching.depth {
+            continue;
+        }
+        for (index, at) in points {
+            for sign in [1, -1] {
+                if branches.len() >= branching.max {
+                    return branches;
+                }
+                let id = branches.len() + 1;
+                let start = branch_start(sys, &at, sign, arc);
+                let outcome = trace(sys, start, opts, arc, |st, rec, _| on_step(id, st, rec));
+                let branch = Branch {
+                    id,
+                    parent,
+                    from_critical_point: index,
+                    sign,
+                    multiplicity: at.multiplicity,
+                    depth,
+                    outcome,
+                };
+                on_branch(&branch);
+                queue.push_back((id, depth + 1, own(&branch.outcome)));
+                branches.push(branch);
+            }
+        }
+    }
+    branches
+}
