@@ -53,6 +53,11 @@ pub enum Command {
         /// critical points marked by kind).
         #[arg(long)]
         diagram: bool,
+        /// Write a restartable checkpoint of every K-th step of each arc-length path and of
+        /// every located critical point (DIR/states/*.state.json; continue one with the
+        /// scene's `continuation.start_from`).
+        #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
+        checkpoints: Option<u32>,
     },
     /// Reproduce the paper's figures from the shipped scenes.
     Reproduce {
@@ -153,16 +158,33 @@ impl Progress {
     }
 }
 
+/// The options of `rodnet run` besides the scene and the directory.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunFlags {
+    /// No progress output.
+    pub quiet: bool,
+    /// `--states`.
+    pub states: bool,
+    /// `--richardson`.
+    pub richardson: bool,
+    /// `--buckling K`.
+    pub buckling: Option<u32>,
+    /// `--diagram`.
+    pub diagram: bool,
+    /// `--checkpoints K`.
+    pub checkpoints: Option<u32>,
+}
+
 /// Run one scene file into `out`; returns the exit code.
-pub fn run_scene(
-    scene_path: &Path,
-    out: &Path,
-    quiet: bool,
-    states: bool,
-    richardson: bool,
-    buckling: Option<u32>,
-    diagram: bool,
-) -> i32 {
+pub fn run_scene(scene_path: &Path, out: &Path, flags: &RunFlags) -> i32 {
+    let RunFlags {
+        quiet,
+        states,
+        richardson,
+        buckling,
+        diagram,
+        checkpoints,
+    } = *flags;
     let scene = match crate::scene::load(scene_path) {
         Ok(s) => s,
         Err(e) => {
@@ -192,7 +214,11 @@ pub fn run_scene(
         },
         quiet,
     );
-    let mut r = driver::solve_problem(&scene, pb, Some(out), states, |so| {
+    let outputs = driver::Outputs {
+        states,
+        checkpoints: checkpoints.map(|k| k as usize),
+    };
+    let mut r = driver::solve_problem(&scene, pb, Some(out), outputs, |so| {
         progress.step(so);
         std::ops::ControlFlow::Continue(())
     });
@@ -288,6 +314,7 @@ pub fn main_with(cli: Cli) -> i32 {
             richardson,
             buckling,
             diagram,
+            checkpoints,
         } => {
             if let Some(n) = threads {
                 if n == 0 {
@@ -302,7 +329,15 @@ pub fn main_with(cli: Cli) -> i32 {
             let _ = ctrlc::set_handler(|| {
                 driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
             });
-            run_scene(&scene, &out, quiet, states, richardson, buckling, diagram)
+            let flags = RunFlags {
+                quiet,
+                states,
+                richardson,
+                buckling,
+                diagram,
+                checkpoints,
+            };
+            run_scene(&scene, &out, &flags)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
             driver::problem(&s)

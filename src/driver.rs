@@ -1,6 +1,7 @@
 //! Solving a scene end to end: build the structure, run the continuation,
 //! write results.json after every accepted step.
 
+use crate::checkpoint::{Checkpoint, Site};
 use crate::continuation::{
     self, ContinuationOptions, CriticalMode, Imperfection, Method, OnSaddle, Predictor,
 };
@@ -34,6 +35,19 @@ pub struct Problem {
     pub drive: Drive,
     /// The scene's `continuation.measure`, resolved on the structure.
     pub measure: Option<Measure>,
+    /// The checkpoint the scene's `continuation.start_from` names, checked against it.
+    pub start: Option<Checkpoint>,
+}
+
+/// What a solve writes to its directory besides results.json.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Outputs {
+    /// Every accepted step's configuration as VTK (DIR/states/step_NNNN.vtp) and each
+    /// critical point's null vector (critical_NN.vtp).
+    pub states: bool,
+    /// A checkpoint every K accepted steps of each arc-length path and at every located
+    /// critical point (`checkpoint`: DIR/states/*.state.json).
+    pub checkpoints: Option<usize>,
 }
 
 /// Why a solve returned no results.
@@ -65,11 +79,13 @@ pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
         .as_ref()
         .map(|m| Measure::new(m, &structure, &state))
         .transpose()?;
+    let start = Checkpoint::read_for(scene, &structure, &state)?;
     Ok(Problem {
         structure,
         state,
         drive,
         measure,
+        start,
     })
 }
 
@@ -167,7 +183,11 @@ pub fn solve(
     mut observer: impl FnMut(&StepOut),
 ) -> Result<Results, RunError> {
     let pb = problem(scene).map_err(RunError::Invalid)?;
-    solve_problem(scene, pb, out, states, |so| {
+    let outputs = Outputs {
+        states,
+        checkpoints: None,
+    };
+    solve_problem(scene, pb, out, outputs, |so| {
         observer(so);
         ControlFlow::Continue(())
     })
@@ -181,7 +201,7 @@ pub fn solve_problem(
     scene: &Scene,
     pb: Problem,
     out: Option<&Path>,
-    states: bool,
+    outputs: Outputs,
     mut observer: impl FnMut(&StepOut) -> ControlFlow<()>,
 ) -> Result<Results, RunError> {
     let t0 = Instant::now();
@@ -224,7 +244,10 @@ pub fn solve_problem(
     let mut io_error: Option<std::io::Error> = None;
     // the last accepted step's reactions, for the final state
     let mut last_reactions = None;
-    let outcome = continuation::run(&mut sys, pb.state.clone(), &opts, |st, rec, _| {
+    let states = outputs.states;
+    let sizes = crate::checkpoint::sizes(&sys);
+    let checkpoint_dir = out.zip(outputs.checkpoints);
+    let on_step = |st: &State, rec: &continuation::StepRecord, _: &[continuation::StepRecord]| {
         let mut so = results::step_out(s, st, pb.drive, rec);
         so.measure = pb.measure.as_ref().map(|m| m.value(st));
         let go_on = observer(&so).is_continue();
@@ -248,20 +271,39 @@ pub fn solve_problem(
             // (without the internal forces and moments: the last write has them)
             results.final_state =
                 results::final_out(s, st, &rec.end_forces, &rec.joint_reactions, &[]);
-            let written = f.write(&mut results).and_then(|_| {
-                if states {
-                    crate::vtk::write_step(dir, results.steps.len(), s, st)
-                } else {
-                    Ok(())
-                }
-            });
+            let step = results.steps.len();
+            let written = f
+                .write(&mut results)
+                .and_then(|_| {
+                    if states {
+                        crate::vtk::write_step(dir, step, s, st)
+                    } else {
+                        Ok(())
+                    }
+                })
+                .and_then(|_| {
+                    let site = Site::Step { branch: 0, step };
+                    write_checkpoint(checkpoint_dir, sizes, scene, site, st, rec)
+                });
             if let Err(e) = written {
                 io_error = Some(e);
                 return false;
             }
         }
         go_on && !INTERRUPTED.load(Ordering::SeqCst)
-    });
+    };
+    let outcome = match (&pb.start, &opts.arclength) {
+        (Some(c), Some(arc)) => {
+            let Some(start) = c.start(&sys) else {
+                return Err(RunError::Invalid(SceneError::new(
+                    "continuation.start_from",
+                    "the checkpoint's unknowns do not match this structure's",
+                )));
+            };
+            continuation::arclength::trace(&mut sys, start, &opts, arc, on_step)
+        }
+        _ => continuation::run(&mut sys, pb.state.clone(), &opts, on_step),
+    };
     if let Some(e) = io_error {
         return Err(RunError::Io(e));
     }
@@ -273,6 +315,7 @@ pub fn solve_problem(
     if let (Some(dir), true) = (out, states) {
         write_critical_states(dir, s, 0, &outcome.critical_points)?;
     }
+    write_critical_checkpoints(checkpoint_dir, sizes, scene, 0, 0, &outcome)?;
     if let Some((branching, arc)) = branching(scene) {
         if !INTERRUPTED.load(Ordering::SeqCst) {
             trace_branches(
@@ -284,7 +327,12 @@ pub fn solve_problem(
                 branching,
                 &mut results,
                 file.as_mut(),
-                out.filter(|_| states),
+                &BranchOutputs {
+                    states: out.filter(|_| states),
+                    checkpoints: checkpoint_dir,
+                    scene,
+                    sizes,
+                },
             )?;
         }
     }
@@ -353,12 +401,14 @@ fn trace_branches(
     branching: continuation::BranchOptions,
     results: &mut Results,
     mut file: Option<&mut results::ResultsFile>,
-    states: Option<&Path>,
+    outputs: &BranchOutputs,
 ) -> Result<(), RunError> {
+    let states = outputs.states;
     let s = &pb.structure;
     // the id of the first critical point of each branch (0: the primary path)
     let mut first_point: Vec<usize> = vec![0];
     let steps: std::cell::RefCell<Vec<StepOut>> = Default::default();
+    let checkpoint_error: std::cell::RefCell<Option<std::io::Error>> = Default::default();
     let mut io_error: Option<std::io::Error> = None;
     continuation::branches::trace_branches(
         sys,
@@ -366,10 +416,20 @@ fn trace_branches(
         opts,
         arc,
         branching,
-        |_, st, rec| {
+        |id, st, rec| {
             let mut so = results::step_out(s, st, pb.drive, rec);
             so.measure = pb.measure.as_ref().map(|m| m.value(st));
-            steps.borrow_mut().push(so);
+            let step = {
+                let mut v = steps.borrow_mut();
+                v.push(so);
+                v.len()
+            };
+            let site = Site::Step { branch: id, step };
+            let o = outputs;
+            if let Err(e) = write_checkpoint(o.checkpoints, o.sizes, o.scene, site, st, rec) {
+                checkpoint_error.borrow_mut().get_or_insert(e);
+                return false;
+            }
             !INTERRUPTED.load(Ordering::SeqCst)
         },
         |b| {
@@ -408,19 +468,102 @@ fn trace_branches(
                     None => results::final_out(s, &b.outcome.state, &[], &[], &[]),
                 },
             });
+            let o = outputs;
             let written = states
                 .map(|dir| write_critical_states(dir, s, first, &b.outcome.critical_points))
                 .transpose()
+                .and_then(|_| {
+                    write_critical_checkpoints(
+                        o.checkpoints,
+                        o.sizes,
+                        o.scene,
+                        b.id,
+                        first,
+                        &b.outcome,
+                    )
+                })
                 .and_then(|_| file.as_mut().map(|f| f.write(results)).transpose());
             if let Err(e) = written {
                 io_error.get_or_insert(e);
             }
         },
     );
-    match io_error {
+    match io_error.or(checkpoint_error.take()) {
         Some(e) => Err(RunError::Io(e)),
         None => Ok(()),
     }
+}
+
+/// What the branches write besides results.json.
+struct BranchOutputs<'a> {
+    /// The directory of the critical points' .vtp files (`--states`).
+    states: Option<&'a Path>,
+    /// The directory and interval of the checkpoints (`--checkpoints K`).
+    checkpoints: Option<(&'a Path, usize)>,
+    /// The scene (the checkpoints' fingerprint).
+    scene: &'a Scene,
+    /// The structure's sizes (`checkpoint::sizes`).
+    sizes: [usize; 5],
+}
+
+/// Write the checkpoint of an accepted arc-length step (`site`) when the run
+/// writes checkpoints every K steps and the step is a multiple of K.
+fn write_checkpoint(
+    checkpoints: Option<(&Path, usize)>,
+    sizes: [usize; 5],
+    scene: &Scene,
+    site: Site,
+    st: &State,
+    rec: &continuation::StepRecord,
+) -> std::io::Result<()> {
+    let (Some((dir, every)), Some(path), Site::Step { step, .. }) = (checkpoints, &rec.path, site)
+    else {
+        return Ok(());
+    };
+    if step % every != 0 {
+        return Ok(());
+    }
+    let c = Checkpoint::new(
+        sizes,
+        scene,
+        site,
+        st,
+        path,
+        rec.arclength.unwrap_or(0.0),
+        Some(rec.negative_eigenvalues),
+    );
+    c.write(dir, site)
+}
+
+/// Write a checkpoint at each located critical point of the path `branch`
+/// (its direction the path's secant there; `first` the id of its first point).
+fn write_critical_checkpoints(
+    checkpoints: Option<(&Path, usize)>,
+    sizes: [usize; 5],
+    scene: &Scene,
+    branch: usize,
+    first: usize,
+    outcome: &continuation::Outcome,
+) -> std::io::Result<()> {
+    let Some((dir, _)) = checkpoints else {
+        return Ok(());
+    };
+    for (i, c) in outcome.critical_points.iter().enumerate() {
+        let Some(l) = &c.located else { continue };
+        let before = c.step.checked_sub(1).map(|k| &outcome.steps[k]);
+        let next = continuation::PathPoint {
+            tangent: l.path_direction.clone(),
+            next_step: l.step_length,
+            zero: l.persistent_modes.clone(),
+        };
+        let arclength = before.and_then(|r| r.arclength).unwrap_or(0.0);
+        let site = Site::Critical {
+            branch,
+            id: first + i,
+        };
+        Checkpoint::new(sizes, scene, site, &l.state, &next, arclength, None).write(dir, site)?;
+    }
+    Ok(())
 }
 
 /// results.json's `critical_points` of branch `branch` from the continuation's;

@@ -12,7 +12,7 @@
 //! - [`analytic`]: closed forms used by tests and the report.
 //! - [`scene`]: the scene JSON format, validation, and building a structure from it.
 //! - [`results`]: the results.json record.
-//! - [`driver`]: solving a scene end to end.
+//! - [`driver`]: solving a scene end to end; [`checkpoint`]: restartable states of a path.
 //! - `cli`: the command line and `report`: `reproduce` and `bench` (feature `cli`, on by default);
 //!   [`exit`]: the command's exit codes.
 
@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod analytic;
+pub mod checkpoint;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod continuation;

@@ -675,6 +675,30 @@ pub struct Continuation {
     /// their steps) and recorded in results.json's `branches`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub branches: Option<BranchesDef>,
+    /// Continue an arc-length path from a checkpoint written by `--checkpoints`:
+    /// `{"state": "DIR/states/step_0012.state.json"}`, or `{"results": "DIR/results.json",
+    /// "step": 12, "branch": 0}` (the checkpoint of that step beside the results). A relative
+    /// path is relative to the scene file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_from: Option<StartFromDef>,
+}
+
+/// Where a continued path starts (scene `continuation.start_from`).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StartFromDef {
+    /// A checkpoint file (`*.state.json`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub state: Option<String>,
+    /// Or a results.json whose run wrote checkpoints (DIR/states/ beside it) ...
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub results: Option<String>,
+    /// ... the step (1-based, as in `steps[]` or the branch's `steps[]`) ...
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<i64>,
+    /// ... of the branch (0, the default: the primary path).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub branch: Option<i64>,
 }
 
 /// Branch switching (scene `continuation.branches`).
@@ -823,6 +847,7 @@ impl Default for Continuation {
             critical_points: None,
             critical_tolerance: None,
             branches: None,
+            start_from: None,
         }
     }
 }

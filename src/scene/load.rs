@@ -72,5 +72,14 @@ pub fn load(path: &Path) -> Result<Scene, InputError> {
         )));
     }
     let bytes = std::fs::read(path).map_err(io)?;
-    parse(&bytes).map_err(fail)
+    let mut scene = parse(&bytes).map_err(fail)?;
+    // a checkpoint's path is relative to the scene file
+    if let (Some(f), Some(dir)) = (scene.continuation.start_from.as_mut(), path.parent()) {
+        for p in [f.state.as_mut(), f.results.as_mut()].into_iter().flatten() {
+            if Path::new(p.as_str()).is_relative() {
+                *p = dir.join(p.as_str()).display().to_string();
+            }
+        }
+    }
+    Ok(scene)
 }

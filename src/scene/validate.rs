@@ -210,6 +210,58 @@ fn validate_path_following(s: &Scene, stages: usize) -> R {
             );
         }
     }
+    if let Some(f) = &c.start_from {
+        match (&f.state, &f.results) {
+            (Some(_), Some(_)) => {
+                return err(
+                    "continuation.start_from.results",
+                    "give either `state` (a checkpoint file) or `results` with `step`, not both",
+                )
+            }
+            (None, None) => {
+                return err(
+                    "continuation.start_from",
+                    "expected `state` (a checkpoint file) or `results` with `step`",
+                )
+            }
+            (Some(_), None) if f.step.is_some() || f.branch.is_some() => {
+                return err(
+                    "continuation.start_from.step",
+                    "`step` and `branch` go with `results`, not with `state`",
+                )
+            }
+            (None, Some(_)) => {
+                match f.step {
+                    None => {
+                        return err(
+                            "continuation.start_from.step",
+                            "expected the step to start from",
+                        )
+                    }
+                    Some(k) if k < 1 => {
+                        return err(
+                            "continuation.start_from.step",
+                            format!("expected a step number >= 1, got {k}"),
+                        )
+                    }
+                    _ => {}
+                }
+                if f.branch.is_some_and(|b| b < 0) {
+                    return err(
+                        "continuation.start_from.branch",
+                        format!("expected a branch id >= 0, got {}", f.branch.unwrap_or(0)),
+                    );
+                }
+            }
+            _ => {}
+        }
+        if !arclength {
+            return err(
+                "continuation.start_from",
+                "a checkpoint continues an arc-length path: set `\"method\": \"arclength\"`",
+            );
+        }
+    }
     if arclength || switching {
         if s.solver.on_saddle == OnSaddleDef::Leave {
             return err(
