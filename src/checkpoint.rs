@@ -327,6 +327,8 @@ impl Checkpoint {
             zero,
             count: self.negative_eigenvalues,
             arclength: self.arclength,
+            // a restarted branch no longer knows its bifurcation point
+            closes: false,
         })
     }
 }

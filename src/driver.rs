@@ -37,6 +37,8 @@ pub struct Problem {
     pub measure: Option<Measure>,
     /// The checkpoint the scene's `continuation.start_from` names, checked against it.
     pub start: Option<Checkpoint>,
+    /// An assembly's number of pairs of rods (the order of its rotation symmetry).
+    pub pairs: Option<usize>,
 }
 
 /// What a solve writes to its directory besides results.json.
@@ -86,6 +88,7 @@ pub fn problem(scene: &Scene) -> Result<Problem, SceneError> {
         drive,
         measure,
         start,
+        pairs: scene.assembly.as_ref().map(|a| a.pairs),
     })
 }
 
@@ -450,11 +453,12 @@ fn trace_branches(
                 multiplicity: b.multiplicity,
                 representative: b.multiplicity > 1,
                 depth: b.depth,
-                status: if b.outcome.failure.is_none() {
-                    "complete"
-                } else {
-                    "incomplete"
+                status: match &b.outcome.failure {
+                    None => "complete",
+                    Some(continuation::Failure::Closed { .. }) => "closed",
+                    Some(_) => "incomplete",
                 },
+                both_signs: b.both_signs,
                 failure: b.outcome.failure.as_ref().map(|f| f.to_string()),
                 steps: steps.take(),
                 final_state: match last {
@@ -602,6 +606,15 @@ fn critical_out(
                 eigenvalue: at.as_ref().map(|(l, _)| l.eigenvalue),
                 load_cosine: at.as_ref().map(|(l, _)| l.load_cosine),
                 factorizations: at.as_ref().map(|(l, _)| l.factorizations),
+                mode: at.as_ref().and_then(|(l, _)| {
+                    let pairs = pb.pairs?;
+                    Some(crate::mode_shape::mode_shape(
+                        &pb.structure,
+                        &l.state,
+                        &l.null_vector,
+                        pairs,
+                    ))
+                }),
             }
         })
         .collect()

@@ -8,7 +8,8 @@
 //! - [`evaluation`]: the energy, gradient and Hessian of every stencil and term, and the constraints.
 //! - [`solver`]: sparse Newton-KKT with LDL^T and inertia; L-BFGS.
 //! - [`continuation`]: load stepping with predictors, step halving, saddle policy.
-//! - [`response`]: reactions, forces, strains of converged states.
+//! - [`response`]: reactions, forces, strains of converged states; [`mode_shape`]: which way a
+//!   critical mode of an assembly buckles.
 //! - [`analytic`]: closed forms used by tests and the report.
 //! - [`scene`]: the scene JSON format, validation, and building a structure from it.
 //! - [`results`]: the results.json record.
@@ -33,6 +34,7 @@ pub mod exit;
 pub mod geometry;
 pub mod loads;
 pub mod measure;
+pub mod mode_shape;
 pub mod proximity;
 #[cfg(feature = "cli")]
 pub mod report;

@@ -72,8 +72,12 @@ pub struct BranchOut {
     pub representative: bool,
     /// Its level: 1 for a branch of the primary path.
     pub depth: usize,
-    /// `complete` (it reached lambda = 1) or `incomplete`.
+    /// `complete` (it reached lambda = 1), `closed` (a loop back to its bifurcation point)
+    /// or `incomplete`.
     pub status: &'static str,
+    /// A closed loop that comes back from the other side of the null vector: the branch of
+    /// both signs (the other sign is not traced again).
+    pub both_signs: bool,
     /// Why it ended elsewhere (max_steps, the lambda range, a failed step).
     pub failure: Option<String>,
     /// Its steps, as `steps[]` (the first is one step from the bifurcation).
@@ -123,6 +127,9 @@ pub struct CriticalOut {
     pub load_cosine: Option<f64>,
     /// Numeric factorizations spent locating the point.
     pub factorizations: Option<usize>,
+    /// Assemblies: which way the mode (the null vector) goes (`mode_shape`): its shares of
+    /// bowing, axisymmetric and axial displacement and its up-down parity.
+    pub mode: Option<crate::mode_shape::ModeShape>,
 }
 
 /// One load factor of the linear buckling analysis (results.json `buckling[]`).

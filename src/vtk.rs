@@ -113,10 +113,7 @@ pub fn write_critical(
     st: &State,
     null_vector: &[f64],
 ) -> std::io::Result<()> {
-    let d = &s.dofs;
-    let field: Vec<[f64; 3]> = (0..s.n_points)
-        .map(|p| std::array::from_fn(|k| d.unknown[d.pos(p, k)].map_or(0.0, |i| null_vector[i])))
-        .collect();
+    let field = s.dofs.position_field(null_vector);
     let dir = dir.join("states");
     std::fs::create_dir_all(&dir)?;
     std::fs::write(

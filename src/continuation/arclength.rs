@@ -15,7 +15,9 @@
 //! on 1 by Newton in lambda), after `max_steps` steps, or when lambda leaves
 //! [`lambda_min`, `lambda_max`] (incomplete, with the reason). Zero modes are
 //! held by phase conditions, as in natural continuation. Only `on_saddle:
-//! stay` is allowed (a saddle on the path is followed, not left).
+//! stay` is allowed (a saddle on the path is followed, not left). A branch
+//! ([`PathStart::closes`]) also ends when it comes back to its start, within
+//! one step after more than three steps' length: a closed loop.
 
 use super::critical::{self, CriticalMode, CriticalPoint, Segment};
 use super::zero_modes::ZeroModes;
@@ -81,6 +83,9 @@ pub struct PathStart {
     pub count: Option<usize>,
     /// The scaled arc length already run to the start.
     pub arclength: f64,
+    /// Stop when the path comes back to the start (a branch that is a closed
+    /// loop): within one step of it, after more than three steps' length.
+    pub closes: bool,
 }
 
 /// Run arc-length continuation from `st` (module doc); `on_step` sees every
@@ -126,6 +131,7 @@ pub fn run(
         zero,
         count: Some(start_record.negative_eigenvalues),
         arclength: 0.0,
+        closes: false,
     };
     trace(sys, start, opts, arc, on_step)
 }
@@ -156,7 +162,9 @@ pub fn trace(
         mut zero,
         count,
         arclength: mut arclength_so_far,
+        closes,
     } = start;
+    let origin = closes.then(|| (st.clone(), tau.clone(), arclength_so_far));
     let singular_start = count.is_none();
     let mut count = count.unwrap_or(0);
     let mut ds = ds.clamp(arc.min_step, arc.max_step);
@@ -243,7 +251,11 @@ pub fn trace(
         if opts.critical != CriticalMode::Off && rec.negative_eigenvalues != count {
             let located = (opts.critical == CriticalMode::Locate)
                 .then(|| {
-                    let seg = Segment::Arc { tangent: &tau, ds };
+                    let seg = Segment::Arc {
+                        tangent: &tau,
+                        next: &next_tau,
+                        ds,
+                    };
                     critical::locate(sys, &seg, &st, &sol, count, &zero, opts)
                 })
                 .flatten();
@@ -257,6 +269,7 @@ pub fn trace(
             });
         }
         count = rec.negative_eigenvalues;
+        let taken = ds;
         let factor = (arc.target_iterations as f64 / rec.iterations.max(1) as f64).clamp(0.5, 2.0);
         ds = (ds * factor).clamp(arc.min_step, arc.max_step);
         st = sol;
@@ -277,6 +290,22 @@ pub fn trace(
         }
         if crosses_target {
             break;
+        }
+        if let Some((o, direction, s0)) = &origin {
+            let mut back = super::predictor::increment(s, o, &st);
+            back.resize(direction.z.len(), 0.0);
+            let back = Tangent {
+                z: back,
+                lambda: st.lambda - o.lambda,
+            };
+            let w = arclength::weights(&*sys);
+            if arclength_so_far - s0 > 3.0 * taken && back.dot(&back, &w).sqrt() <= taken {
+                failure = Some(Failure::Closed {
+                    steps: steps.len(),
+                    side: back.dot(direction, &w).signum(),
+                });
+                break;
+            }
         }
     }
     if failure.is_none() && (st.lambda - 1.0).abs() > 1e-12 {

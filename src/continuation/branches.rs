@@ -28,6 +28,10 @@
 //! rotations) and marked `representative`. Folds and nonsmooth points are
 //! never switched at.
 //!
+//! **Closed loops.** A branch that comes back to its point ends there
+//! (`closed`); if it arrives from the other side of the null vector, the loop
+//! is also the branch of the other sign, which is then not traced again.
+//!
 //! **Order and limits.** Branches are traced breadth first: the primary
 //! path's bifurcations in order of lambda, + before -, then their own
 //! bifurcations, down to `depth` levels (the primary path is level 0), at
@@ -64,6 +68,9 @@ pub struct Branch {
     pub multiplicity: usize,
     /// Its level (1 for a branch of the primary path).
     pub depth: usize,
+    /// A closed loop back to the point from the other side of the null
+    /// vector: it is the branch of both signs (the other is not traced).
+    pub both_signs: bool,
     /// Its steps, critical points and end.
     pub outcome: Outcome,
 }
@@ -102,6 +109,7 @@ fn branch_start(sys: &System, at: &Located, sign: i32, arc: &ArclengthOptions) -
         zero: at.persistent_modes.clone(),
         count: None,
         arclength: 0.0,
+        closes: true,
     }
 }
 
@@ -153,10 +161,24 @@ pub fn trace_branches(
                 if branches.len() >= branching.max {
                     return branches;
                 }
+                let covered = branches.last().is_some_and(|b: &Branch| {
+                    sign == -1
+                        && b.both_signs
+                        && b.parent == parent
+                        && b.from_critical_point == index
+                });
+                if covered {
+                    continue;
+                }
                 let id = branches.len() + 1;
                 let start = branch_start(sys, &at, sign, arc);
                 let outcome = trace(sys, start, opts, arc, |st, rec, _| on_step(id, st, rec));
+                let both_signs = matches!(
+                    outcome.failure,
+                    Some(super::Failure::Closed { side, .. }) if side < 0.0
+                );
                 let branch = Branch {
+                    both_signs,
                     id,
                     parent,
                     from_critical_point: index,

@@ -21,18 +21,21 @@
 //! eigenvalues crossed, or a crossing undone), the bracket is bisected on
 //! the inertia instead.
 //!
-//! **Classification.** With phi the null vector (unit in D) and g =
+//! **Classification.** On an arc-length path a point is a fold (limit
+//! point) where dlambda/ds changes sign between the steps' tangents, else a
+//! bifurcation. With phi the null vector (unit in D) and g =
 //! d(rhs)/dlambda on the unknowns at the point, the load cosine
 //! a = (g . phi)/(|g|_(D^-1) |phi|_D) measures whether the load does work on
-//! the mode: |a| > [`FOLD_COSINE`] is a fold (limit point: dlambda/ds changes
-//! sign there), else a bifurcation (the mode is orthogonal to the load, as
-//! every symmetric buckling). Where f jumps through zero without crossing it
+//! the mode (recorded; near zero at a bifurcation, where the mode is
+//! orthogonal to the load, as every symmetric buckling): on a natural path,
+//! which cannot pass a fold, |a| > [`FOLD_COSINE`] is a fold. Where f jumps through zero without crossing it
 //! (the Sadowsky kink |kappa1| = |Omega|, a C^1 energy), the bracket shrinks
 //! onto the jump while |f| stays of the order of the jump: |f| at the final
 //! point above [`SMOOTH_RESIDUE`] of its values at the steps makes it
 //! `nonsmooth`. The multiplicity is the number of eigenvalues within
 //! +-1e-3 min(|f_a|, |f_b|) at the point (two inertia counts), less the
-//! persistent zero modes.
+//! persistent zero modes; 0 at a nonsmooth point (no eigenvalue is zero
+//! there: the counts before and after say how many jumped).
 
 use super::predictor::{blend, increment};
 use super::zero_modes::ZeroModes;
@@ -132,6 +135,8 @@ pub(super) enum Segment<'a> {
     Arc {
         /// The unit tangent at a.
         tangent: &'a Tangent,
+        /// The unit tangent at b (oriented along the path).
+        next: &'a Tangent,
         /// b's arc length from a.
         ds: f64,
     },
@@ -290,7 +295,10 @@ pub(super) fn locate(
     let (small, large) = ends.unwrap_or((flo.abs().min(fhi.abs()), flo.abs().max(fhi.abs())));
     let kind = if f.abs() > SMOOTH_RESIDUE * large {
         CriticalKind::Nonsmooth
-    } else if load_cosine.abs() > FOLD_COSINE {
+    } else if match seg {
+        Segment::Arc { tangent, next, .. } => tangent.lambda * next.lambda < 0.0,
+        Segment::Natural => load_cosine.abs() > FOLD_COSINE,
+    } {
         CriticalKind::Fold
     } else {
         CriticalKind::Bifurcation
@@ -299,8 +307,10 @@ pub(super) fn locate(
     let ev = sys.evaluate(&st, Derivatives::Hessian);
     let below = sys.count_below(&ev, &st.multipliers, slice);
     let above = sys.count_below(&ev, &st.multipliers, -slice);
-    let multiplicity = match (below, above) {
-        (Some(b), Some(a)) => b.saturating_sub(a).saturating_sub(phase.len()).max(1),
+    let multiplicity = match (kind, below, above) {
+        // no eigenvalue is zero at a jump: the count changes by the eigenvalues that jumped
+        (CriticalKind::Nonsmooth, _, _) => 0,
+        (_, Some(b), Some(a)) => b.saturating_sub(a).saturating_sub(phase.len()).max(1),
         _ => 1,
     };
     let record = super::record(sys, &st, opts, None);

@@ -268,6 +268,13 @@ pub enum Failure {
         /// The range's upper end.
         lambda_max: f64,
     },
+    /// A branch came back to its bifurcation point: a closed loop.
+    Closed {
+        /// Its steps.
+        steps: usize,
+        /// +1 if it arrives from the side it left along, -1 from the other.
+        side: f64,
+    },
     /// Arc length: `max_steps` steps without reaching lambda = 1.
     MaxSteps {
         /// The limit.
@@ -297,6 +304,11 @@ impl std::fmt::Display for Failure {
             } => write!(
                 f,
                 "lambda left [lambda_min, lambda_max] = [{lambda_min}, {lambda_max}] at lambda = {lambda:.6}"
+            ),
+            Self::Closed { steps, side } => write!(
+                f,
+                "the branch closed on itself: after {steps} steps it came back to its bifurcation point, from the {} side of the null vector",
+                if *side < 0.0 { "opposite" } else { "same" }
             ),
             Self::MaxSteps { steps, lambda } => write!(
                 f,

@@ -45,6 +45,13 @@ impl DofMap {
     pub fn pos(&self, p: usize, k: usize) -> usize {
         3 * p + k
     }
+    /// The nodal displacement field of a vector on the unknowns: each point's
+    /// (x, y, z) components, 0 where prescribed.
+    pub fn position_field(&self, v: &[f64]) -> Vec<[f64; 3]> {
+        (0..self.n_points)
+            .map(|p| std::array::from_fn(|k| self.unknown[self.pos(p, k)].map_or(0.0, |i| v[i])))
+            .collect()
+    }
     /// The six position DOFs of an edge from `tail` to `head`: the tail's
     /// x, y, z, then the head's (the order of an edge's gradients).
     #[inline]
