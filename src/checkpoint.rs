@@ -329,6 +329,7 @@ impl Checkpoint {
             arclength: self.arclength,
             // a restarted branch no longer knows its bifurcation point
             closes: false,
+            ends_at: Vec::new(),
         })
     }
 }

@@ -68,6 +68,26 @@ pub enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// The stability studies: Fig. 3 as a stability diagram, Cases 1, 2, 4 under strong
+    /// compression with their branches, the zeta = 0 Sadowsky assembly in Case 3
+    /// (DIR/STABILITY.md, its figures, every run's results.json in DIR/runs/).
+    Stability {
+        /// Output directory.
+        #[arg(long, default_value = "stability")]
+        out: PathBuf,
+        /// Which studies (comma-separated): fig3, cases, sadowsky, or all.
+        #[arg(long, default_value = "all", value_delimiter = ',')]
+        study: Vec<StudyArg>,
+        /// Only these meshes (edges between joints; default 8 and 16).
+        #[arg(long, value_delimiter = ',')]
+        mesh: Vec<usize>,
+        /// Do not trace the bifurcated branches.
+        #[arg(long)]
+        no_branches: bool,
+        /// m = 4, steps of 0.05, no branches.
+        #[arg(long)]
+        quick: bool,
+    },
     /// Speed against error.
     Bench {
         /// The Markdown file to write (its plot is written beside it).
@@ -156,6 +176,19 @@ impl Progress {
             b.finish_and_clear();
         }
     }
+}
+
+/// A study of `rodnet stability --study`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum StudyArg {
+    /// Every study.
+    All,
+    /// Fig. 3 as a stability diagram.
+    Fig3,
+    /// Cases 1, 2, 4 under strong compression.
+    Cases,
+    /// The zeta = 0 Sadowsky assembly in Case 3.
+    Sadowsky,
 }
 
 /// The options of `rodnet run` besides the scene and the directory.
@@ -375,6 +408,52 @@ pub fn main_with(cli: Cli) -> i32 {
             }
         }
         Command::Reproduce { out, quick } => crate::report::reproduce(&out, quick),
+        Command::Stability {
+            out,
+            study,
+            mesh,
+            no_branches,
+            quick,
+        } => {
+            use crate::report::stability::{self, Settings, Study};
+            let mut settings = if quick {
+                Settings::quick()
+            } else {
+                Settings::full()
+            };
+            if mesh.contains(&0) {
+                eprintln!("--mesh: expected at least 1 edge between joints");
+                return EXIT_INVALID;
+            }
+            if !mesh.is_empty() {
+                settings.meshes = mesh;
+            }
+            settings.branches &= !no_branches;
+            let mut studies = Vec::new();
+            for s in study {
+                let add: &[Study] = match s {
+                    StudyArg::All => &[Study::Fig3, Study::Cases, Study::Sadowsky],
+                    StudyArg::Fig3 => &[Study::Fig3],
+                    StudyArg::Cases => &[Study::Cases],
+                    StudyArg::Sadowsky => &[Study::Sadowsky],
+                };
+                for a in add {
+                    if !studies.contains(a) {
+                        studies.push(*a);
+                    }
+                }
+            }
+            match stability::run(&out, &studies, &settings) {
+                Ok(_) => {
+                    eprintln!("wrote {}", out.join("STABILITY.md").display());
+                    EXIT_OK
+                }
+                Err(e) => {
+                    eprintln!("stability: {e}");
+                    EXIT_OTHER
+                }
+            }
+        }
         Command::Bench { out, quick } => crate::report::bench(&out, quick),
     }
 }

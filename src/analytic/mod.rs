@@ -4,4 +4,5 @@
 pub mod arc_fold;
 pub mod cantilever;
 pub mod elastica;
+pub mod haringx;
 pub mod helix;

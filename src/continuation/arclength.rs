@@ -17,7 +17,8 @@
 //! held by phase conditions, as in natural continuation. Only `on_saddle:
 //! stay` is allowed (a saddle on the path is followed, not left). A branch
 //! ([`PathStart::closes`]) also ends when it comes back to its start, within
-//! one step after more than three steps' length: a closed loop.
+//! one step after more than three steps' length (a closed loop), or within
+//! one step of another critical point of its parent ([`PathStart::ends_at`]).
 
 use super::critical::{self, CriticalMode, CriticalPoint, Segment};
 use super::zero_modes::ZeroModes;
@@ -86,6 +87,10 @@ pub struct PathStart {
     /// Stop when the path comes back to the start (a branch that is a closed
     /// loop): within one step of it, after more than three steps' length.
     pub closes: bool,
+    /// Stop when the path comes within one step of one of these states (a
+    /// branch reaching another critical point of its parent path), each with
+    /// its index among the parent's critical points.
+    pub ends_at: Vec<(usize, State)>,
 }
 
 /// Run arc-length continuation from `st` (module doc); `on_step` sees every
@@ -132,6 +137,7 @@ pub fn run(
         count: Some(start_record.negative_eigenvalues),
         arclength: 0.0,
         closes: false,
+        ends_at: Vec::new(),
     };
     trace(sys, start, opts, arc, on_step)
 }
@@ -163,8 +169,21 @@ pub fn trace(
         count,
         arclength: mut arclength_so_far,
         closes,
+        ends_at,
     } = start;
     let origin = closes.then(|| (st.clone(), tau.clone(), arclength_so_far));
+    // the scaled distance between two states (unknowns by W, lambda by w_lambda)
+    let dim = tau.z.len();
+    let distance = |a: &State, b: &State, w: &[f64]| -> (Tangent, f64) {
+        let mut z = super::predictor::increment(s, a, b);
+        z.resize(dim, 0.0);
+        let d = Tangent {
+            z,
+            lambda: b.lambda - a.lambda,
+        };
+        let n = d.dot(&d, w).sqrt();
+        (d, n)
+    };
     let singular_start = count.is_none();
     let mut count = count.unwrap_or(0);
     let mut ds = ds.clamp(arc.min_step, arc.max_step);
@@ -291,21 +310,28 @@ pub fn trace(
         if crosses_target {
             break;
         }
+        let w = arclength::weights(&*sys);
         if let Some((o, direction, s0)) = &origin {
-            let mut back = super::predictor::increment(s, o, &st);
-            back.resize(direction.z.len(), 0.0);
-            let back = Tangent {
-                z: back,
-                lambda: st.lambda - o.lambda,
-            };
-            let w = arclength::weights(&*sys);
-            if arclength_so_far - s0 > 3.0 * taken && back.dot(&back, &w).sqrt() <= taken {
+            let (back, d) = distance(o, &st, &w);
+            if arclength_so_far - s0 > 3.0 * taken && d <= taken {
                 failure = Some(Failure::Closed {
                     steps: steps.len(),
                     side: back.dot(direction, &w).signum(),
+                    target: None,
                 });
                 break;
             }
+        }
+        if let Some((k, _)) = ends_at
+            .iter()
+            .find(|(_, e)| distance(e, &st, &w).1 <= taken)
+        {
+            failure = Some(Failure::Closed {
+                steps: steps.len(),
+                side: 0.0,
+                target: Some(*k),
+            });
+            break;
         }
     }
     if failure.is_none() && (st.lambda - 1.0).abs() > 1e-12 {

@@ -28,9 +28,11 @@
 //! rotations) and marked `representative`. Folds and nonsmooth points are
 //! never switched at.
 //!
-//! **Closed loops.** A branch that comes back to its point ends there
-//! (`closed`); if it arrives from the other side of the null vector, the loop
-//! is also the branch of the other sign, which is then not traced again.
+//! **Closed loops and reconnections.** A branch that comes back to its
+//! point ends there (`closed`); if it arrives from the other side of the
+//! null vector, the loop is also the branch of the other sign, which is then
+//! not traced again. A branch that comes within one step of another located
+//! bifurcation of its parent ends there too (`closed`, reconnected).
 //!
 //! **Order and limits.** Branches are traced breadth first: the primary
 //! path's bifurcations in order of lambda, + before -, then their own
@@ -98,8 +100,15 @@ pub fn switch_direction(sys: &System, at: &Located) -> Tangent {
     b
 }
 
-/// The start of the branch at `at` with `sign` (module doc).
-fn branch_start(sys: &System, at: &Located, sign: i32, arc: &ArclengthOptions) -> PathStart {
+/// The start of the branch at `at` with `sign` (module doc); `others` are
+/// the parent's other located critical points, where the branch ends.
+fn branch_start(
+    sys: &System,
+    at: &Located,
+    sign: i32,
+    arc: &ArclengthOptions,
+    others: Vec<(usize, State)>,
+) -> PathStart {
     let mut tangent = switch_direction(sys, at);
     tangent.scale(sign as f64);
     PathStart {
@@ -110,6 +119,7 @@ fn branch_start(sys: &System, at: &Located, sign: i32, arc: &ArclengthOptions) -
         count: None,
         arclength: 0.0,
         closes: true,
+        ends_at: others,
     }
 }
 
@@ -156,7 +166,13 @@ pub fn trace_branches(
         if depth > branching.depth {
             continue;
         }
-        for (index, at) in points {
+        for (index, at) in &points {
+            let (index, at) = (*index, at);
+            let others: Vec<(usize, State)> = points
+                .iter()
+                .filter(|(i, _)| *i != index)
+                .map(|(i, l)| (*i, l.state.clone()))
+                .collect();
             for sign in [1, -1] {
                 if branches.len() >= branching.max {
                     return branches;
@@ -171,7 +187,7 @@ pub fn trace_branches(
                     continue;
                 }
                 let id = branches.len() + 1;
-                let start = branch_start(sys, &at, sign, arc);
+                let start = branch_start(sys, at, sign, arc, others.clone());
                 let outcome = trace(sys, start, opts, arc, |st, rec, _| on_step(id, st, rec));
                 let both_signs = matches!(
                     outcome.failure,

@@ -268,12 +268,17 @@ pub enum Failure {
         /// The range's upper end.
         lambda_max: f64,
     },
-    /// A branch came back to its bifurcation point: a closed loop.
+    /// A branch came back to its bifurcation point (a closed loop), or
+    /// reached another critical point of its parent path.
     Closed {
         /// Its steps.
         steps: usize,
-        /// +1 if it arrives from the side it left along, -1 from the other.
+        /// Back at its own point: +1 if it arrives from the side it left
+        /// along, -1 from the other (0 at another point).
         side: f64,
+        /// The other point reached (its index among the parent's critical
+        /// points), None for its own.
+        target: Option<usize>,
     },
     /// Arc length: `max_steps` steps without reaching lambda = 1.
     MaxSteps {
@@ -305,10 +310,22 @@ impl std::fmt::Display for Failure {
                 f,
                 "lambda left [lambda_min, lambda_max] = [{lambda_min}, {lambda_max}] at lambda = {lambda:.6}"
             ),
-            Self::Closed { steps, side } => write!(
+            Self::Closed {
+                steps,
+                side,
+                target: None,
+            } => write!(
                 f,
                 "the branch closed on itself: after {steps} steps it came back to its bifurcation point, from the {} side of the null vector",
                 if *side < 0.0 { "opposite" } else { "same" }
+            ),
+            Self::Closed {
+                steps,
+                target: Some(k),
+                ..
+            } => write!(
+                f,
+                "the branch reached another critical point of its parent path (the parent's point {k}, counted from 0 on that path) after {steps} steps"
             ),
             Self::MaxSteps { steps, lambda } => write!(
                 f,

@@ -328,6 +328,31 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
         100.0 * worst_ratio
     );
     md.push_str(&cantilever_section(reps.max(3))?);
+
+    // 7. the Fig. 3 stability diagram (`rodnet stability --study fig3 --mesh 8`)
+    let settings = if quick {
+        super::stability::Settings::quick()
+    } else {
+        super::stability::Settings {
+            meshes: vec![8],
+            steps: 38,
+            branches: false,
+        }
+    };
+    let tmp = std::env::temp_dir().join(format!("rodnet-bench-stability-{}", std::process::id()));
+    let t = Instant::now();
+    let section = super::stability::fig3(&tmp, &settings);
+    let seconds = t.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&tmp);
+    let section = section?;
+    let _ = writeln!(
+        md,
+        "\n## The Fig. 3 stability diagram (`rodnet stability --study fig3 --mesh {}`)\n\n5 values of n, the single helix and the assembly, eps 0 -> -0.95 in {} steps with the smallest eigenvalue at every step and the critical points located: {seconds:.1} s in all ({} runs, {:.1} s solving); target 60 s.\n",
+        settings.meshes[0],
+        settings.steps,
+        section.curves.len(),
+        section.seconds
+    );
     let _ = writeln!(
         md,
         "Total time of this benchmark run: {:.1} s.",

@@ -1,10 +1,12 @@
-//! `rodnet reproduce`: solve the shipped scenes and write report/REPORT.md.
+//! `rodnet reproduce`: solve the shipped scenes and write report/REPORT.md,
+//! with the stability studies of [`stability`].
 //! (`rodnet bench`: speed against error, in [`bench`].)
 
 pub mod bench;
 pub mod diagram;
 pub mod figures;
 pub mod plot;
+pub mod stability;
 
 use crate::driver;
 use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
@@ -224,6 +226,35 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
                 .join(", "),
             f.error
         );
+    }
+    // the stability studies (issue "Path following, part 2")
+    let settings = if quick_mode {
+        stability::Settings::quick()
+    } else {
+        stability::Settings::full()
+    };
+    let studies = [
+        stability::Study::Fig3,
+        stability::Study::Cases,
+        stability::Study::Sadowsky,
+    ];
+    match stability::run(out, &studies, &settings) {
+        Ok(text) => {
+            md.push_str(
+                "# Stability
+
+",
+            );
+            md.push_str(&text);
+            md.push('\n');
+        }
+        Err(e) => {
+            eprintln!("stability: {e}");
+            let _ = writeln!(md, "# Stability\n\nNot run: {e}\n");
+            if code == EXIT_OK {
+                code = EXIT_INCOMPLETE;
+            }
+        }
     }
     let total = t0.elapsed().as_secs_f64();
     let _ = writeln!(

@@ -1,0 +1,770 @@
+//! `rodnet stability` (and the "Stability" part of `rodnet reproduce`): the
+//! paper's stability questions answered by path following.
+//!
+//! - **Fig. 3 as a stability diagram**: the single helix (R0 alone) and the
+//!   8-helix assembly, Case 1, h0 = 0.64 L, K3 = 0.769, n = 1, 1.5, 2, 2.5, 3,
+//!   compressed from eps = 0 to -0.95 with `on_saddle: stay` (the symmetric
+//!   path is followed whether stable or not), every step's smallest
+//!   eigenvalue of the reduced Hessian (`min_eigenvalue`), every change of
+//!   stability located and classified, with its mode shape; against Haringx's
+//!   criterion for the single spring (`analytic::haringx`).
+//! - **Cases 1, 2, 4 under strong compression** (the assembly, n = 1): the
+//!   same, and the bifurcated branches traced from the located points.
+//! - **The zeta = 0 Sadowsky assembly in Case 3**: the cylinder followed from
+//!   h = 0.01 to 0.99, the ends of its unstable interval located and
+//!   classified, the branch from the smooth end traced.
+//!
+//! Each study runs on the meshes of its [`Settings`] (m = 8 and 16 edges
+//! between joints; `--quick`: m = 4 and half the steps, no branches) and
+//! writes its figure, its tables and every run's results.json
+//! (DIR/runs/NAME/). A wire of thickness 0.01 L is given to every scene so
+//! that the proximity check reports where coils pass through each other (no
+//! contact is modelled).
+
+use super::plot::*;
+use crate::analytic::haringx;
+use crate::continuation::CriticalKind;
+use crate::driver;
+use crate::results::{CriticalOut, Results, StepOut};
+use crate::scene::format::{
+    BranchModeDef, BranchesDef, ContinuationMethodDef, CriticalPointsDef, Model, OnSaddleDef, Steps,
+};
+use crate::scene::Scene;
+use plotters::style::RGBColor;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The meshes and steps of the studies.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Edges between joints, coarse first (the mesh study).
+    pub meshes: Vec<usize>,
+    /// Steps from eps = 0 to -0.95 (38: steps of 0.025).
+    pub steps: usize,
+    /// Trace the bifurcated branches (on the first mesh).
+    pub branches: bool,
+}
+
+impl Settings {
+    /// The full studies: m = 8 and 16, steps of 0.025 in eps, branches.
+    pub fn full() -> Self {
+        Settings {
+            meshes: vec![8, 16],
+            steps: 38,
+            branches: true,
+        }
+    }
+
+    /// `--quick`: m = 4, steps of 0.05, no branches.
+    pub fn quick() -> Self {
+        Settings {
+            meshes: vec![4],
+            steps: 19,
+            branches: false,
+        }
+    }
+}
+
+/// The studies `rodnet stability --study` can run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Study {
+    /// Fig. 3: single helix and assembly, n = 1 to 3.
+    Fig3,
+    /// Cases 1, 2, 4 of the assembly under strong compression, with branches.
+    Cases,
+    /// The zeta = 0 Sadowsky assembly in Case 3.
+    Sadowsky,
+}
+
+/// The wire thickness given to every scene for the proximity warnings (L units).
+const WIRE: f64 = 0.01;
+
+/// The strain at the end of the compressions.
+const FINAL_STRAIN: f64 = -0.95;
+
+/// One solved curve of a study.
+pub struct Curve {
+    /// "single helix" or "assembly".
+    pub structure: &'static str,
+    /// Turns of the helices.
+    pub n: f64,
+    /// The boundary case.
+    pub case: u32,
+    /// Edges between joints.
+    pub mesh: usize,
+    /// The run's results.
+    pub results: Results,
+}
+
+/// A change of stability on the primary path: its abscissa (strain, or
+/// height for the Sadowsky study), kind, counts and mode shape.
+#[derive(Clone, Debug)]
+pub struct End {
+    /// The strain (or height) at the located point (the bracket's middle if not located).
+    pub at: f64,
+    /// Its kind (None if it was not located).
+    pub kind: Option<CriticalKind>,
+    /// Negative eigenvalues before and after.
+    pub counts: (usize, usize),
+    /// The critical point it is.
+    pub point: CriticalOut,
+}
+
+/// The primary path's changes of stability, with the abscissa `x` of a point.
+pub fn ends(r: &Results, x: impl Fn(&CriticalOut) -> f64) -> Vec<End> {
+    r.critical_points
+        .iter()
+        .filter(|c| c.branch == 0)
+        .map(|c| End {
+            at: x(c),
+            kind: c.kind,
+            counts: (c.negative_eigenvalues_before, c.negative_eigenvalues_after),
+            point: c.clone(),
+        })
+        .collect()
+}
+
+/// The intervals where the primary path is unstable: (loss, regain) with
+/// None where the path starts or ends unstable.
+pub fn unstable_intervals(r: &Results, ends: &[End]) -> Vec<(Option<f64>, Option<f64>)> {
+    let mut out = Vec::new();
+    let mut open: Option<Option<f64>> = r
+        .steps
+        .first()
+        .filter(|s| s.negative_eigenvalues > 0)
+        .map(|_| None);
+    for e in ends {
+        match (e.counts.0 == 0, e.counts.1 == 0) {
+            (true, false) => open = Some(Some(e.at)),
+            (false, true) => out.push((open.take().flatten(), Some(e.at))),
+            _ => {}
+        }
+    }
+    if let Some(lo) = open {
+        out.push((lo, None));
+    }
+    out
+}
+
+/// The strain of a critical point of an assembly compressed from h0.
+pub fn strain_of(h0: f64) -> impl Fn(&CriticalOut) -> f64 {
+    move |c| {
+        let h = c
+            .height
+            .unwrap_or(h0 * (1.0 + 0.5 * (c.lambda_before + c.lambda_after) * FINAL_STRAIN));
+        h / h0 - 1.0
+    }
+}
+
+/// The height of a critical point (lambda interpolated where not located).
+fn height_of(h0: f64, h1: f64) -> impl Fn(&CriticalOut) -> f64 {
+    move |c| {
+        c.height
+            .unwrap_or(h0 + 0.5 * (c.lambda_before + c.lambda_after) * (h1 - h0))
+    }
+}
+
+/// A shipped scene (scenes/NAME.json).
+pub fn load(name: &str) -> Result<Scene, String> {
+    crate::scene::load(&super::scene_dir().join(format!("{name}.json"))).map_err(|e| e.to_string())
+}
+
+/// A study's copy of a shipped scene: `on_saddle: stay`, the smallest
+/// eigenvalue at every step, critical points located, the wire's thickness,
+/// the mesh; with `branches`, the bifurcated branches traced by arc length.
+pub fn study_scene(mut s: Scene, name: &str, mesh: usize, steps: usize, branches: bool) -> Scene {
+    s.name = Some(name.into());
+    s.mesh.edges_between_joints = Some(mesh);
+    s.solver.on_saddle = OnSaddleDef::Stay;
+    s.solver.min_eigenvalue = true;
+    match s.model.as_mut() {
+        Some(Model::Kirchhoff(k)) => k.thickness = Some(WIRE),
+        Some(Model::Sadowsky(r)) => r.thickness = Some(WIRE),
+        None => {}
+    }
+    let c = &mut s.continuation;
+    c.steps = Steps::Count(steps);
+    c.critical_points = Some(CriticalPointsDef::Locate);
+    c.method = Some(ContinuationMethodDef::Natural);
+    if branches {
+        c.branches = Some(BranchesDef {
+            mode: BranchModeDef::Switch,
+            depth: 1,
+            max: 4,
+        });
+        c.max_step = Some(0.05);
+        c.max_steps = Some(150);
+    }
+    s
+}
+
+/// Solve a study scene into DIR/runs/NAME.
+fn solve(scene: &Scene, dir: &Path) -> Result<Results, String> {
+    let name = scene.name.clone().unwrap_or_default();
+    let r = driver::solve(scene, Some(&dir.join("runs").join(&name)), false, |_| {})
+        .map_err(|e| format!("{name}: {e}"))?;
+    eprintln!(
+        "stability: {name}: {} in {:.1} s ({} critical points, {} branches)",
+        r.status,
+        r.statistics.seconds,
+        r.critical_points.len(),
+        r.branches.len()
+    );
+    Ok(r)
+}
+
+/// What a study writes into the report.
+pub struct Section {
+    /// Its Markdown (a level-2 heading, the figure, the tables).
+    pub markdown: String,
+    /// Its curves.
+    pub curves: Vec<Curve>,
+    /// Wall time of its solves, seconds.
+    pub seconds: f64,
+}
+
+/// The Fig. 3 compressions: single helix and assembly for each n and mesh.
+pub fn fig3_curves(dir: &Path, settings: &Settings) -> Result<Vec<Curve>, String> {
+    let mut curves = Vec::new();
+    for (structure, base) in [
+        ("single helix", "fig3-helix-case1"),
+        ("assembly", "fig3-assembly-case1"),
+    ] {
+        for n in [1.0, 1.5, 2.0, 2.5, 3.0] {
+            for &m in &settings.meshes {
+                let mut s = load(base)?;
+                if let Some(a) = s.assembly.as_mut() {
+                    a.turns = n;
+                }
+                s.continuation.to_strain = Some(FINAL_STRAIN);
+                let tag = if structure == "assembly" {
+                    "assembly"
+                } else {
+                    "helix"
+                };
+                let name = format!("fig3-{tag}-n{n}-m{m}");
+                let s = study_scene(s, &name, m, settings.steps, false);
+                curves.push(Curve {
+                    structure,
+                    n,
+                    case: 1,
+                    mesh: m,
+                    results: solve(&s, dir)?,
+                });
+            }
+        }
+    }
+    Ok(curves)
+}
+
+fn h0_of(r: &Results) -> f64 {
+    r.scene.assembly.as_ref().map_or(1.0, |a| a.height)
+}
+
+/// The points (strain, smallest eigenvalue) of a compression.
+fn eigenvalue_curve(r: &Results) -> Vec<(f64, f64)> {
+    r.steps
+        .iter()
+        .filter_map(|s: &StepOut| Some((s.strain?, s.min_eigenvalue?)))
+        .collect()
+}
+
+fn fmt_end(e: Option<f64>) -> String {
+    e.map_or("-".into(), |v| format!("{v:.4}"))
+}
+
+fn kind_text(k: Option<CriticalKind>) -> &'static str {
+    match k {
+        Some(CriticalKind::Fold) => "fold",
+        Some(CriticalKind::Bifurcation) => "bifurcation",
+        Some(CriticalKind::Nonsmooth) => "nonsmooth",
+        None => "not located",
+    }
+}
+
+/// The mode shape as words and numbers.
+fn mode_text(c: &CriticalOut) -> String {
+    let Some(m) = &c.mode else {
+        return "-".into();
+    };
+    let inv = m
+        .rotation_invariant
+        .map_or(String::new(), |v| format!(", rotation-invariant {v:.2}"));
+    let way = if m.bowing > 0.3 {
+        "bows sideways"
+    } else if m.rotation_invariant.is_some_and(|v| v > 0.9) && m.up_down < -0.9 {
+        "stays rotation-symmetric, the middle slides along the axis (up-down symmetry lost)"
+    } else if m.rotation_invariant.is_some_and(|v| v > 0.9) {
+        "stays rotation-symmetric"
+    } else {
+        "non-symmetric"
+    };
+    format!(
+        "{way} (bowing {:.2}{inv}, axial {:.2}, up-down parity {:+.2})",
+        m.bowing, m.axial, m.up_down
+    )
+}
+
+/// The first strain where the proximity check reports rods closer than the wire.
+fn first_contact(r: &Results) -> Option<f64> {
+    let w = r.warnings.first()?;
+    r.steps.get(w.step.checked_sub(1)?)?.strain
+}
+
+/// The Fig. 3 stability section.
+pub fn fig3(dir: &Path, settings: &Settings) -> Result<Section, String> {
+    let t0 = std::time::Instant::now();
+    let curves = fig3_curves(dir, settings)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let k3 = 0.769;
+    let mut md = String::from("## Fig. 3 as a stability diagram\n\n");
+    let _ = writeln!(
+        md,
+        "![stability](stability-fig3.png)\n\nThe single helix (R0 alone) and the 8-helix assembly, Case 1, h0 = 0.64 L, K3 = 0.769, compressed to eps = {FINAL_STRAIN} in {} steps with `on_saddle: stay`: the smallest eigenvalue of the reduced Hessian (units B1/L, metric D) at every step, the changes of stability located (regula falsi on the eigenvalue nearest zero, to 1e-8) and classified. Haringx: clamped, laterally fixed ends (nu_e = 0.5), E/G = 2/K3; no buckling below H0/D = {:.2}. Solved in {seconds:.1} s.\n",
+        settings.steps,
+        haringx::slenderness_limit(k3, haringx::CLAMPED_ENDS)
+    );
+    md.push_str("| structure | n | H0/D | Haringx eps_c | m | unstable for eps in | ends (kind) | mode at the loss | smallest eigenvalue on the path | rods within 0.01 L from eps | seconds |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for c in &curves {
+        let r = &c.results;
+        let h0 = h0_of(r);
+        let e = ends(r, strain_of(h0));
+        let iv = unstable_intervals(r, &e);
+        let hd = haringx::height_over_diameter(c.n, h0);
+        let haringx_eps = if c.structure == "single helix" {
+            haringx::critical_deflection(k3, haringx::CLAMPED_ENDS, hd)
+                .map_or("none (below the limit)".into(), |d| format!("{:.3}", -d))
+        } else {
+            "-".into()
+        };
+        let intervals = if iv.is_empty() {
+            format!("stable to {FINAL_STRAIN}")
+        } else {
+            iv.iter()
+                .map(|(a, b)| format!("[{}, {})", fmt_end(*a), fmt_end(*b)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let kinds = e
+            .iter()
+            .map(|x| format!("{:.4} ({})", x.at, kind_text(x.kind)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let loss = e
+            .iter()
+            .find(|x| x.counts.0 == 0 && x.counts.1 > 0)
+            .map_or("-".into(), |x| mode_text(&x.point));
+        let min_ev = eigenvalue_curve(r)
+            .iter()
+            .map(|p| p.1)
+            .fold(f64::INFINITY, f64::min);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {hd:.2} | {haringx_eps} | {} | {intervals} | {} | {loss} | {min_ev:.3} | {} | {:.2} |",
+            c.structure,
+            c.n,
+            c.mesh,
+            if kinds.is_empty() { "-".into() } else { kinds },
+            first_contact(r).map_or("-".into(), |x| format!("{x:.3}")),
+            r.statistics.seconds
+        );
+    }
+    md.push_str("\nHaringx's linear theory assumes closely coiled springs; these helices have a pitch angle of asin(0.64) = 40 degrees and are compressed far beyond its range, so it is quoted, not expected to hold.\n\n");
+    // the figure: one panel per structure, one curve per n, meshes solid and dashed
+    let colours = [BLUE_C, GREEN_C, ORANGE, RED_C, RGBColor(120, 60, 170)];
+    let mut panels = Vec::new();
+    for structure in ["single helix", "assembly"] {
+        let mut series = Vec::new();
+        for (i, n) in [1.0, 1.5, 2.0, 2.5, 3.0].iter().enumerate() {
+            for c in curves
+                .iter()
+                .filter(|c| c.structure == structure && c.n == *n)
+            {
+                let first = c.mesh == settings.meshes[0];
+                series.push(Series::new(
+                    &format!("n = {n}, m = {}", c.mesh),
+                    eigenvalue_curve(&c.results),
+                    colours[i],
+                    if first { Style::Line } else { Style::Dashed },
+                ));
+            }
+        }
+        series.push(Series::new(
+            "",
+            vec![(FINAL_STRAIN, 0.0), (0.0, 0.0)],
+            RGBColor(0, 0, 0),
+            Style::Line,
+        ));
+        panels.push(Panel::Chart(Chart {
+            title: format!("{structure}, Case 1: smallest eigenvalue"),
+            x_label: "strain h/h0 - 1".into(),
+            y_label: "smallest eigenvalue (B1/L)".into(),
+            series,
+            ..Default::default()
+        }));
+    }
+    Figure {
+        panels,
+        cols: 2,
+        size: (1400, 600),
+    }
+    .save(&dir.join("stability-fig3"))
+    .map_err(|e| e.to_string())?;
+    Ok(Section {
+        markdown: md,
+        curves,
+        seconds,
+    })
+}
+
+/// A branch's summary line.
+fn branch_rows(r: &Results, x: impl Fn(&StepOut) -> Option<f64>, md: &mut String) {
+    for b in &r.branches {
+        let xs: Vec<f64> = b.steps.iter().filter_map(&x).collect();
+        let (lo, hi) = min_max(xs.iter().copied());
+        let stable = b
+            .steps
+            .iter()
+            .filter(|s| s.negative_eigenvalues == 0)
+            .count();
+        let points: Vec<String> = r
+            .critical_points
+            .iter()
+            .filter(|c| c.branch == b.id)
+            .map(|c| {
+                format!(
+                    "{} at {:.4}",
+                    kind_text(c.kind),
+                    x_of_point(r, c).unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:+} | {} | {} | [{lo:.4}, {hi:.4}] | {stable} of {} | {} | {} |",
+            b.id,
+            b.from_critical_point,
+            b.sign,
+            b.status,
+            b.steps.len(),
+            b.steps.len(),
+            if points.is_empty() {
+                "-".into()
+            } else {
+                points.join(", ")
+            },
+            b.failure.as_deref().unwrap_or("-")
+        );
+    }
+}
+
+/// The abscissa of a critical point: the strain of an assembly in
+/// compression, else the height.
+fn x_of_point(r: &Results, c: &CriticalOut) -> Option<f64> {
+    let h0 = h0_of(r);
+    match r.scene.continuation.to_strain {
+        Some(_) => Some(c.height? / h0 - 1.0),
+        None => c.height,
+    }
+}
+
+/// Cases 1, 2, 4 of the assembly (n = 1) compressed to -0.95, with branches.
+pub fn cases(dir: &Path, settings: &Settings) -> Result<Section, String> {
+    let t0 = std::time::Instant::now();
+    let mut curves = Vec::new();
+    for case in [1u32, 2, 4] {
+        for (i, &m) in settings.meshes.iter().enumerate() {
+            let mut s = load(&format!("fig6-9-case{case}-compression"))?;
+            s.continuation.to_strain = Some(FINAL_STRAIN);
+            let name = format!("case{case}-strong-compression-m{m}");
+            let s = study_scene(s, &name, m, settings.steps, settings.branches && i == 0);
+            curves.push(Curve {
+                structure: "assembly",
+                n: 1.0,
+                case,
+                mesh: m,
+                results: solve(&s, dir)?,
+            });
+        }
+    }
+    let seconds = t0.elapsed().as_secs_f64();
+    let mut md = String::from(
+        "## Cases 1, 2, 4 under strong compression\n\n![cases](stability-cases.png)\n\n",
+    );
+    let _ = writeln!(
+        md,
+        "The assembly (n = 1, h0 = 0.64 L) compressed to eps = {FINAL_STRAIN} in {} steps, `on_saddle: stay`; the bifurcated branches traced by arc length from the located points (m = {}; at most 4 branches, max_step 0.05). Solved in {seconds:.1} s.\n",
+        settings.steps, settings.meshes[0]
+    );
+    md.push_str("| case | m | unstable for eps in | ends (kind) | mode at the loss | seconds |\n|---|---|---|---|---|---|\n");
+    for c in &curves {
+        let r = &c.results;
+        let e = ends(r, strain_of(h0_of(r)));
+        let iv = unstable_intervals(r, &e);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {:.2} |",
+            c.case,
+            c.mesh,
+            iv.iter()
+                .map(|(a, b)| format!("[{}, {})", fmt_end(*a), fmt_end(*b)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            e.iter()
+                .map(|x| format!("{:.4} ({})", x.at, kind_text(x.kind)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            e.iter()
+                .find(|x| x.counts.0 == 0 && x.counts.1 > 0)
+                .map_or("-".into(), |x| mode_text(&x.point)),
+            r.statistics.seconds
+        );
+    }
+    let traced: Vec<&Curve> = curves
+        .iter()
+        .filter(|c| !c.results.branches.is_empty())
+        .collect();
+    if !traced.is_empty() {
+        md.push_str("\nBranches (strain range, stable steps, their own critical points):\n\n| case | m | branch | from point | sign | status | steps | strain range | stable steps | critical points on it | end |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+        for c in &traced {
+            let mut rows = String::new();
+            branch_rows(&c.results, |s| s.strain, &mut rows);
+            for line in rows.lines() {
+                let _ = writeln!(md, "| {} | {} {line}", c.case, c.mesh);
+            }
+        }
+    }
+    let mut panels = Vec::new();
+    let mut eig = Vec::new();
+    let mut force = Vec::new();
+    for c in curves.iter().filter(|c| c.mesh == settings.meshes[0]) {
+        let colour = case_colour(c.case);
+        eig.push(Series::new(
+            &format!("Case {}", c.case),
+            eigenvalue_curve(&c.results),
+            colour,
+            Style::Line,
+        ));
+        let f = |steps: &[StepOut]| -> Vec<(f64, f64)> {
+            steps
+                .iter()
+                .filter_map(|s| Some((s.strain?, s.force_hat?)))
+                .collect()
+        };
+        force.push(Series::new(
+            &format!("Case {}", c.case),
+            f(&c.results.steps),
+            colour,
+            Style::Line,
+        ));
+        for b in &c.results.branches {
+            force.push(Series::new(
+                &format!("Case {} branch {}", c.case, b.id),
+                f(&b.steps),
+                colour,
+                Style::Dashed,
+            ));
+        }
+    }
+    panels.push(Panel::Chart(Chart {
+        title: "assembly, n = 1: smallest eigenvalue".into(),
+        x_label: "strain h/h0 - 1".into(),
+        y_label: "smallest eigenvalue (B1/L)".into(),
+        series: eig,
+        ..Default::default()
+    }));
+    panels.push(Panel::Chart(Chart {
+        title: "force: primary path solid, branches dashed".into(),
+        x_label: "strain h/h0 - 1".into(),
+        y_label: "F^".into(),
+        series: force,
+        ..Default::default()
+    }));
+    Figure {
+        panels,
+        cols: 2,
+        size: (1400, 600),
+    }
+    .save(&dir.join("stability-cases"))
+    .map_err(|e| e.to_string())?;
+    Ok(Section {
+        markdown: md,
+        curves,
+        seconds,
+    })
+}
+
+/// The zeta = 0 Sadowsky assembly in Case 3, h from 0.01 to 0.99.
+pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
+    let t0 = std::time::Instant::now();
+    let mut curves = Vec::new();
+    for (i, &m) in settings.meshes.iter().enumerate() {
+        let s = load("fig12-ribbon-zeta-0")?;
+        let name = format!("sadowsky-zeta0-case3-m{m}");
+        // steps of 0.01 in h (0.02 with --quick)
+        let steps = (98 * settings.steps).div_ceil(38);
+        let s = study_scene(s, &name, m, steps, settings.branches && i == 0);
+        curves.push(Curve {
+            structure: "assembly",
+            n: 1.0,
+            case: 3,
+            mesh: m,
+            results: solve(&s, dir)?,
+        });
+    }
+    let seconds = t0.elapsed().as_secs_f64();
+    let mut md = String::from(
+        "## The zeta = 0 Sadowsky assembly in Case 3\n\n![sadowsky](stability-sadowsky.png)\n\n",
+    );
+    let _ = writeln!(
+        md,
+        "The 8-ribbon assembly (n = 1) extended from h = 0.01 to 0.99 with `on_saddle: stay`: the cylinder is followed through its unstable interval, whose ends are located and classified. Solved in {seconds:.1} s.\n"
+    );
+    md.push_str("| m | unstable for h in | ends (kind, eigenvalue there) | mode at the loss | seconds |\n|---|---|---|---|---|\n");
+    for c in &curves {
+        let r = &c.results;
+        let (h0, h1) = (h0_of(r), r.scene.continuation.to_height.unwrap_or(0.99));
+        let e = ends(r, height_of(h0, h1));
+        let iv = unstable_intervals(r, &e);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {:.2} |",
+            c.mesh,
+            iv.iter()
+                .map(|(a, b)| format!("[{}, {})", fmt_end(*a), fmt_end(*b)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            e.iter()
+                .map(|x| format!(
+                    "{:.4} ({}, {:.3e})",
+                    x.at,
+                    kind_text(x.kind),
+                    x.point.eigenvalue.unwrap_or(f64::NAN)
+                ))
+                .collect::<Vec<_>>()
+                .join(", "),
+            e.iter()
+                .find(|x| x.counts.0 == 0 && x.counts.1 > 0)
+                .map_or("-".into(), |x| mode_text(&x.point)),
+            r.statistics.seconds
+        );
+    }
+    md.push_str("\nA nonsmooth end is where the eigenvalue jumps through zero without crossing it, at the kink |kappa1| = |Omega| of the Sadowsky density (the eigenvalue there is the size of the jump, not a residual).\n");
+    for c in curves.iter().filter(|c| !c.results.branches.is_empty()) {
+        let _ = writeln!(md, "\nBranches at m = {} from the located points (heights, stable steps; force and potential against the cylinder's at the same height):\n\n| branch | from point | sign | status | steps | height range | stable steps | critical points on it | end |\n|---|---|---|---|---|---|---|---|---|", c.mesh);
+        branch_rows(&c.results, |s| s.height, &mut md);
+        for b in &c.results.branches {
+            if let Some(last) = b.steps.last() {
+                let h = last.height.unwrap_or(f64::NAN);
+                if let Some((f, p)) = at_height(&c.results.steps, h) {
+                    let _ = writeln!(
+                        md,
+                        "\nBranch {}: its last state (h = {h:.5}) has F = {:.6} and potential {:.6}; the cylinder there F = {f:.6}, potential {p:.6}.",
+                        b.id,
+                        last.force.unwrap_or(f64::NAN),
+                        last.potential
+                    );
+                }
+            }
+        }
+    }
+    let mut eig = Vec::new();
+    let mut force = Vec::new();
+    let colours = [BLUE_C, RED_C];
+    for (i, c) in curves.iter().enumerate() {
+        let pts = |steps: &[StepOut], y: fn(&StepOut) -> Option<f64>| -> Vec<(f64, f64)> {
+            steps
+                .iter()
+                .filter_map(|s| Some((s.height?, y(s)?)))
+                .collect()
+        };
+        eig.push(Series::new(
+            &format!("m = {}", c.mesh),
+            pts(&c.results.steps, |s| s.min_eigenvalue),
+            colours[i % 2],
+            Style::Line,
+        ));
+        force.push(Series::new(
+            &format!("cylinder, m = {}", c.mesh),
+            pts(&c.results.steps, |s| s.force),
+            colours[i % 2],
+            Style::Line,
+        ));
+        for b in &c.results.branches {
+            force.push(Series::new(
+                &format!("branch {}", b.id),
+                pts(&b.steps, |s| s.force),
+                GREEN_C,
+                Style::Markers,
+            ));
+        }
+    }
+    Figure {
+        panels: vec![
+            Panel::Chart(Chart {
+                title: "Sadowsky, zeta = 0, Case 3: smallest eigenvalue".into(),
+                x_label: "height h/L".into(),
+                y_label: "smallest eigenvalue (B/L)".into(),
+                series: eig,
+                ..Default::default()
+            }),
+            Panel::Chart(Chart {
+                title: "force F = dE/dh".into(),
+                x_label: "height h/L".into(),
+                y_label: "F".into(),
+                series: force,
+                ..Default::default()
+            }),
+        ],
+        cols: 2,
+        size: (1400, 600),
+    }
+    .save(&dir.join("stability-sadowsky"))
+    .map_err(|e| e.to_string())?;
+    Ok(Section {
+        markdown: md,
+        curves,
+        seconds,
+    })
+}
+
+/// Force and potential of the path `steps` at height h (linear between steps).
+fn at_height(steps: &[StepOut], h: f64) -> Option<(f64, f64)> {
+    steps.windows(2).find_map(|w| {
+        let (a, b) = (w[0].height?, w[1].height?);
+        if (a - h) * (b - h) > 0.0 || a == b {
+            return None;
+        }
+        let t = (h - a) / (b - a);
+        Some((
+            w[0].force? + t * (w[1].force? - w[0].force?),
+            w[0].potential + t * (w[1].potential - w[0].potential),
+        ))
+    })
+}
+
+/// Run the studies into `dir`: the figures, every run's results.json, and
+/// the Markdown of all sections (returned, and written as DIR/STABILITY.md).
+pub fn run(dir: &Path, studies: &[Study], settings: &Settings) -> Result<String, String> {
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let t0 = std::time::Instant::now();
+    let mut md = String::new();
+    for s in studies {
+        let section = match s {
+            Study::Fig3 => fig3(dir, settings)?,
+            Study::Cases => cases(dir, settings)?,
+            Study::Sadowsky => sadowsky(dir, settings)?,
+        };
+        md.push_str(&section.markdown);
+        md.push('\n');
+    }
+    let _ = writeln!(
+        md,
+        "Stability studies: {:.1} s in all (meshes {:?}).",
+        t0.elapsed().as_secs_f64(),
+        settings.meshes
+    );
+    let text = format!("# rodnet: stability studies\n\n{md}");
+    std::fs::write(dir.join("STABILITY.md"), &text).map_err(|e| e.to_string())?;
+    Ok(md)
+}

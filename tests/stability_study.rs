@@ -1,0 +1,173 @@
+//! The stability studies in reduced form (m = 8; the report runs m = 8 and
+//! 16, README "Stability of the paper's structures"): each located number
+//! against the m = 16 value, at a tolerance the measured m = 8 to 16
+//! difference justifies.
+
+use rodnet::continuation::CriticalKind;
+use rodnet::report::stability::{ends, load, strain_of, study_scene, unstable_intervals};
+use rodnet::results::Results;
+
+fn solve(
+    base: &str,
+    name: &str,
+    edit: impl FnOnce(&mut rodnet::Scene),
+    steps: usize,
+    branches: bool,
+) -> Results {
+    let mut s = load(base).unwrap();
+    edit(&mut s);
+    let s = study_scene(s, name, 8, steps, branches);
+    rodnet::solve(&s, None, false, |_| {}).unwrap()
+}
+
+/// A compression to eps = -0.95 in steps of 0.025.
+fn compressed(base: &str, turns: f64, branches: bool) -> Results {
+    solve(
+        base,
+        base,
+        |s| {
+            s.continuation.to_strain = Some(-0.95);
+            if let Some(a) = s.assembly.as_mut() {
+                a.turns = turns;
+            }
+        },
+        38,
+        branches,
+    )
+}
+
+/// The unstable intervals of the primary path, in strain.
+fn intervals(r: &Results) -> Vec<(Option<f64>, Option<f64>)> {
+    let h0 = r.scene.assembly.as_ref().unwrap().height;
+    unstable_intervals(r, &ends(r, strain_of(h0)))
+}
+
+fn close(a: Option<f64>, b: f64, tol: f64) -> bool {
+    a.is_some_and(|a| (a - b).abs() <= tol)
+}
+
+/// Fig. 3, n = 1: the assembly loses stability at eps = -0.6944 and regains
+/// it at -0.7933 (m = 16; m = 8 differs by 3.4e-5 and 2.7e-4: tolerance
+/// 1e-3), both ends bifurcations whose mode keeps the rotation symmetry and
+/// breaks the up-down one; the single helix is stable to -0.95.
+#[test]
+fn fig3_assembly_n1_interval_and_mode() {
+    let r = compressed("fig3-assembly-case1", 1.0, false);
+    let iv = intervals(&r);
+    assert_eq!(iv.len(), 1, "{iv:?}");
+    assert!(
+        close(iv[0].0, -0.694443, 1e-3) && close(iv[0].1, -0.793287, 1e-3),
+        "{iv:?}"
+    );
+    for c in &r.critical_points {
+        assert_eq!(c.kind, Some(CriticalKind::Bifurcation));
+        let m = c.mode.unwrap();
+        assert!(
+            m.bowing < 1e-6 && m.rotation_invariant.unwrap() > 0.99,
+            "{m:?}"
+        );
+        assert!(m.up_down < -0.99 && m.axial > 0.9, "{m:?}");
+    }
+    let helix = compressed("fig3-helix-case1", 1.0, false);
+    assert!(helix.critical_points.is_empty());
+    let smallest = helix
+        .steps
+        .iter()
+        .filter_map(|s| s.min_eigenvalue)
+        .fold(f64::INFINITY, f64::min);
+    // 14.420 at m = 8, 14.418 at m = 16
+    assert!((smallest - 14.42).abs() < 0.01, "{smallest}");
+}
+
+/// Fig. 3, single helix: n = 3 loses stability at eps = -0.6459 (m = 16; m = 8
+/// differs by 2.4e-4) by a mode that bows sideways, and is not stable again
+/// by -0.95; n = 2 (H0/D = 5.23, Haringx's limit 5.24) stays stable, its
+/// smallest eigenvalue 0.352 (0.351 at m = 16) near -0.9.
+#[test]
+fn fig3_single_helix_n3_buckles_n2_does_not() {
+    let r = compressed("fig3-helix-case1", 3.0, false);
+    let iv = intervals(&r);
+    assert_eq!(iv.len(), 1, "{iv:?}");
+    assert!(
+        close(iv[0].0, -0.645859, 1e-3) && iv[0].1.is_none(),
+        "{iv:?}"
+    );
+    let c = &r.critical_points[0];
+    assert_eq!(c.kind, Some(CriticalKind::Bifurcation));
+    let m = c.mode.unwrap();
+    assert!(m.bowing > 0.5 && m.rotation_invariant.is_none(), "{m:?}");
+    let r = compressed("fig3-helix-case1", 2.0, false);
+    assert!(r.critical_points.is_empty());
+    let smallest = r
+        .steps
+        .iter()
+        .filter_map(|s| s.min_eigenvalue)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        smallest > 0.0 && (smallest - 0.351).abs() < 0.005,
+        "{smallest}"
+    );
+}
+
+/// Cases 2 and 4 (n = 1): unstable for eps in [-0.6985, -0.8027) and
+/// [-0.7202, -0.8162) (m = 16; m = 8 differs by at most 7e-4: tolerance 2e-3).
+#[test]
+fn cases_2_and_4_intervals() {
+    for (case, lo, hi) in [(2, -0.6985, -0.8027), (4, -0.7202, -0.8162)] {
+        let r = compressed(&format!("fig6-9-case{case}-compression"), 1.0, false);
+        let iv = intervals(&r);
+        assert_eq!(iv.len(), 1, "Case {case}: {iv:?}");
+        assert!(
+            close(iv[0].0, lo, 2e-3) && close(iv[0].1, hi, 2e-3),
+            "Case {case}: {iv:?}"
+        );
+        assert!(r
+            .critical_points
+            .iter()
+            .all(|c| c.kind == Some(CriticalKind::Bifurcation)));
+    }
+}
+
+/// Case 1 (n = 1) with branches: the branch of the first bifurcation leaves
+/// it subcritically, turns at folds (eps = -0.6859 and -0.7949 at m = 8), is
+/// stable between them (the up-down asymmetric state), and ends where it
+/// meets the path again.
+#[test]
+fn case1_branch_is_traced_round_its_folds() {
+    let r = compressed("fig6-9-case1-compression", 1.0, true);
+    assert!(!r.branches.is_empty());
+    let b = &r.branches[0];
+    assert_eq!((b.parent, b.from_critical_point), (0, 0));
+    assert_eq!(b.status, "closed", "{:?}", b.failure);
+    let h0 = r.scene.assembly.as_ref().unwrap().height;
+    let folds: Vec<f64> = r
+        .critical_points
+        .iter()
+        .filter(|c| c.branch == b.id && c.kind == Some(CriticalKind::Fold))
+        .map(|c| c.height.unwrap() / h0 - 1.0)
+        .collect();
+    assert!(folds.iter().any(|e| (e + 0.6859).abs() < 2e-3), "{folds:?}");
+    assert!(folds.iter().any(|e| (e + 0.7949).abs() < 2e-3), "{folds:?}");
+    // subcritical: the first steps are less compressed than the point, and unstable
+    let lambda_c = r.critical_points[0].lambda.unwrap();
+    assert!(b.steps[0].lambda < lambda_c && b.steps[0].negative_eigenvalues == 1);
+    assert!(b.steps.iter().any(|s| s.negative_eigenvalues == 0));
+}
+
+/// The zeta = 0 Sadowsky assembly in Case 3: unstable for h in [0.7080,
+/// 0.8812) at m = 8; the lower end is nonsmooth (at the kink, m = 16:
+/// 0.7082), the upper a bifurcation (0.8921 at m = 16: the mesh moves it by
+/// 0.011, the tolerance here 0.02).
+#[test]
+fn sadowsky_interval_ends_classified() {
+    let r = solve("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 98, false);
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    let e = ends(&r, |c| c.height.unwrap());
+    assert_eq!(e.len(), 2, "{:?}", r.critical_points);
+    assert_eq!(e[0].kind, Some(CriticalKind::Nonsmooth));
+    assert!((e[0].at - 0.7082).abs() < 1e-3, "{}", e[0].at);
+    assert_eq!(e[0].counts, (0, 1));
+    assert_eq!(e[1].kind, Some(CriticalKind::Bifurcation));
+    assert!((e[1].at - 0.8921).abs() < 0.02, "{}", e[1].at);
+    assert_eq!(e[1].counts, (1, 0));
+}
