@@ -203,3 +203,57 @@ fn bad_start_from_is_refused_with_its_path() {
     let scene = rodnet::load(&scene_file).unwrap();
     assert!(driver::problem(&scene).is_ok());
 }
+
+/// The command line: `--checkpoints 4` writes them, a scene beside the run
+/// continues from one by a relative path (exit 0), and one naming a missing
+/// checkpoint exits 2 naming `continuation.start_from.state`, writing nothing.
+#[test]
+fn checkpoints_from_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let rodnet = |scene: &str, out: &str, extra: &[&str]| {
+        let path = dir.path().join(scene);
+        std::process::Command::new(env!("CARGO_BIN_EXE_rodnet"))
+            .args(["run", path.to_str().unwrap(), "--out"])
+            .arg(dir.path().join(out))
+            .arg("--quiet")
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    std::fs::write(dir.path().join("first.json"), twisted(0.77, "")).unwrap();
+    let first = rodnet("first.json", "first", &["--checkpoints", "4"]);
+    assert_eq!(first.status.code(), Some(0));
+    let state = "first/states/step_0008.state.json";
+    assert!(dir.path().join(state).exists());
+    let from = |p: &str| twisted(0.77, &format!(r#", "start_from": {{"state": {p:?}}}"#));
+    std::fs::write(dir.path().join("again.json"), from(state)).unwrap();
+    let again = rodnet("again.json", "again", &[]);
+    assert_eq!(
+        again.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let a: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("first/results.json")).unwrap())
+            .unwrap();
+    let b: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("again/results.json")).unwrap())
+            .unwrap();
+    let (sa, sb) = (
+        a["steps"].as_array().unwrap(),
+        b["steps"].as_array().unwrap(),
+    );
+    assert_eq!(sb.len(), sa.len() - 8);
+    assert_eq!(sb[0]["lambda"], sa[8]["lambda"]);
+    std::fs::write(
+        dir.path().join("missing.json"),
+        from("first/states/step_0003.state.json"),
+    )
+    .unwrap();
+    let missing = rodnet("missing.json", "missing", &[]);
+    assert_eq!(missing.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&missing.stderr);
+    assert!(err.contains("continuation.start_from.state"), "{err}");
+    assert!(!dir.path().join("missing").exists());
+}

@@ -109,6 +109,36 @@ fn fig3_single_helix_n3_buckles_n2_does_not() {
     );
 }
 
+/// Fig. 3, the other n: the assembly is unstable for eps in [-0.7670,
+/// -0.8057) at n = 1.5 (m = 8 differs by 8.5e-4: tolerance 2e-3) and from
+/// -0.9248 at n = 2 (4e-5: tolerance 1e-3); the single helix at n = 1.5 and
+/// 2.5 is stable to -0.95, its smallest eigenvalue 9.175 and 0.937 (9.174 and
+/// 0.935 at m = 16).
+#[test]
+fn fig3_other_turns() {
+    let r = compressed("fig3-assembly-case1", 1.5, false);
+    let iv = intervals(&r);
+    assert_eq!(iv.len(), 1, "{iv:?}");
+    assert!(
+        close(iv[0].0, -0.7670, 2e-3) && close(iv[0].1, -0.8057, 2e-3),
+        "{iv:?}"
+    );
+    let r = compressed("fig3-assembly-case1", 2.0, false);
+    let iv = intervals(&r);
+    assert_eq!(iv.len(), 1, "{iv:?}");
+    assert!(close(iv[0].0, -0.9248, 1e-3) && iv[0].1.is_none(), "{iv:?}");
+    for (n, smallest_16) in [(1.5, 9.174), (2.5, 0.935)] {
+        let r = compressed("fig3-helix-case1", n, false);
+        assert!(r.critical_points.is_empty(), "n = {n}");
+        let smallest = r
+            .steps
+            .iter()
+            .filter_map(|s| s.min_eigenvalue)
+            .fold(f64::INFINITY, f64::min);
+        assert!((smallest - smallest_16).abs() < 0.01, "n = {n}: {smallest}");
+    }
+}
+
 /// Cases 2 and 4 (n = 1): unstable for eps in [-0.6985, -0.8027) and
 /// [-0.7202, -0.8162) (m = 16; m = 8 differs by at most 7e-4: tolerance 2e-3).
 #[test]
@@ -139,6 +169,9 @@ fn case1_branch_is_traced_round_its_folds() {
     let b = &r.branches[0];
     assert_eq!((b.parent, b.from_critical_point), (0, 0));
     assert_eq!(b.status, "closed", "{:?}", b.failure);
+    // it ends at the path's second bifurcation
+    let end = b.failure.as_deref().unwrap_or("");
+    assert!(end.contains("the parent's point 1"), "{end}");
     let h0 = r.scene.assembly.as_ref().unwrap().height;
     let folds: Vec<f64> = r
         .critical_points
