@@ -34,31 +34,11 @@ pub enum Command {
         /// Worker threads for assembly (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
-        /// No progress output.
-        #[arg(long)]
-        quiet: bool,
-        /// Also write every step's configuration as VTK PolyData.
-        #[arg(long)]
-        states: bool,
-        /// Also solve with twice the mesh and extrapolate the force.
-        #[arg(long)]
-        richardson: bool,
-        /// Also write the K lowest load factors of the linear buckling analysis
-        /// at the initial equilibrium (results.json `buckling`; the
-        /// continuation, not this linear estimate, decides).
-        #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=64))]
-        buckling: Option<u32>,
-        /// Also draw the bifurcation diagram, DIR/diagram.png and .svg (the measure or
-        /// the force against lambda or the strain; stable solid, unstable dashed,
-        /// critical points marked by kind).
-        #[arg(long)]
-        diagram: bool,
-        /// Write a restartable checkpoint of every K-th step of each arc-length path and of
-        /// every located critical point (DIR/states/*.state.json; continue one with the
-        /// scene's `continuation.start_from`).
-        #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
-        checkpoints: Option<u32>,
+        /// What is written and drawn besides results.json.
+        #[command(flatten)]
+        flags: RunFlags,
     },
+
     /// Reproduce the paper's figures from the shipped scenes.
     Reproduce {
         /// Output directory of REPORT.md, the figures and each scene's results.
@@ -191,20 +171,32 @@ pub enum StudyArg {
     Sadowsky,
 }
 
-/// The options of `rodnet run` besides the scene and the directory.
-#[derive(Clone, Copy, Debug, Default)]
+/// The options of `rodnet run` besides the scene, the directory and the threads.
+#[derive(Clone, Copy, Debug, Default, clap::Args)]
 pub struct RunFlags {
     /// No progress output.
+    #[arg(long)]
     pub quiet: bool,
-    /// `--states`.
+    /// Also write every step's configuration as VTK PolyData.
+    #[arg(long)]
     pub states: bool,
-    /// `--richardson`.
+    /// Also solve with twice the mesh and extrapolate the force.
+    #[arg(long)]
     pub richardson: bool,
-    /// `--buckling K`.
+    /// Also write the K lowest load factors of the linear buckling analysis
+    /// at the initial equilibrium (results.json `buckling`; the
+    /// continuation, not this linear estimate, decides).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=64))]
     pub buckling: Option<u32>,
-    /// `--diagram`.
+    /// Also draw the bifurcation diagram, DIR/diagram.png and .svg (the measure or
+    /// the force against lambda or the strain; stable solid, unstable dashed,
+    /// critical points marked by kind).
+    #[arg(long)]
     pub diagram: bool,
-    /// `--checkpoints K`.
+    /// Write a restartable checkpoint of every K-th step of each arc-length path and of
+    /// every located critical point (DIR/states/*.state.json; continue one with the
+    /// scene's `continuation.start_from`).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub checkpoints: Option<u32>,
 }
 
@@ -342,12 +334,7 @@ pub fn main_with(cli: Cli) -> i32 {
             scene,
             out,
             threads,
-            quiet,
-            states,
-            richardson,
-            buckling,
-            diagram,
-            checkpoints,
+            flags,
         } => {
             if let Some(n) = threads {
                 if n == 0 {
@@ -362,14 +349,6 @@ pub fn main_with(cli: Cli) -> i32 {
             let _ = ctrlc::set_handler(|| {
                 driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
             });
-            let flags = RunFlags {
-                quiet,
-                states,
-                richardson,
-                buckling,
-                diagram,
-                checkpoints,
-            };
             run_scene(&scene, &out, &flags)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {

@@ -164,20 +164,27 @@ pub fn write(dir: &Path, r: &Results) -> Result<(), String> {
 mod tests {
     use super::*;
 
+    /// A cantilever column past its Euler load (B2 = 1.5 B1: a simple
+    /// bifurcation), with the end's x displacement as the measure and
+    /// `continuation` keys `extra`.
+    fn column(extra: &str) -> Results {
+        let text = format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0,0,0], "to": [1,0,0]}}}}}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}}],
+ "loads": [{{"rod": "A", "end": "end", "force": [-3.0, 0, 0]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.5, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": 8}}, "continuation": {{"steps": 6, {extra},
+ "measure": {{"rod": "A", "s": 1.0, "component": "x"}}}}}}"#
+        );
+        let scene = crate::scene::load::parse(text.as_bytes()).unwrap();
+        crate::driver::solve(&scene, None, false, |_| {}).unwrap()
+    }
+
     /// Stable and unstable runs become solid and dashed series joined at the
     /// change; located critical points are marked.
     #[test]
     fn runs_of_stability_are_split_and_joined() {
-        let scene = crate::scene::load::parse(
-            br#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1,0,0]}}}],
- "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}],
- "loads": [{"rod": "A", "end": "end", "force": [-3.0, 0, 0]}],
- "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.5, "B3": 0.77, "rest": "straight"},
- "mesh": {"edges": 8}, "continuation": {"steps": 6, "critical_points": "locate",
- "measure": {"rod": "A", "s": 1.0, "component": "x"}}}"#,
-        )
-        .unwrap();
-        let r = crate::driver::solve(&scene, None, false, |_| {}).unwrap();
+        let r = column(r#""critical_points": "locate""#);
         let f = figure(&r);
         let Panel::Chart(c) = &f.panels[0] else {
             panic!("a chart")
@@ -195,16 +202,7 @@ mod tests {
     /// Each branch is drawn from its bifurcation point, in its own colour.
     #[test]
     fn branches_start_at_their_bifurcation() {
-        let scene = crate::scene::load::parse(
-            br#"{"rods": [{"name": "A", "shape": {"straight": {"from": [0,0,0], "to": [1,0,0]}}}],
- "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}],
- "loads": [{"rod": "A", "end": "end", "force": [-3.0, 0, 0]}],
- "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.5, "B3": 0.77, "rest": "straight"},
- "mesh": {"edges": 8}, "continuation": {"steps": 6, "branches": {"mode": "switch", "max": 1},
- "measure": {"rod": "A", "s": 1.0, "component": "x"}}}"#,
-        )
-        .unwrap();
-        let r = crate::driver::solve(&scene, None, false, |_| {}).unwrap();
+        let r = column(r#""branches": {"mode": "switch", "max": 1}"#);
         assert_eq!(r.branches.len(), 1);
         let f = figure(&r);
         let Panel::Chart(c) = &f.panels[0] else {

@@ -79,6 +79,10 @@ pub enum Study {
 /// The wire thickness given to every scene for the proximity warnings (L units).
 const WIRE: f64 = 0.01;
 
+/// The axis labels of the compressions.
+const STRAIN: &str = "strain h/h0 - 1";
+const EIGENVALUE: &str = "smallest eigenvalue (B1/L)";
+
 /// The strain at the end of the compressions.
 const FINAL_STRAIN: f64 = -0.95;
 
@@ -311,6 +315,69 @@ fn first_contact(r: &Results) -> Option<f64> {
     r.steps.get(w.step.checked_sub(1)?)?.strain
 }
 
+/// A chart of the studies.
+fn chart(title: &str, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel::Chart(Chart {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        series,
+        ..Default::default()
+    })
+}
+
+/// Save the two panels as DIR/FILE.png and .svg and make the section.
+fn section(
+    dir: &Path,
+    file: &str,
+    panels: Vec<Panel>,
+    markdown: String,
+    curves: Vec<Curve>,
+    seconds: f64,
+) -> Result<Section, String> {
+    Figure {
+        panels,
+        cols: 2,
+        size: (1400, 600),
+    }
+    .save(&dir.join(file))
+    .map_err(|e| e.to_string())?;
+    Ok(Section {
+        markdown,
+        curves,
+        seconds,
+    })
+}
+
+/// The unstable intervals as text.
+fn intervals_text(iv: &[(Option<f64>, Option<f64>)]) -> String {
+    if iv.is_empty() {
+        return format!("stable to {FINAL_STRAIN}");
+    }
+    iv.iter()
+        .map(|(a, b)| format!("[{}, {})", fmt_end(*a), fmt_end(*b)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The ends as "abscissa (kind)".
+fn ends_text(e: &[End]) -> String {
+    if e.is_empty() {
+        return "-".into();
+    }
+    e.iter()
+        .map(|x| format!("{:.4} ({})", x.at, kind_text(x.kind)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The mode of the first loss of stability.
+fn loss_text(e: &[End]) -> String {
+    e.iter()
+        .find(|x| x.counts.0 == 0 && x.counts.1 > 0)
+        .map_or("-".into(), |x| mode_text(&x.point))
+}
+
 /// The Fig. 3 stability section.
 pub fn fig3(dir: &Path, settings: &Settings) -> Result<Section, String> {
     let t0 = std::time::Instant::now();
@@ -337,23 +404,7 @@ pub fn fig3(dir: &Path, settings: &Settings) -> Result<Section, String> {
         } else {
             "-".into()
         };
-        let intervals = if iv.is_empty() {
-            format!("stable to {FINAL_STRAIN}")
-        } else {
-            iv.iter()
-                .map(|(a, b)| format!("[{}, {})", fmt_end(*a), fmt_end(*b)))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let kinds = e
-            .iter()
-            .map(|x| format!("{:.4} ({})", x.at, kind_text(x.kind)))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let loss = e
-            .iter()
-            .find(|x| x.counts.0 == 0 && x.counts.1 > 0)
-            .map_or("-".into(), |x| mode_text(&x.point));
+        let (intervals, kinds, loss) = (intervals_text(&iv), ends_text(&e), loss_text(&e));
         let min_ev = eigenvalue_curve(r)
             .iter()
             .map(|p| p.1)
@@ -364,7 +415,7 @@ pub fn fig3(dir: &Path, settings: &Settings) -> Result<Section, String> {
             c.structure,
             c.n,
             c.mesh,
-            if kinds.is_empty() { "-".into() } else { kinds },
+            kinds,
             first_contact(r).map_or("-".into(), |x| format!("{x:.3}")),
             r.statistics.seconds
         );
@@ -395,26 +446,14 @@ pub fn fig3(dir: &Path, settings: &Settings) -> Result<Section, String> {
             RGBColor(0, 0, 0),
             Style::Line,
         ));
-        panels.push(Panel::Chart(Chart {
-            title: format!("{structure}, Case 1: smallest eigenvalue"),
-            x_label: "strain h/h0 - 1".into(),
-            y_label: "smallest eigenvalue (B1/L)".into(),
+        panels.push(chart(
+            &format!("{structure}, Case 1: smallest eigenvalue"),
+            STRAIN,
+            EIGENVALUE,
             series,
-            ..Default::default()
-        }));
+        ));
     }
-    Figure {
-        panels,
-        cols: 2,
-        size: (1400, 600),
-    }
-    .save(&dir.join("stability-fig3"))
-    .map_err(|e| e.to_string())?;
-    Ok(Section {
-        markdown: md,
-        curves,
-        seconds,
-    })
+    section(dir, "stability-fig3", panels, md, curves, seconds)
 }
 
 /// A branch's summary line.
@@ -506,17 +545,9 @@ pub fn cases(dir: &Path, settings: &Settings) -> Result<Section, String> {
             "| {} | {} | {} | {} | {} | {:.2} |",
             c.case,
             c.mesh,
-            iv.iter()
-                .map(|(a, b)| format!("[{}, {})", fmt_end(*a), fmt_end(*b)))
-                .collect::<Vec<_>>()
-                .join(", "),
-            e.iter()
-                .map(|x| format!("{:.4} ({})", x.at, kind_text(x.kind)))
-                .collect::<Vec<_>>()
-                .join(", "),
-            e.iter()
-                .find(|x| x.counts.0 == 0 && x.counts.1 > 0)
-                .map_or("-".into(), |x| mode_text(&x.point)),
+            intervals_text(&iv),
+            ends_text(&e),
+            loss_text(&e),
             r.statistics.seconds
         );
     }
@@ -566,32 +597,19 @@ pub fn cases(dir: &Path, settings: &Settings) -> Result<Section, String> {
             ));
         }
     }
-    panels.push(Panel::Chart(Chart {
-        title: "assembly, n = 1: smallest eigenvalue".into(),
-        x_label: "strain h/h0 - 1".into(),
-        y_label: "smallest eigenvalue (B1/L)".into(),
-        series: eig,
-        ..Default::default()
-    }));
-    panels.push(Panel::Chart(Chart {
-        title: "force: primary path solid, branches dashed".into(),
-        x_label: "strain h/h0 - 1".into(),
-        y_label: "F^".into(),
-        series: force,
-        ..Default::default()
-    }));
-    Figure {
-        panels,
-        cols: 2,
-        size: (1400, 600),
-    }
-    .save(&dir.join("stability-cases"))
-    .map_err(|e| e.to_string())?;
-    Ok(Section {
-        markdown: md,
-        curves,
-        seconds,
-    })
+    panels.push(chart(
+        "assembly, n = 1: smallest eigenvalue",
+        STRAIN,
+        EIGENVALUE,
+        eig,
+    ));
+    panels.push(chart(
+        "force: primary path solid, branches dashed",
+        STRAIN,
+        "F^",
+        force,
+    ));
+    section(dir, "stability-cases", panels, md, curves, seconds)
 }
 
 /// The zeta = 0 Sadowsky assembly in Case 3, h from 0.01 to 0.99.
@@ -630,10 +648,7 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
             md,
             "| {} | {} | {} | {} | {:.2} |",
             c.mesh,
-            iv.iter()
-                .map(|(a, b)| format!("[{}, {})", fmt_end(*a), fmt_end(*b)))
-                .collect::<Vec<_>>()
-                .join(", "),
+            intervals_text(&iv),
             e.iter()
                 .map(|x| format!(
                     "{:.4} ({}, {:.3e})",
@@ -643,9 +658,7 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
                 ))
                 .collect::<Vec<_>>()
                 .join(", "),
-            e.iter()
-                .find(|x| x.counts.0 == 0 && x.counts.1 > 0)
-                .map_or("-".into(), |x| mode_text(&x.point)),
+            loss_text(&e),
             r.statistics.seconds
         );
     }
@@ -699,33 +712,16 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
             ));
         }
     }
-    Figure {
-        panels: vec![
-            Panel::Chart(Chart {
-                title: "Sadowsky, zeta = 0, Case 3: smallest eigenvalue".into(),
-                x_label: "height h/L".into(),
-                y_label: "smallest eigenvalue (B/L)".into(),
-                series: eig,
-                ..Default::default()
-            }),
-            Panel::Chart(Chart {
-                title: "force F = dE/dh".into(),
-                x_label: "height h/L".into(),
-                y_label: "F".into(),
-                series: force,
-                ..Default::default()
-            }),
-        ],
-        cols: 2,
-        size: (1400, 600),
-    }
-    .save(&dir.join("stability-sadowsky"))
-    .map_err(|e| e.to_string())?;
-    Ok(Section {
-        markdown: md,
-        curves,
-        seconds,
-    })
+    let panels = vec![
+        chart(
+            "Sadowsky, zeta = 0, Case 3: smallest eigenvalue",
+            "height h/L",
+            "smallest eigenvalue (B/L)",
+            eig,
+        ),
+        chart("force F = dE/dh", "height h/L", "F", force),
+    ];
+    section(dir, "stability-sadowsky", panels, md, curves, seconds)
 }
 
 /// Force and potential of the path `steps` at height h (linear between steps).
