@@ -139,6 +139,27 @@ fn fig3_other_turns() {
     }
 }
 
+/// Fig. 3: the assembly at n = 2.5 and 3 is stable to -0.95 (no change of
+/// stability; the smallest eigenvalue on the path 31.8 and 27.7 at m = 8,
+/// 41.9 and 35.2 at m = 16: positive on both meshes).
+#[test]
+fn fig3_assembly_stable_at_n_2_5_and_3() {
+    for n in [2.5, 3.0] {
+        let r = compressed("fig3-assembly-case1", n, false);
+        assert!(
+            r.critical_points.is_empty(),
+            "n = {n}: {:?}",
+            r.critical_points
+        );
+        let smallest = r
+            .steps
+            .iter()
+            .filter_map(|s| s.min_eigenvalue)
+            .fold(f64::INFINITY, f64::min);
+        assert!(smallest > 20.0, "n = {n}: {smallest}");
+    }
+}
+
 /// Cases 2 and 4 (n = 1): unstable for eps in [-0.6985, -0.8027) and
 /// [-0.7202, -0.8162) (m = 16; m = 8 differs by at most 7e-4: tolerance 2e-3).
 #[test]
