@@ -8,7 +8,8 @@
 //! system [J, -d(rhs)/dlambda; tau_old^T W, w tau_old_lambda] v = [0; 1],
 //! oriented by <tau_new, tau_old> > 0), corrects on the hyperplane normal to
 //! it, and adapts the step to Newton's iterations: ds <- ds clamp(target /
-//! iterations, 1/2, 2) within [`ArclengthOptions::min_step`, `max_step`]; a
+//! iterations, 1/2, 2), at least 3/2 ds when the corrector took no more
+//! than the target, within [`ArclengthOptions::min_step`, `max_step`]; a
 //! failed corrector, or a step over which the tangent turns by more than 60
 //! degrees (the inner-product orientation would be fooled), halves ds down to
 //! `min_step`. The run ends at lambda = 1 (the step that crosses it is landed
@@ -60,6 +61,20 @@ pub struct ArclengthOptions {
     pub lambda_min: f64,
     /// ... or rises above this (and ends at lambda = 1 when it crosses it upwards).
     pub lambda_max: f64,
+}
+
+/// The factor of the next step after a corrector of `iterations` Newton
+/// iterations: target/iterations within [1/2, 2], and at least 3/2 when the
+/// corrector took no more than the target (a step that converges at the
+/// target grows: after a run of halvings, at a kink of the density, the
+/// steps would otherwise stay small).
+fn step_factor(target: usize, iterations: usize) -> f64 {
+    let f = (target as f64 / iterations.max(1) as f64).clamp(0.5, 2.0);
+    if iterations <= target {
+        f.max(1.5)
+    } else {
+        f
+    }
 }
 
 /// The cosine of the largest turn of the tangent accepted over one step (60 degrees).
@@ -289,7 +304,7 @@ pub fn trace(
         }
         count = rec.negative_eigenvalues;
         let taken = ds;
-        let factor = (arc.target_iterations as f64 / rec.iterations.max(1) as f64).clamp(0.5, 2.0);
+        let factor = step_factor(arc.target_iterations, rec.iterations);
         ds = (ds * factor).clamp(arc.min_step, arc.max_step);
         st = sol;
         zero = next_zero;
@@ -346,5 +361,22 @@ pub fn trace(
         failure,
         critical_points,
         symbolic_factorizations: sys.symbolic_factorizations(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::step_factor;
+
+    /// A corrector at the target grows the step (it would stall after a
+    /// run of halvings otherwise); fewer iterations grow it up to 2x, more
+    /// shrink it down to 1/2.
+    #[test]
+    fn steps_grow_at_the_target_and_shrink_above() {
+        assert_eq!(step_factor(4, 4), 1.5);
+        assert_eq!(step_factor(4, 1), 2.0);
+        assert_eq!(step_factor(4, 3), 1.5);
+        assert_eq!(step_factor(4, 5), 0.8);
+        assert_eq!(step_factor(4, 20), 0.5);
     }
 }
