@@ -459,6 +459,11 @@ fn trace_branches(
                     Some(_) => "incomplete",
                 },
                 both_signs: b.both_signs,
+                covers: b
+                    .covers
+                    .iter()
+                    .map(|&(k, s)| (first_point[b.parent] + k, s))
+                    .collect(),
                 failure: b.outcome.failure.as_ref().map(|f| f.to_string()),
                 steps: steps.take(),
                 final_state: match last {

@@ -78,6 +78,9 @@ pub struct BranchOut {
     /// A closed loop that comes back from the other side of the null vector: the branch of
     /// both signs (the other sign is not traced again).
     pub both_signs: bool,
+    /// The branches this one also is, traced the other way, as (critical point id, sign):
+    /// not traced again.
+    pub covers: Vec<(usize, i32)>,
     /// Why it ended elsewhere (max_steps, the lambda range, a failed step).
     pub failure: Option<String>,
     /// Its steps, as `steps[]` (the first is one step from the bifurcation).

@@ -182,7 +182,8 @@ fn cases_2_and_4_intervals() {
 /// Case 1 (n = 1) with branches: the branch of the first bifurcation leaves
 /// it subcritically, turns at folds (eps = -0.6859 and -0.7949 at m = 8), is
 /// stable between them (the up-down asymmetric state), and ends where it
-/// meets the path again.
+/// meets the path again, at its second bifurcation (whose branches it and its
+/// mirror image are, so they are not traced again).
 #[test]
 fn case1_branch_is_traced_round_its_folds() {
     let r = compressed("fig6-9-case1-compression", 1.0, true);
@@ -190,9 +191,18 @@ fn case1_branch_is_traced_round_its_folds() {
     let b = &r.branches[0];
     assert_eq!((b.parent, b.from_critical_point), (0, 0));
     assert_eq!(b.status, "closed", "{:?}", b.failure);
-    // it ends at the path's second bifurcation
+    // it ends at the path's second bifurcation, so it is also that point's
+    // branch traced the other way: the two signs of the first point are all
+    // that is traced
     let end = b.failure.as_deref().unwrap_or("");
     assert!(end.contains("the parent's point 1"), "{end}");
+    assert_eq!(b.covers.len(), 1);
+    assert_eq!(b.covers[0].0, r.critical_points[1].id);
+    assert_eq!(
+        r.branches.len(),
+        2,
+        "the branches of the second point are covered"
+    );
     let h0 = r.scene.assembly.as_ref().unwrap().height;
     let folds: Vec<f64> = r
         .critical_points

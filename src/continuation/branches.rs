@@ -32,7 +32,9 @@
 //! point ends there (`closed`); if it arrives from the other side of the
 //! null vector, the loop is also the branch of the other sign, which is then
 //! not traced again. A branch that comes within one step of another located
-//! bifurcation of its parent ends there too (`closed`, reconnected).
+//! bifurcation of its parent ends there too (`closed`, reconnected): it is
+//! that point's branch of the sign of the side it arrives from, traced the
+//! other way, which is then not traced again (`covers`).
 //!
 //! **Order and limits.** Branches are traced breadth first: the primary
 //! path's bifurcations in order of lambda, + before -, then their own
@@ -73,6 +75,11 @@ pub struct Branch {
     /// A closed loop back to the point from the other side of the null
     /// vector: it is the branch of both signs (the other is not traced).
     pub both_signs: bool,
+    /// The branches (point index in the parent's critical points, sign) this
+    /// one also is, traced the other way: the other sign of its own point
+    /// (a loop), or the point it reconnects to, left on the side it arrived
+    /// from. They are not traced again.
+    pub covers: Vec<(usize, i32)>,
     /// Its steps, critical points and end.
     pub outcome: Outcome,
 }
@@ -98,6 +105,23 @@ pub fn switch_direction(sys: &System, at: &Located) -> Tangent {
     let norm = b.dot(&b, &w).sqrt();
     b.scale(1.0 / norm);
     b
+}
+
+/// The side of the point `at` (its switch direction's sign) from which the
+/// state `end`, within a step of it, arrives.
+fn arrival_side(sys: &System, at: &Located, end: &State) -> i32 {
+    let b = switch_direction(sys, at);
+    let mut z = super::predictor::increment(sys.s, &at.state, end);
+    z.resize(b.z.len(), 0.0);
+    let d = Tangent {
+        z,
+        lambda: end.lambda - at.state.lambda,
+    };
+    if d.dot(&b, &weights(sys)) < 0.0 {
+        -1
+    } else {
+        1
+    }
 }
 
 /// The start of the branch at `at` with `sign` (module doc); `others` are
@@ -153,6 +177,8 @@ pub fn trace_branches(
     mut on_branch: impl FnMut(&Branch),
 ) -> Vec<Branch> {
     let mut branches: Vec<Branch> = Vec::new();
+    // (parent, point, sign) of the branches already traced, one way or the other
+    let mut covered: std::collections::HashSet<(usize, usize, i32)> = Default::default();
     // (parent id, depth of the children, the parent's switchable points), breadth first
     let mut queue: std::collections::VecDeque<Pending> = std::collections::VecDeque::new();
     let own = |o: &Outcome| {
@@ -177,13 +203,7 @@ pub fn trace_branches(
                 if branches.len() >= branching.max {
                     return branches;
                 }
-                let covered = branches.last().is_some_and(|b: &Branch| {
-                    sign == -1
-                        && b.both_signs
-                        && b.parent == parent
-                        && b.from_critical_point == index
-                });
-                if covered {
+                if covered.contains(&(parent, index, sign)) {
                     continue;
                 }
                 let id = branches.len() + 1;
@@ -191,10 +211,27 @@ pub fn trace_branches(
                 let outcome = trace(sys, start, opts, arc, |st, rec, _| on_step(id, st, rec));
                 let both_signs = matches!(
                     outcome.failure,
-                    Some(super::Failure::Closed { side, .. }) if side < 0.0
+                    Some(super::Failure::Closed { side, target: None, .. }) if side < 0.0
                 );
+                let mut covers = Vec::new();
+                if both_signs {
+                    covers.push((index, -sign));
+                }
+                if let Some(super::Failure::Closed {
+                    target: Some(k), ..
+                }) = outcome.failure
+                {
+                    // reversed, it leaves point k on the side it arrived from
+                    if let Some((_, end)) = points.iter().find(|(i, _)| *i == k) {
+                        covers.push((k, arrival_side(sys, end, &outcome.state)));
+                    }
+                }
+                for &(k, s) in &covers {
+                    covered.insert((parent, k, s));
+                }
                 let branch = Branch {
                     both_signs,
+                    covers,
                     id,
                     parent,
                     from_critical_point: index,
