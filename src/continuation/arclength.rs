@@ -187,16 +187,12 @@ pub fn trace(
         ends_at,
     } = start;
     let origin = closes.then(|| (st.clone(), tau.clone(), arclength_so_far));
-    // the scaled distance between two states (unknowns by W, lambda by w_lambda)
-    let dim = tau.z.len();
-    let distance = |a: &State, b: &State, w: &[f64]| -> (Tangent, f64) {
-        let mut z = super::predictor::increment(s, a, b);
-        z.resize(dim, 0.0);
-        let d = Tangent {
-            z,
-            lambda: b.lambda - a.lambda,
-        };
-        let n = d.dot(&d, w).sqrt();
+    // the arc-length metric W (constant), and the scaled distance between two
+    // states (unknowns by W, lambda by w_lambda)
+    let w = arclength::weights(&*sys);
+    let distance = |a: &State, b: &State| -> (Tangent, f64) {
+        let d = super::predictor::difference(s, a, b);
+        let n = d.dot(&d, &w).sqrt();
         (d, n)
     };
     let singular_start = count.is_none();
@@ -222,7 +218,7 @@ pub fn trace(
             let mut rec = record(sys, &sol, opts, rep.evaluation.take());
             let next_zero = ZeroModes::new(sys, std::mem::take(&mut rec.zero_modes));
             if let Some((t, _)) = arclength::tangent(sys, &sol, &tau, next_zero.phase_rows()) {
-                let turn = t.dot(&tau, &arclength::weights(&*sys));
+                let turn = t.dot(&tau, &w);
                 let first_of_branch = singular_start && steps.is_empty();
                 if first_of_branch || turn >= MAX_TURN_COSINE || ds <= arc.min_step * (1.0 + 1e-9) {
                     next = Some((rec, next_zero, t));
@@ -325,9 +321,8 @@ pub fn trace(
         if crosses_target {
             break;
         }
-        let w = arclength::weights(&*sys);
         if let Some((o, direction, s0)) = &origin {
-            let (back, d) = distance(o, &st, &w);
+            let (back, d) = distance(o, &st);
             if arclength_so_far - s0 > 3.0 * taken && d <= taken {
                 failure = Some(Failure::Closed {
                     steps: steps.len(),
@@ -337,10 +332,7 @@ pub fn trace(
                 break;
             }
         }
-        if let Some((k, _)) = ends_at
-            .iter()
-            .find(|(_, e)| distance(e, &st, &w).1 <= taken)
-        {
+        if let Some((k, _)) = ends_at.iter().find(|(_, e)| distance(e, &st).1 <= taken) {
             failure = Some(Failure::Closed {
                 steps: steps.len(),
                 side: 0.0,

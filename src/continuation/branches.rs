@@ -111,12 +111,7 @@ pub fn switch_direction(sys: &System, at: &Located) -> Tangent {
 /// state `end`, within a step of it, arrives.
 fn arrival_side(sys: &System, at: &Located, end: &State) -> i32 {
     let b = switch_direction(sys, at);
-    let mut z = super::predictor::increment(sys.s, &at.state, end);
-    z.resize(b.z.len(), 0.0);
-    let d = Tangent {
-        z,
-        lambda: end.lambda - at.state.lambda,
-    };
+    let d = super::predictor::difference(sys.s, &at.state, end);
     if d.dot(&b, &weights(sys)) < 0.0 {
         -1
     } else {

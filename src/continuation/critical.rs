@@ -37,11 +37,11 @@
 //! persistent zero modes; 0 at a nonsmooth point (no eigenvalue is zero
 //! there: the counts before and after say how many jumped).
 
-use super::predictor::{blend, increment};
+use super::predictor::{blend, difference};
 use super::zero_modes::ZeroModes;
 use super::{critical_count as count, ContinuationOptions, StepRecord};
 use crate::evaluation::{Derivatives, System};
-use crate::solver::arclength::{self, Tangent, LAMBDA_WEIGHT};
+use crate::solver::arclength::{self, Tangent};
 use crate::solver::buckling::rhs_rate;
 use crate::solver::inertia::nearest_eigenpair;
 use crate::solver::{EquilibriumProblem, Mode, NewtonOptions};
@@ -173,16 +173,8 @@ fn point_at(
         }
         Segment::Arc { tangent, .. } => {
             start.set_lambda(s, a.lambda + t * (b.lambda - a.lambda));
-            let u = increment(s, a, &start);
             let w = arclength::weights(&*sys);
-            let n0 = w
-                .iter()
-                .zip(&tangent.z)
-                .zip(&u)
-                .map(|((w, t), u)| w * t * u)
-                .sum::<f64>()
-                + LAMBDA_WEIGHT * tangent.lambda * (start.lambda - a.lambda)
-                - sigma;
+            let n0 = tangent.dot(&difference(s, a, &start), &w) - sigma;
             let (sol, rep) = arclength::correct(sys, start, n0, tangent, newton);
             rep.converged.then_some(sol)
         }
@@ -335,12 +327,7 @@ pub(super) fn locate(
 /// The unit secant from `a` to `b` in the arc-length metric (unknowns by W,
 /// lambda by w_lambda; the multipliers' rates carried along) and its length.
 fn secant_direction(sys: &System, a: &State, b: &State) -> (Tangent, f64) {
-    let mut z = increment(sys.s, a, b);
-    z.extend(b.multipliers.iter().zip(&a.multipliers).map(|(b, a)| b - a));
-    let mut t = Tangent {
-        z,
-        lambda: b.lambda - a.lambda,
-    };
+    let mut t = difference(sys.s, a, b);
     let w = arclength::weights(sys);
     let length = t.dot(&t, &w).sqrt();
     t.scale(1.0 / length);

@@ -7,6 +7,7 @@
 use super::Predictor;
 use crate::evaluation::System;
 use crate::geometry::rotation::log_map;
+use crate::solver::arclength::Tangent;
 use crate::structure::{State, Structure};
 
 /// The predicted state for the step from `st` to `target`, given the last two
@@ -116,6 +117,18 @@ pub(super) fn shifted(s: &Structure, base: &State, (dq, dm): (&[f64], &[f64])) -
 pub(super) fn blend(s: &Structure, from: &State, to: &State, t: f64) -> State {
     let (dq, dm) = secant(s, from, to, t);
     shifted(s, from, (&dq, &dm))
+}
+
+/// `to` - `from` in the arc-length space of [`Tangent`]: the [`increment`]
+/// on the unknowns, then the multipliers' change, and lambda's change.
+pub(super) fn difference(s: &Structure, from: &State, to: &State) -> Tangent {
+    let (dq, dm) = secant(s, from, to, 1.0);
+    let mut z: Vec<f64> = s.dofs.free.iter().map(|&f| dq[f]).collect();
+    z.extend(dm);
+    Tangent {
+        z,
+        lambda: to.lambda - from.lambda,
+    }
 }
 
 /// The increment from `from` to `to` on the unknowns (the full-DOF
