@@ -230,9 +230,9 @@ pub struct Section {
 /// The Fig. 3 compressions: single helix and assembly for each n and mesh.
 pub fn fig3_curves(dir: &Path, settings: &Settings) -> Result<Vec<Curve>, String> {
     let mut curves = Vec::new();
-    for (structure, base) in [
-        ("single helix", "fig3-helix-case1"),
-        ("assembly", "fig3-assembly-case1"),
+    for (structure, base, tag) in [
+        ("single helix", "fig3-helix-case1", "helix"),
+        ("assembly", "fig3-assembly-case1", "assembly"),
     ] {
         for n in [1.0, 1.5, 2.0, 2.5, 3.0] {
             for &m in &settings.meshes {
@@ -241,11 +241,6 @@ pub fn fig3_curves(dir: &Path, settings: &Settings) -> Result<Vec<Curve>, String
                     a.turns = n;
                 }
                 s.continuation.to_strain = Some(FINAL_STRAIN);
-                let tag = if structure == "assembly" {
-                    "assembly"
-                } else {
-                    "helix"
-                };
                 let name = format!("fig3-{tag}-n{n}-m{m}");
                 let s = study_scene(s, &name, m, settings.steps, false);
                 curves.push(Curve {
