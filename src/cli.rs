@@ -84,6 +84,12 @@ pub enum Command {
     },
     /// Print the JSON Schema of the scene format.
     Schema,
+    /// Rebuild DIR/results.json of a killed run from DIR/steps.jsonl (every step it
+    /// finished); a finished run is left as it is.
+    Recover {
+        /// The run's output directory.
+        dir: PathBuf,
+    },
 }
 
 pub use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
@@ -198,6 +204,9 @@ pub struct RunFlags {
     /// scene's `continuation.start_from`).
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub checkpoints: Option<u32>,
+    /// Print every solver iteration (its scaled residual) on stderr.
+    #[arg(long)]
+    pub log_iterations: bool,
 }
 
 /// Run one scene file into `out`; returns the exit code.
@@ -209,6 +218,7 @@ pub fn run_scene(scene_path: &Path, out: &Path, flags: &RunFlags) -> i32 {
         buckling,
         diagram,
         checkpoints,
+        log_iterations: _,
     } = *flags;
     let scene = match crate::scene::load(scene_path) {
         Ok(s) => s,
@@ -345,10 +355,10 @@ pub fn main_with(cli: Cli) -> i32 {
                     .num_threads(n)
                     .build_global();
             }
-            // SIGINT/SIGTERM: stop after the current step, keep what was solved (exit 3)
-            let _ = ctrlc::set_handler(|| {
-                driver::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst)
-            });
+            // SIGINT/SIGTERM: stop within the current solver iteration, keep the
+            // steps solved before it (exit 3)
+            let _ = ctrlc::set_handler(crate::control::interrupt);
+            crate::control::set_log_iterations(flags.log_iterations);
             run_scene(&scene, &out, &flags)
         }
         Command::Validate { scene } => match crate::scene::load(&scene).and_then(|s| {
@@ -434,5 +444,32 @@ pub fn main_with(cli: Cli) -> i32 {
             }
         }
         Command::Bench { out, quick } => crate::report::bench(&out, quick),
+        Command::Recover { dir } => match crate::results::recover(&dir) {
+            Ok(r) if r.finished => {
+                eprintln!(
+                    "{}: the run finished; results.json is complete as it is",
+                    dir.display()
+                );
+                EXIT_OK
+            }
+            Ok(r) => {
+                eprintln!(
+                    "{}: results.json rebuilt from steps.jsonl: {} steps (it had {}){}",
+                    dir.display(),
+                    r.primary.1,
+                    r.primary.0,
+                    if r.partial_branches > 0 {
+                        format!(", {} unfinished branch(es) added", r.partial_branches)
+                    } else {
+                        String::new()
+                    }
+                );
+                EXIT_OK
+            }
+            Err(e) => {
+                eprintln!("recover: {e}");
+                EXIT_OTHER
+            }
+        },
     }
 }

@@ -1,5 +1,5 @@
 //! Solving a scene end to end: build the structure, run the continuation,
-//! write results.json after every accepted step.
+//! log every accepted step (DIR/steps.jsonl) and keep results.json current.
 
 use crate::checkpoint::{Checkpoint, Site};
 use crate::continuation::{
@@ -17,11 +17,7 @@ use crate::solver::{Mode, NewtonOptions};
 use crate::structure::{State, Structure};
 use std::ops::ControlFlow;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
-
-/// Set by a signal handler (SIGINT/SIGTERM): the run stops after the current step.
-pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// A scene made discrete: structure, initial state, and what lambda drives.
 pub struct Problem {
@@ -217,6 +213,7 @@ pub fn solve_problem(
     let mut results = Results {
         status: "incomplete",
         failure: Some("in progress".into()),
+        rodnet_version: results::VERSION,
         scene: scene.clone(),
         rod_count: s.rods.len(),
         length: s.reference_length,
@@ -234,15 +231,16 @@ pub fn solve_problem(
         branches: vec![],
     };
     let thickness = rod_thickness(scene, s.rods.len());
-    let mut file = match out {
+    let (mut file, log) = match out {
         Some(dir) => {
             std::fs::create_dir_all(dir)?;
+            let log = results::StepLog::create(dir)?;
             let mut f = results::ResultsFile::new(dir.join("results.json"));
             // a valid file from the start: no step yet, in progress
             f.write(&mut results)?;
-            Some(f)
+            (Some(f), Some(log))
         }
-        None => None,
+        None => (None, None),
     };
     let mut io_error: Option<std::io::Error> = None;
     // the last accepted step's reactions, for the final state
@@ -269,14 +267,21 @@ pub fn solve_problem(
             rec.joint_reactions.clone(),
             rec.internal_forces.clone(),
         ));
-        if let (Some(dir), Some(f)) = (out, file.as_mut()) {
-            // the file written after every step carries that step's final state
-            // (without the internal forces and moments: the last write has them)
-            results.final_state =
-                results::final_out(s, st, &rec.end_forces, &rec.joint_reactions, &[]);
+        if let (Some(dir), Some(f), Some(log)) = (out, file.as_mut(), log.as_ref()) {
             let step = results.steps.len();
-            let written = f
-                .write(&mut results)
+            // every step to the log at once; results.json when due, with that step's
+            // final state (without the internal forces and moments: the last write has them)
+            let written = log
+                .append(0, &results.steps[step - 1])
+                .and_then(|_| {
+                    if !f.due(step) {
+                        return Ok(());
+                    }
+                    results.final_state =
+                        results::final_out(s, st, &rec.end_forces, &rec.joint_reactions, &[]);
+                    results.final_state.step = step;
+                    f.write(&mut results)
+                })
                 .and_then(|_| {
                     if states {
                         crate::vtk::write_step(dir, step, s, st)
@@ -293,7 +298,7 @@ pub fn solve_problem(
                 return false;
             }
         }
-        go_on && !INTERRUPTED.load(Ordering::SeqCst)
+        go_on && !crate::control::interrupted()
     };
     let outcome = match (&pb.start, &opts.arclength) {
         (Some(c), Some(arc)) => {
@@ -313,6 +318,7 @@ pub fn solve_problem(
     if let Some((end_forces, joint_reactions, internal)) = &last_reactions {
         results.final_state =
             results::final_out(s, &outcome.state, end_forces, joint_reactions, internal);
+        results.final_state.step = results.steps.len();
     }
     results.critical_points = critical_out(&pb, 0, 0, &outcome.critical_points);
     if let (Some(dir), true) = (out, states) {
@@ -320,7 +326,7 @@ pub fn solve_problem(
     }
     write_critical_checkpoints(checkpoint_dir, sizes, scene, 0, 0, &outcome)?;
     if let Some((branching, arc)) = branching(scene) {
-        if !INTERRUPTED.load(Ordering::SeqCst) {
+        if !crate::control::interrupted() {
             trace_branches(
                 &mut sys,
                 &pb,
@@ -331,6 +337,7 @@ pub fn solve_problem(
                 &mut results,
                 file.as_mut(),
                 &BranchOutputs {
+                    log: log.as_ref(),
                     states: out.filter(|_| states),
                     checkpoints: checkpoint_dir,
                     scene,
@@ -429,11 +436,17 @@ fn trace_branches(
             };
             let site = Site::Step { branch: id, step };
             let o = outputs;
-            if let Err(e) = write_checkpoint(o.checkpoints, o.sizes, o.scene, site, st, rec) {
+            let logged = match o.log {
+                Some(log) => log.append(id, &steps.borrow()[step - 1]),
+                None => Ok(()),
+            };
+            if let Err(e) = logged
+                .and_then(|_| write_checkpoint(o.checkpoints, o.sizes, o.scene, site, st, rec))
+            {
                 checkpoint_error.borrow_mut().get_or_insert(e);
                 return false;
             }
-            !INTERRUPTED.load(Ordering::SeqCst)
+            !crate::control::interrupted()
         },
         |b| {
             let first = results.critical_points.len();
@@ -445,6 +458,18 @@ fn trace_branches(
                 &b.outcome.critical_points,
             ));
             let last = b.outcome.steps.last();
+            let branch_steps = steps.take();
+            let mut final_state = match last {
+                Some(rec) => results::final_out(
+                    s,
+                    &b.outcome.state,
+                    &rec.end_forces,
+                    &rec.joint_reactions,
+                    &rec.internal_forces,
+                ),
+                None => results::final_out(s, &b.outcome.state, &[], &[], &[]),
+            };
+            final_state.step = branch_steps.len();
             results.branches.push(results::BranchOut {
                 id: b.id,
                 parent: b.parent,
@@ -465,17 +490,8 @@ fn trace_branches(
                     .map(|&(k, s)| (first_point[b.parent] + k, s))
                     .collect(),
                 failure: b.outcome.failure.as_ref().map(|f| f.to_string()),
-                steps: steps.take(),
-                final_state: match last {
-                    Some(rec) => results::final_out(
-                        s,
-                        &b.outcome.state,
-                        &rec.end_forces,
-                        &rec.joint_reactions,
-                        &rec.internal_forces,
-                    ),
-                    None => results::final_out(s, &b.outcome.state, &[], &[], &[]),
-                },
+                steps: branch_steps,
+                final_state,
             });
             let o = outputs;
             let written = states
@@ -505,6 +521,8 @@ fn trace_branches(
 
 /// What the branches write besides results.json.
 struct BranchOutputs<'a> {
+    /// DIR/steps.jsonl, which every branch step is appended to.
+    log: Option<&'a results::StepLog>,
     /// The directory of the critical points' .vtp files (`--states`).
     states: Option<&'a Path>,
     /// The directory and interval of the checkpoints (`--checkpoints K`).

@@ -13,7 +13,8 @@
 //! - [`analytic`]: closed forms used by tests and the report.
 //! - [`scene`]: the scene JSON format, validation, and building a structure from it.
 //! - [`results`]: the results.json record.
-//! - [`driver`]: solving a scene end to end; [`checkpoint`]: restartable states of a path.
+//! - [`driver`]: solving a scene end to end; [`checkpoint`]: restartable states of a path;
+//!   [`control`]: the interrupt request the solvers honour within an iteration.
 //! - `cli`: the command line and `report`: `reproduce` and `bench` (feature `cli`, on by default);
 //!   [`exit`]: the command's exit codes.
 
@@ -27,6 +28,7 @@ pub mod checkpoint;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod continuation;
+pub mod control;
 pub mod driver;
 pub mod energy;
 pub mod evaluation;

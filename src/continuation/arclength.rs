@@ -213,6 +213,11 @@ pub fn trace(
         if !rep.converged && !phase.is_empty() {
             (sol, rep) = arclength::correct(sys, predicted, 0.0, &tau, &plain);
         }
+        // a stop request ends the path within the iteration: the partial step is dropped
+        if !rep.converged && crate::control::interrupted() {
+            failure = Some(Failure::Interrupted);
+            break;
+        }
         let mut next = None;
         if rep.converged {
             let mut rec = record(sys, &sol, opts, rep.evaluation.take());

@@ -482,6 +482,11 @@ pub fn run(
                     (sol, rep, descended) = (s2, r2, true);
                 }
             }
+            // a stop request ends the run within the iteration: the partial step is dropped
+            if !rep.converged && crate::control::interrupted() {
+                failure = Some(Failure::Interrupted);
+                break 'stages;
+            }
             if !rep.converged {
                 if control.at_minimum() {
                     failure = Some(Failure::StepFailed {

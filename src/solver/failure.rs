@@ -39,6 +39,9 @@ pub enum SolverFailure {
         /// The number of outer updates allowed.
         updates: usize,
     },
+    /// A stop was asked for (SIGINT/SIGTERM, [`crate::control::interrupt`]) before the
+    /// next iteration.
+    Interrupted,
     /// Under `on_saddle: leave`: the converged state is unstable and no stable state was
     /// reached from it (no candidate of the escape rule of `continuation::saddle` led to one).
     SaddleNotLeft {
@@ -53,6 +56,7 @@ impl fmt::Display for SolverFailure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NonFiniteResidual => write!(f, "the residual is not finite"),
+            Self::Interrupted => write!(f, "interrupted"),
             Self::IterationLimit {
                 iterations,
                 residual,

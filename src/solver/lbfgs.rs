@@ -53,10 +53,21 @@ impl<P: EquilibriumProblem> Inner<'_, P> {
     }
 }
 
+/// An error that ends argmin's run at the next cost or gradient evaluation once a
+/// stop was asked for ([`crate::control::interrupted`]).
+fn stop_requested() -> Result<(), argmin::core::Error> {
+    if crate::control::interrupted() {
+        Err(argmin::core::Error::msg("interrupted"))
+    } else {
+        Ok(())
+    }
+}
+
 impl<P: EquilibriumProblem> CostFunction for Inner<'_, P> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, z: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        stop_requested()?;
         if z.iter().any(|v| !v.is_finite()) {
             return Err(argmin::core::Error::msg(
                 "non-finite L-BFGS iterate (the search direction broke down)",
@@ -73,6 +84,7 @@ impl<P: EquilibriumProblem> Gradient for Inner<'_, P> {
     type Param = Vec<f64>;
     type Gradient = Vec<f64>;
     fn gradient(&self, z: &Vec<f64>) -> Result<Vec<f64>, argmin::core::Error> {
+        stop_requested()?;
         let ev = self.p.evaluate(&self.state(z), Derivatives::Gradient);
         let eff: Vec<f64> = self
             .p
@@ -199,7 +211,11 @@ pub fn solve<P: EquilibriumProblem>(
                 }
             }
             Err(e) => {
-                rep.failure = Some(SolverFailure::LbfgsFailed(e.to_string()));
+                rep.failure = Some(if crate::control::interrupted() {
+                    SolverFailure::Interrupted
+                } else {
+                    SolverFailure::LbfgsFailed(e.to_string())
+                });
                 return (st, rep);
             }
         };

@@ -205,7 +205,8 @@ pub fn residual_floor<P: EquilibriumProblem>(p: &mut P, st: &P::State, ev: &P::E
 /// Record the scaled residual `rn` of an iterate and decide whether to stop:
 /// converged at the tolerance, or stagnated (less than a halving since the
 /// last iterate) below the round-off floor (at least `method_floor`), or a
-/// non-finite residual (not converged, with a message).
+/// non-finite residual, or a stop request ([`crate::control::interrupted`])
+/// before another iteration (not converged, with a message).
 pub(crate) fn stop<P: EquilibriumProblem>(
     p: &mut P,
     st: &P::State,
@@ -216,12 +217,17 @@ pub(crate) fn stop<P: EquilibriumProblem>(
     rep: &mut NewtonReport<P::Evaluation>,
 ) -> bool {
     rep.residuals.push(rn);
+    crate::control::log_iteration(rep.residuals.len() - 1, rn);
     if !rn.is_finite() {
         rep.failure = Some(SolverFailure::NonFiniteResidual);
         return true;
     }
     if rn <= tolerance {
         rep.converged = true;
+        return true;
+    }
+    if crate::control::interrupted() {
+        rep.failure = Some(SolverFailure::Interrupted);
         return true;
     }
     let k = rep.residuals.len();

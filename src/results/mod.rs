@@ -1,5 +1,13 @@
-//! results.json: the record of a continuation (its fields: README, "Outputs"), rewritten
-//! atomically (temporary file + rename) after every accepted step.
+//! results.json: the record of a continuation (its fields: README, "Outputs").
+//! [`file`]: how it is kept current during a run (atomic rewrites at growing
+//! intervals); [`log`]: DIR/steps.jsonl, the append-only log of every accepted
+//! step, and `rodnet recover`, which rebuilds results.json from it.
+
+pub mod file;
+pub mod log;
+
+pub use file::{write_atomic, ResultsFile};
+pub use log::{recover, StepLog};
 
 use crate::continuation::{LeftSaddle, StepRecord};
 use crate::energy::model::Material;
@@ -7,7 +15,9 @@ use crate::response::{self, Reaction};
 use crate::scene::Scene;
 use crate::structure::{State, Structure};
 use serde::Serialize;
-use std::path::Path;
+
+/// The version of rodnet, as results.json records it.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// The content of results.json: the run's status, the scene, the scales of the forces,
 /// every accepted step and the final state.
@@ -19,6 +29,9 @@ pub struct Results {
     /// Why the continuation stopped before lambda = 1: null when complete, `in progress`
     /// while running, `interrupted` after SIGINT/SIGTERM, or why the last step failed.
     pub failure: Option<String>,
+    /// The version of rodnet that wrote the file (`rodnet sweep --rerun-stale` reruns
+    /// points whose results came from another version).
+    pub rodnet_version: &'static str,
     /// The scene as read, with its defaults filled in.
     pub scene: Scene,
     /// R: the number of rods (after an assembly's `only`), the divisor of `force_hat`.
@@ -305,6 +318,10 @@ pub struct NamedVector {
 /// results.json's `final`: the last accepted state.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct FinalOut {
+    /// The number of the accepted step this state is (0: the initial state). During a run
+    /// results.json is rewritten at growing intervals, so a killed run's `final` may be an
+    /// earlier step than its last; steps.jsonl has every step.
+    pub step: usize,
     /// Every rod: its nodes, strains and internal moments.
     pub rods: Vec<RodOut>,
     /// Per joint: `{"rods": [a, b], "s": [s_a, s_b], "force_on": {a: [..], b: [..]},
@@ -569,98 +586,9 @@ pub fn final_out(
             serde_json::json!({"rods": names, "s": j.s, "force_on": force_on, "moment_on": moment_on})
         })
         .collect();
-    FinalOut { rods, joints }
-}
-
-/// Write `value` as JSON to `path` atomically: a temporary file in the same
-/// directory, flushed, then renamed over the target.
-pub fn write_atomic<T: Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
-    let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
-    write_text_atomic(path, &[&text])
-}
-
-/// Write the concatenated `parts` and a final newline to `path` atomically.
-fn write_text_atomic(path: &Path, parts: &[&str]) -> std::io::Result<()> {
-    use std::io::Write;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(
-        ".{}.tmp",
-        path.file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("results.json")
-    ));
-    {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        for p in parts {
-            f.write_all(p.as_bytes())?;
-        }
-        f.write_all(b"\n")?;
-        f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-    }
-    std::fs::rename(&tmp, path)
-}
-
-/// results.json of a run in progress, rewritten after every step at a cost that
-/// does not grow with the steps already written: each step is serialized once,
-/// when it first appears, and the file is assembled from those pieces and the
-/// rest of [`Results`] (the same text as [`write_atomic`] of the whole).
-/// Steps already written must not change afterwards.
-pub struct ResultsFile {
-    path: std::path::PathBuf,
-    /// The steps serialized so far, each as it stands in the "steps" array
-    /// (pretty-printed, indented to depth 2), with the separating commas.
-    steps: String,
-    written: usize,
-}
-
-/// The top-level "steps" entry of pretty-printed [`Results`] with no steps: top-level
-/// keys are indented by two spaces, nested ones by four or more, and JSON strings
-/// hold no raw newline, so this text occurs once.
-const EMPTY_STEPS: &str = "\n  \"steps\": [],";
-
-impl ResultsFile {
-    /// A writer of results.json at `path` (the file, not its directory); nothing is written
-    /// before the first [`write`](Self::write).
-    pub fn new(path: std::path::PathBuf) -> Self {
-        ResultsFile {
-            path,
-            steps: String::new(),
-            written: 0,
-        }
-    }
-
-    /// Rewrite the file atomically from `results`, serializing only the steps not written yet.
-    /// Steps already written must not have changed, and none may be removed (an error).
-    /// `results.steps` is taken out and put back during the call.
-    pub fn write(&mut self, results: &mut Results) -> std::io::Result<()> {
-        for step in &results.steps[self.written.min(results.steps.len())..] {
-            let text = serde_json::to_string_pretty(step).map_err(std::io::Error::other)?;
-            self.steps.push_str(if self.written == 0 {
-                "\n    "
-            } else {
-                ",\n    "
-            });
-            self.steps.push_str(&text.replace('\n', "\n    "));
-            self.written += 1;
-        }
-        if self.written != results.steps.len() {
-            return Err(std::io::Error::other("a written step was removed"));
-        }
-        let steps = std::mem::take(&mut results.steps);
-        let head = serde_json::to_string_pretty(&*results);
-        results.steps = steps;
-        let head = head.map_err(std::io::Error::other)?;
-        let at = head
-            .find(EMPTY_STEPS)
-            .ok_or_else(|| std::io::Error::other("no steps entry in results"))?;
-        let split = at + EMPTY_STEPS.len() - 2;
-        if self.written == 0 {
-            write_text_atomic(&self.path, &[&head])
-        } else {
-            write_text_atomic(
-                &self.path,
-                &[&head[..split], &self.steps, "\n  ", &head[split..]],
-            )
-        }
+    FinalOut {
+        step: 0,
+        rods,
+        joints,
     }
 }
