@@ -84,6 +84,9 @@ pub enum Command {
     },
     /// Print the JSON Schema of the scene format.
     Schema,
+    /// Parameter studies: run a sweep into DIR (resumable: a rerun runs only what is not
+    /// finished), or look at one: --status, --collect, --plot; --run-point runs given points.
+    Sweep(SweepArgs),
     /// Rebuild DIR/results.json of a killed run from DIR/steps.jsonl (every step it
     /// finished); a finished run is left as it is.
     Recover {
@@ -162,6 +165,85 @@ impl Progress {
             b.finish_and_clear();
         }
     }
+}
+
+/// The arguments of `rodnet sweep`.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// The sweep file (JSON: base, vary, combine).
+    #[arg(required_unless_present_any = ["status", "collect", "plot", "run_point"])]
+    pub sweep: Option<PathBuf>,
+    /// Output directory DIR (points/<id>/, index.json, sweep.csv, sweep.jsonl).
+    #[arg(long, required_unless_present_any = ["status", "collect", "plot", "run_point"])]
+    pub out: Option<PathBuf>,
+    /// Points run at once (default: the cores); each gets cores / jobs threads.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
+    /// Also rerun points that failed with a reason.
+    #[arg(long)]
+    pub retry: bool,
+    /// Also rerun points whose results came from another rodnet version.
+    #[arg(long)]
+    pub rerun_stale: bool,
+    /// Run only these points (ids or unique prefixes, comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Run only points whose scene has this value (PATH=VALUE, repeatable).
+    #[arg(long = "where", value_name = "PATH=VALUE")]
+    pub filters: Vec<String>,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print the counts of done, failed, unfinished and stale points of DIR.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["sweep", "collect", "plot", "run_point"])]
+    pub status: Option<PathBuf>,
+    /// Rebuild DIR/sweep.csv and sweep.jsonl from the points on disk.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["sweep", "plot", "run_point"])]
+    pub collect: Option<PathBuf>,
+    /// Draw a column against a varied value (DIR/plot-Y-vs-X.png and .svg).
+    #[arg(long, value_name = "DIR", requires_all = ["x", "y"], conflicts_with_all = ["sweep", "run_point"])]
+    pub plot: Option<PathBuf>,
+    /// The varied path on the x axis of --plot.
+    #[arg(long, value_name = "PATH")]
+    pub x: Option<String>,
+    /// The column (or varied path) on the y axis of --plot.
+    #[arg(long, value_name = "COLUMN")]
+    pub y: Option<String>,
+    /// One line per value of this varied path in --plot.
+    #[arg(long, value_name = "PATH")]
+    pub group: Option<String>,
+    /// Run these points of DIR (DIR ID...): what an array task runs.
+    #[arg(long, value_name = "DIR ID", num_args = 2.., conflicts_with = "sweep")]
+    pub run_point: Vec<String>,
+}
+
+/// Run `rodnet sweep`.
+fn sweep_command(a: SweepArgs) -> i32 {
+    use crate::sweep::command;
+    let jobs = a.jobs.map(|j| j as usize);
+    if let Some(dir) = &a.status {
+        return command::status(dir);
+    }
+    if let Some(dir) = &a.collect {
+        return command::collect_command(dir);
+    }
+    if let (Some(dir), Some(x), Some(y)) = (&a.plot, &a.x, &a.y) {
+        return command::plot_command(dir, x, y, a.group.as_deref());
+    }
+    if let Some((dir, ids)) = a.run_point.split_first() {
+        return command::run_points(Path::new(dir), ids, jobs, a.quiet);
+    }
+    let (Some(file), Some(out)) = (&a.sweep, &a.out) else {
+        eprintln!("sweep: give SWEEP.json --out DIR, or --status/--collect/--plot DIR");
+        return EXIT_INVALID;
+    };
+    let sel = command::Selection {
+        retry: a.retry,
+        rerun_stale: a.rerun_stale,
+        only: a.only,
+        filters: a.filters,
+    };
+    command::sweep(file, out, &sel, jobs, a.quiet)
 }
 
 /// A study of `rodnet stability --study`.
@@ -444,6 +526,7 @@ pub fn main_with(cli: Cli) -> i32 {
             }
         }
         Command::Bench { out, quick } => crate::report::bench(&out, quick),
+        Command::Sweep(a) => sweep_command(a),
         Command::Recover { dir } => match crate::results::recover(&dir) {
             Ok(r) if r.finished => {
                 eprintln!(

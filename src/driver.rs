@@ -721,9 +721,17 @@ pub fn add_richardson(coarse: &mut Results, fine: &Results) {
             .iter()
             .find(|f| (f.lambda - st.lambda).abs() <= 1e-12);
         if let (Some(f), Some(fc)) = (matching.and_then(|m| m.force), st.force) {
-            let ext = f + (f - fc) / 3.0;
+            let (ext, err) = richardson(fc, f);
             st.force_extrapolated = Some(ext);
-            st.force_error_estimate = Some((ext - fc).abs());
+            st.force_error_estimate = Some(err);
         }
     }
+}
+
+/// Richardson extrapolation of a second-order quantity from its values on meshes m
+/// (`coarse`) and 2m (`fine`): (F_2m + (F_2m - F_m)/3, the estimated error of F_m,
+/// |extrapolated - F_m|).
+pub fn richardson(coarse: f64, fine: f64) -> (f64, f64) {
+    let ext = fine + (fine - coarse) / 3.0;
+    (ext, (ext - coarse).abs())
 }

@@ -12,7 +12,8 @@
 //!   critical mode of an assembly buckles.
 //! - [`analytic`]: closed forms used by tests and the report.
 //! - [`scene`]: the scene JSON format, validation, and building a structure from it.
-//! - [`results`]: the results.json record.
+//! - [`results`]: the results.json record, the step log and recovery.
+//! - [`sweep`]: parameter studies: points of a base scene, resumable, run in parallel, collected.
 //! - [`driver`]: solving a scene end to end; [`checkpoint`]: restartable states of a path;
 //!   [`control`]: the interrupt request the solvers honour within an iteration.
 //! - `cli`: the command line and `report`: `reproduce` and `bench` (feature `cli`, on by default);
@@ -45,6 +46,7 @@ pub mod results;
 pub mod scene;
 pub mod solver;
 pub mod structure;
+pub mod sweep;
 #[doc(hidden)]
 pub mod testing;
 pub mod vtk;

@@ -1,0 +1,396 @@
+//! The sweep file: a base scene, the values to vary by their paths, and how they
+//! combine; expanded into points, every one checked before anything runs.
+//!
+//! ```json
+//! {"base": "case1.json",                  // relative to the sweep file, or an inline scene
+//!  "vary": {"assembly.turns": [1, 2, 3],   // a list ...
+//!           "assembly.height": {"from": 0.3, "to": 0.9, "count": 7}},  // ... or a range
+//!  "combine": "product"}                   // or "zip"
+//! ```
+//!
+//! A range gives from + i (to - from)/(count - 1), i = 0..count-1, rounded to 12
+//! significant digits (count = 1 gives `from`); integers when `from` and `to` are
+//! integers and the value is whole. `product` makes every combination, the first
+//! path varying slowest (nested loops in the order written); `zip` takes the i-th
+//! value of every path, which must all have as many values.
+
+use super::path::{self, Placed};
+use super::point::Point;
+use serde::de::{MapAccess, Visitor};
+use serde::Deserialize;
+use serde_json::{Number, Value};
+use std::path::{Path, PathBuf};
+
+/// How the varied values combine into points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Combine {
+    /// Every combination (the default).
+    #[default]
+    Product,
+    /// The i-th value of every path together.
+    Zip,
+}
+
+/// A sweep read and expanded: its points, in the order of the definition.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    /// The varied paths and their values, in the order written.
+    pub vary: Vec<(String, Vec<Value>)>,
+    /// How they combine.
+    pub combine: Combine,
+    /// The points, every one a valid scene.
+    pub points: Vec<Point>,
+    /// The directory relative paths of the base scene refer to (its file's, or the sweep
+    /// file's for an inline base).
+    pub base_dir: PathBuf,
+}
+
+/// A bad sweep file: the file and what is wrong in it (naming the point and the path).
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {message}")]
+pub struct SweepError {
+    /// The sweep file as given.
+    pub file: String,
+    /// What is wrong, and where.
+    pub message: String,
+    /// A file could not be read (exit 1) rather than being invalid (exit 2).
+    pub io: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    base: Value,
+    vary: Ordered,
+    #[serde(default)]
+    combine: Combine,
+}
+
+/// A JSON object's entries in the order written (serde_json's map sorts its keys).
+struct Ordered(Vec<(String, Value)>);
+
+impl<'de> Deserialize<'de> for Ordered {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Ordered;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an object from paths to values")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<Ordered, A::Error> {
+                let mut v = vec![];
+                while let Some((k, x)) = m.next_entry::<String, Value>()? {
+                    v.push((k, x));
+                }
+                Ok(Ordered(v))
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// Read a sweep file and expand it ([`parse`]).
+pub fn load(path: &Path) -> Result<Sweep, SweepError> {
+    let file = path.display().to_string();
+    let bytes = read_limited(path).map_err(|message| SweepError {
+        file: file.clone(),
+        message,
+        io: true,
+    })?;
+    parse(&bytes, path.parent().unwrap_or(Path::new(".")), &file)
+}
+
+fn read_limited(path: &Path) -> Result<Vec<u8>, String> {
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+    if meta.len() > crate::scene::load::MAX_SCENE_BYTES {
+        return Err(format!(
+            "file of {} bytes is over the limit of 64 MiB",
+            meta.len()
+        ));
+    }
+    std::fs::read(path).map_err(|e| format!("cannot read: {e}"))
+}
+
+/// Parse a sweep file's bytes (`dir`: the directory a base file name is relative to,
+/// `file`: the name for messages), expand its points and check every one: the values
+/// are put in the base scene, which must then parse, pass the scene checks and build.
+pub fn parse(bytes: &[u8], dir: &Path, file: &str) -> Result<Sweep, SweepError> {
+    let fail = |message: String| SweepError {
+        file: file.to_string(),
+        message,
+        io: false,
+    };
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let def: SweepFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let inner = e.inner();
+        let msg = inner.to_string();
+        let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
+        let loc = format!("line {}, column {}", inner.line(), inner.column());
+        if inner.is_syntax() || inner.is_eof() || e.path().to_string() == "." {
+            fail(format!("{loc}: {msg}"))
+        } else {
+            fail(format!("{}: {msg} ({loc})", e.path()))
+        }
+    })?;
+    let (base, base_dir) = match def.base {
+        Value::String(name) => {
+            let p = dir.join(&name);
+            let bytes = read_limited(&p).map_err(|m| SweepError {
+                file: file.to_string(),
+                message: format!("base: {}: {m}", p.display()),
+                io: true,
+            })?;
+            let v: Value = serde_json::from_slice(&bytes).map_err(|e| {
+                fail(format!(
+                    "base: {}: line {}, column {}: not JSON",
+                    p.display(),
+                    e.line(),
+                    e.column()
+                ))
+            })?;
+            (v, p.parent().unwrap_or(dir).to_path_buf())
+        }
+        v @ Value::Object(_) => (v, dir.to_path_buf()),
+        _ => {
+            return Err(fail(
+                "base: expected a scene file's name or an inline scene".into(),
+            ))
+        }
+    };
+    if def.vary.0.is_empty() {
+        return Err(fail("vary: nothing to vary".into()));
+    }
+    let mut vary = vec![];
+    for (p, spec) in def.vary.0 {
+        path::segments(&p).map_err(|m| fail(format!("vary.{p}: {m}")))?;
+        let values = values(&spec).map_err(|m| fail(format!("vary.{p}: {m}")))?;
+        vary.push((p, values));
+    }
+    let combos = combinations(&vary, def.combine).map_err(fail)?;
+    let mut points: Vec<Point> = Vec::with_capacity(combos.len());
+    for (k, combo) in combos.into_iter().enumerate() {
+        let values: Vec<(String, Value)> = vary
+            .iter()
+            .zip(combo)
+            .map(|((p, v), i)| (p.clone(), v[i].clone()))
+            .collect();
+        let point = make_point(&base, values, k, &base_dir).map_err(fail)?;
+        if let Some(j) = points.iter().position(|q| q.id == point.id) {
+            return Err(fail(format!(
+                "points {} and {} are the same scene ({})",
+                j + 1,
+                k + 1,
+                label(&point.values)
+            )));
+        }
+        points.push(point);
+    }
+    Ok(Sweep {
+        vary,
+        combine: def.combine,
+        points,
+        base_dir,
+    })
+}
+
+/// The values of one path: a non-empty list, or a range.
+fn values(spec: &Value) -> Result<Vec<Value>, String> {
+    match spec {
+        Value::Array(a) if a.is_empty() => Err("an empty list of values".into()),
+        Value::Array(a) => Ok(a.clone()),
+        Value::Object(o) => {
+            for k in o.keys() {
+                if !["from", "to", "count"].contains(&k.as_str()) {
+                    return Err(format!("unknown key `{k}` in a range (from, to, count)"));
+                }
+            }
+            let num = |k: &str| {
+                o.get(k)
+                    .and_then(Value::as_f64)
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| format!("a range needs a number `{k}`"))
+            };
+            let (from, to) = (num("from")?, num("to")?);
+            let count = o
+                .get("count")
+                .and_then(Value::as_u64)
+                .ok_or("a range needs a whole number `count`")?;
+            if count == 0 {
+                return Err("an empty range (count = 0)".into());
+            }
+            let integers = o["from"].is_i64() && o["to"].is_i64();
+            Ok((0..count)
+                .map(|i| {
+                    let x = if count == 1 {
+                        from
+                    } else {
+                        from + i as f64 * (to - from) / (count - 1) as f64
+                    };
+                    range_value(x, integers)
+                })
+                .collect())
+        }
+        _ => Err("expected a list of values or a range {\"from\", \"to\", \"count\"}".into()),
+    }
+}
+
+/// A range's value rounded to 12 significant digits; an integer when the range's ends
+/// are integers and the value is whole.
+pub fn range_value(x: f64, integers: bool) -> Value {
+    let r: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    if integers && r.fract() == 0.0 && r.abs() < 9.0e15 {
+        return Value::Number((r as i64).into());
+    }
+    Number::from_f64(r).map_or(Value::Null, Value::Number)
+}
+
+/// The index of each path's value at every point.
+fn combinations(
+    vary: &[(String, Vec<Value>)],
+    combine: Combine,
+) -> Result<Vec<Vec<usize>>, String> {
+    match combine {
+        Combine::Zip => {
+            let n = vary[0].1.len();
+            if let Some((p, v)) = vary.iter().find(|(_, v)| v.len() != n) {
+                return Err(format!(
+                    "combine zip: `{}` has {n} values, `{p}` has {}",
+                    vary[0].0,
+                    v.len()
+                ));
+            }
+            Ok((0..n).map(|i| vec![i; vary.len()]).collect())
+        }
+        Combine::Product => {
+            let mut out = vec![vec![]];
+            for (_, v) in vary {
+                out = out
+                    .into_iter()
+                    .flat_map(|prefix: Vec<usize>| {
+                        (0..v.len()).map(move |i| {
+                            let mut c = prefix.clone();
+                            c.push(i);
+                            c
+                        })
+                    })
+                    .collect();
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// `a = 1, b.c = "x"`: a point's values for messages.
+pub fn label(values: &[(String, Value)]) -> String {
+    values
+        .iter()
+        .map(|(p, v)| format!("{p} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Put the values in the base scene and check the result (the k-th point).
+fn make_point(
+    base: &Value,
+    values: Vec<(String, Value)>,
+    k: usize,
+    base_dir: &Path,
+) -> Result<Point, String> {
+    let at = || format!("point {} ({})", k + 1, label(&values));
+    let mut scene = base.clone();
+    let mut added = vec![];
+    for (p, v) in &values {
+        match path::set(&mut scene, p, v.clone()) {
+            Ok(Placed::Added) => added.push(p.clone()),
+            Ok(Placed::Replaced) => {}
+            Err(m) => return Err(format!("{}: {p}: {m}", at())),
+        }
+    }
+    let checked = runnable(&scene, base_dir)
+        .and_then(|text| crate::scene::parse(text.as_bytes()).map_err(|e| e.to_string()))
+        .and_then(|s| {
+            crate::driver::problem(&s)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        });
+    if let Err(m) = checked {
+        return Err(match added.first() {
+            Some(p) if m.contains("unknown field") => format!(
+                "{}: {p}: not in the base scene, and not a key the scene format has there ({m})",
+                at()
+            ),
+            _ => format!("{}: {m}", at()),
+        });
+    }
+    Ok(Point::new(values, scene))
+}
+
+/// The text of a point's scene as written to DIR/points/<id>/scene.json: the scene
+/// with the file names it holds (`continuation.start_from`) made absolute, since the
+/// point's file lives elsewhere than the base.
+pub fn runnable(scene: &Value, base_dir: &Path) -> Result<String, String> {
+    let mut s = scene.clone();
+    for key in ["state", "results"] {
+        let p = format!("continuation.start_from.{key}");
+        if let Some(Value::String(name)) = path::get(&s, &p) {
+            if Path::new(name).is_relative() {
+                let abs =
+                    std::path::absolute(base_dir.join(name)).map_err(|e| format!("{p}: {e}"))?;
+                path::set(&mut s, &p, Value::String(abs.display().to_string()))?;
+            }
+        }
+    }
+    serde_json::to_string_pretty(&s).map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn ranges_are_rounded_to_twelve_digits_and_integers_stay_integers() {
+        let v = values(&json!({"from": 0.3, "to": 0.9, "count": 7})).unwrap();
+        assert_eq!(v, [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9].map(|x| json!(x)));
+        let v = values(&json!({"from": 1, "to": 4, "count": 4})).unwrap();
+        assert_eq!(v, vec![json!(1), json!(2), json!(3), json!(4)]);
+        let v = values(&json!({"from": 1, "to": 2, "count": 3})).unwrap();
+        assert_eq!(v, vec![json!(1), json!(1.5), json!(2)]);
+        assert_eq!(
+            values(&json!({"from": 2.5, "to": 9, "count": 1})).unwrap(),
+            vec![json!(2.5)]
+        );
+        assert!(values(&json!({"from": 0, "to": 1, "count": 0}))
+            .unwrap_err()
+            .contains("empty range"));
+        assert!(values(&json!([])).unwrap_err().contains("empty list"));
+        assert!(values(&json!({"from": 0, "to": 1})).is_err());
+        assert!(values(&json!(3)).is_err());
+    }
+
+    #[test]
+    fn product_varies_the_first_path_slowest_and_zip_pairs() {
+        let vary = vec![
+            ("a".to_string(), vec![json!(1), json!(2)]),
+            ("b".to_string(), vec![json!(1), json!(2), json!(3)]),
+        ];
+        let p = combinations(&vary, Combine::Product).unwrap();
+        assert_eq!(
+            p,
+            vec![
+                vec![0, 0],
+                vec![0, 1],
+                vec![0, 2],
+                vec![1, 0],
+                vec![1, 1],
+                vec![1, 2]
+            ]
+        );
+        assert!(combinations(&vary, Combine::Zip)
+            .unwrap_err()
+            .contains("has 2 values"));
+        let z = combinations(&vary[1..], Combine::Zip).unwrap();
+        assert_eq!(z.len(), 3);
+    }
+}
