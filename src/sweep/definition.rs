@@ -315,6 +315,11 @@ fn make_point(
                 .map_err(|e| e.to_string())
         });
     if let Err(m) = checked {
+        // the line and column are the generated point text's, which no file holds
+        let m = match m.rfind(" (line ") {
+            Some(i) if m.ends_with(')') => m[..i].to_string(),
+            _ => m,
+        };
         return Err(match added.first() {
             Some(p) if m.contains("unknown field") => format!(
                 "{}: {p}: not in the base scene, and not a key the scene format has there ({m})",

@@ -1,0 +1,395 @@
+//! `rodnet sweep`: a study of 100 small points killed half way resumes without
+//! recomputing what finished and ends with the same table as an uninterrupted
+//! run; bad sweep files name the point and the path and run nothing; status,
+//! retry, stale results, subsets, collection and plots.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+/// A clamped-clamped elastica of 5 steps (about 5 ms a point).
+const BASE: &str = r#"{"name": "elastica",
+ "rods": [{"name": "A", "shape": {"straight": {"from": [0, 0, 0], "to": [1, 0, 0]}}}],
+ "supports": [
+   {"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
+   {"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.3, 0, 0]}],
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+ "mesh": {"edges": 16}, "continuation": {"steps": 5}}"#;
+
+/// 25 x 2 x 2 = 100 points.
+const HUNDRED: &str = r#"{"base": "base.json",
+ "vary": {"supports.1.move.0": {"from": -0.05, "to": -0.3, "count": 25},
+          "mesh.edges": [16, 32], "model.B3": [0.77, 1.0]}}"#;
+
+fn rodnet(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A directory with base.json and the sweep file `text`; returns (dir, sweep file).
+fn study(text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("base.json"), BASE).unwrap();
+    let file = dir.path().join("sweep.json");
+    std::fs::write(&file, text).unwrap();
+    (dir, file)
+}
+
+fn results(dir: &Path, id: &str) -> Option<Value> {
+    let b = std::fs::read(dir.join("points").join(id).join("results.json")).ok()?;
+    serde_json::from_slice(&b).ok()
+}
+
+fn ids(dir: &Path) -> Vec<String> {
+    let v: Value = serde_json::from_slice(&std::fs::read(dir.join("index.json")).unwrap()).unwrap();
+    v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["id"].as_str().unwrap().to_string())
+        .collect()
+}
+
+fn complete(dir: &Path) -> Vec<String> {
+    if !dir.join("index.json").exists() {
+        return vec![];
+    }
+    ids(dir)
+        .into_iter()
+        .filter(|id| results(dir, id).is_some_and(|r| r["status"] == "complete"))
+        .collect()
+}
+
+/// sweep.csv without its `seconds` column (the only one that differs between runs).
+fn table_without_times(dir: &Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "seconds").unwrap();
+    std::iter::once(header.iter().map(|h| h.to_string()).collect())
+        .chain(lines.map(|l| {
+            l.split(',')
+                .enumerate()
+                .filter(|(k, _)| *k != col)
+                .map(|(_, c)| c.to_string())
+                .collect()
+        }))
+        .collect()
+}
+
+/// Processes whose command line mentions `needle` (the point runs of a directory).
+fn processes_mentioning(needle: &str) -> Vec<String> {
+    let mut out = vec![];
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        if let Ok(c) = std::fs::read(e.path().join("cmdline")) {
+            let c = String::from_utf8_lossy(&c).replace('\0', " ");
+            if c.contains(needle) && c.contains(" run ") {
+                out.push(c);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrupted_run() {
+    let (tmp, file) = study(HUNDRED);
+    let whole = tmp.path().join("whole");
+    let o = rodnet(&[
+        "sweep",
+        s(&file),
+        "--out",
+        s(&whole),
+        "--jobs",
+        "2",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    assert_eq!(complete(&whole).len(), 100);
+    for id in ids(&whole) {
+        assert_eq!(
+            results(&whole, &id).unwrap()["rodnet_version"],
+            env!("CARGO_PKG_VERSION")
+        );
+    }
+
+    let cut = tmp.path().join("cut");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args([
+            "sweep",
+            s(&file),
+            "--out",
+            s(&cut),
+            "--jobs",
+            "2",
+            "--quiet",
+        ])
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while complete(&cut).len() < 30 {
+        assert!(t.elapsed() < Duration::from_secs(60), "no progress");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before the kill"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    // the running points die with the executor
+    let t = Instant::now();
+    while !processes_mentioning(s(&cut)).is_empty() {
+        assert!(
+            t.elapsed() < Duration::from_secs(5),
+            "point processes outlived the executor: {:?}",
+            processes_mentioning(s(&cut))
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let finished = complete(&cut);
+    assert!(
+        finished.len() >= 30 && finished.len() < 100,
+        "killed with {} of 100 points finished",
+        finished.len()
+    );
+    let status = rodnet(&["sweep", "--status", s(&cut)]);
+    let line = String::from_utf8_lossy(&status.stdout).to_string();
+    assert!(
+        line.contains(&format!("{} done", finished.len()))
+            && line.contains(&format!("{} unfinished", 100 - finished.len())),
+        "{line}"
+    );
+    let before: Vec<Vec<u8>> = finished
+        .iter()
+        .map(|id| std::fs::read(cut.join("points").join(id).join("results.json")).unwrap())
+        .collect();
+
+    let o = rodnet(&[
+        "sweep",
+        s(&file),
+        "--out",
+        s(&cut),
+        "--jobs",
+        "2",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    assert_eq!(complete(&cut).len(), 100);
+    for (id, b) in finished.iter().zip(&before) {
+        let now = std::fs::read(cut.join("points").join(id).join("results.json")).unwrap();
+        assert!(&now == b, "point {id} was computed again");
+    }
+    assert_eq!(table_without_times(&cut), table_without_times(&whole));
+    // a rerun of a finished sweep runs nothing and changes nothing
+    let o = rodnet(&["sweep", s(&file), "--out", s(&cut), "--quiet"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(table_without_times(&cut), table_without_times(&whole));
+}
+
+#[test]
+fn bad_sweep_files_name_the_point_and_the_path_and_run_nothing() {
+    let cases: [(&str, &[&str]); 7] = [
+        (
+            r#"{"base": "base.json", "vary": {"model.Bx": [1.0]}}"#,
+            &["point 1", "model.Bx", "not in the base scene"],
+        ),
+        (
+            r#"{"base": "base.json", "vary": {"mesh.edges": [8, "many"]}}"#,
+            &["point 2", "mesh.edges = \"many\"", "mesh.edges"],
+        ),
+        (
+            r#"{"base": "base.json", "vary": {"model.B3": {"from": 0.5, "to": 1, "count": 0}}}"#,
+            &["vary.model.B3", "empty range"],
+        ),
+        (
+            r#"{"base": "base.json", "vary": {"supports.5.move.0": [1.0]}}"#,
+            &["point 1", "supports.5.move.0", "out of range"],
+        ),
+        (
+            r#"{"base": "base.json", "vary": {"mesh.edges": [8, 0]}}"#,
+            &["point 2", "mesh.edges"],
+        ),
+        (
+            r#"{"base": "base.json", "vary": {"model.B3": [0.5, 0.7], "mesh.edges": [8]}, "combine": "zip"}"#,
+            &["zip", "model.B3", "mesh.edges"],
+        ),
+        (
+            r#"{"base": "base.json", "vary": {"model.B3": [0.5, 0.5]}}"#,
+            &["points 1 and 2", "same scene"],
+        ),
+    ];
+    for (text, needles) in cases {
+        let (tmp, file) = study(text);
+        let out = tmp.path().join("out");
+        let o = rodnet(&["sweep", s(&file), "--out", s(&out)]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{text}: {err:?} lacks {n:?}");
+        }
+        assert!(err.contains("sweep.json"), "{err}");
+        assert!(!out.exists(), "{text}: something was written");
+    }
+}
+
+#[test]
+fn status_retry_stale_subsets_richardson_and_plots() {
+    // max_iterations 1 fails the first step with a reason; 4 points in all
+    let (tmp, file) = study(
+        r#"{"base": "base.json",
+            "vary": {"solver.max_iterations": [1, 50], "mesh.edges": [16, 32]}}"#,
+    );
+    let dir = tmp.path().join("out");
+    let o = rodnet(&["sweep", s(&file), "--out", s(&dir), "--quiet"]);
+    assert_eq!(o.status.code(), Some(3), "some points fail: {o:?}");
+    let status = |dir: &Path| {
+        String::from_utf8_lossy(&rodnet(&["sweep", "--status", s(dir)]).stdout).to_string()
+    };
+    assert!(status(&dir).contains("2 done, 2 failed, 0 unfinished, 0 stale"));
+    let all = ids(&dir);
+    let rows: Vec<Value> = std::fs::read_to_string(dir.join("sweep.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    // product order: the first path slowest
+    assert_eq!(rows[0]["solver.max_iterations"], 1);
+    assert_eq!(rows[1]["mesh.edges"], 32);
+    assert_eq!(rows[0]["status"], "incomplete");
+    assert!(rows[0]["failure"].as_str().unwrap().contains("iterations"));
+    // Richardson on the m = 16 row of the converged pair, from the two final forces
+    let (f16, f32_) = (
+        rows[2]["final_force"].as_f64().unwrap(),
+        rows[3]["final_force"].as_f64().unwrap(),
+    );
+    let ext = rows[2]["richardson_force"].as_f64().unwrap();
+    assert!((ext - (f32_ + (f32_ - f16) / 3.0)).abs() <= 1e-12 * ext.abs());
+    assert!(rows[3]["richardson_force"].is_null());
+    assert!(
+        rows[0]["richardson_force"].is_null(),
+        "not from failed points"
+    );
+
+    // a failed point is not rerun unless --retry
+    let failed = &all[0];
+    let mark = |id: &str, key: &str, value: &str| {
+        let p = dir.join("points").join(id).join("results.json");
+        let mut v: Value = serde_json::from_slice(&std::fs::read(&p).unwrap()).unwrap();
+        v[key] = Value::String(value.into());
+        std::fs::write(&p, serde_json::to_vec(&v).unwrap()).unwrap();
+    };
+    mark(failed, "failure", "marked");
+    let o = rodnet(&["sweep", s(&file), "--out", s(&dir), "--quiet"]);
+    assert_eq!(o.status.code(), Some(3));
+    assert_eq!(results(&dir, failed).unwrap()["failure"], "marked");
+    rodnet(&["sweep", s(&file), "--out", s(&dir), "--quiet", "--retry"]);
+    assert_ne!(results(&dir, failed).unwrap()["failure"], "marked");
+
+    // results from another version are stale, rerun with --rerun-stale only
+    let done = &all[2];
+    mark(done, "rodnet_version", "0.0.0");
+    assert!(status(&dir).contains("1 stale"));
+    rodnet(&["sweep", s(&file), "--out", s(&dir), "--quiet"]);
+    assert_eq!(results(&dir, done).unwrap()["rodnet_version"], "0.0.0");
+    rodnet(&[
+        "sweep",
+        s(&file),
+        "--out",
+        s(&dir),
+        "--quiet",
+        "--rerun-stale",
+    ]);
+    assert_eq!(
+        results(&dir, done).unwrap()["rodnet_version"],
+        env!("CARGO_PKG_VERSION")
+    );
+    assert!(status(&dir).contains("0 stale"));
+
+    // subsets: --only by a prefix, --where by a value; a killed point's results removed
+    for id in &all[2..] {
+        std::fs::remove_file(dir.join("points").join(id).join("results.json")).unwrap();
+    }
+    let o = rodnet(&[
+        "sweep",
+        s(&file),
+        "--out",
+        s(&dir),
+        "--quiet",
+        "--only",
+        &all[3][..10],
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(results(&dir, &all[3]).is_some() && results(&dir, &all[2]).is_none());
+    let o = rodnet(&[
+        "sweep",
+        s(&file),
+        "--out",
+        s(&dir),
+        "--quiet",
+        "--where",
+        "mesh.edges=16",
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(results(&dir, &all[2]).is_some());
+    let o = rodnet(&[
+        "sweep",
+        s(&file),
+        "--out",
+        s(&dir),
+        "--only",
+        "ffffffffffff",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+
+    // --collect rebuilds the table from disk alone
+    std::fs::remove_file(dir.join("sweep.csv")).unwrap();
+    assert_eq!(
+        rodnet(&["sweep", "--collect", s(&dir)]).status.code(),
+        Some(0)
+    );
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert!(csv.starts_with("solver.max_iterations,mesh.edges,id,status,failure,steps,"));
+    assert_eq!(csv.lines().count(), 5);
+
+    // --plot: PNG and SVG; a path that is not varied is refused
+    let o = rodnet(&[
+        "sweep",
+        "--plot",
+        s(&dir),
+        "--x",
+        "mesh.edges",
+        "--y",
+        "final_force",
+        "--group",
+        "solver.max_iterations",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    for ext in ["png", "svg"] {
+        let p = dir.join(format!("plot-final_force-vs-mesh_edges.{ext}"));
+        assert!(
+            std::fs::metadata(&p).unwrap().len() > 1000,
+            "{}",
+            p.display()
+        );
+    }
+    let o = rodnet(&[
+        "sweep",
+        "--plot",
+        s(&dir),
+        "--x",
+        "model.B3",
+        "--y",
+        "final_force",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("model.B3"));
+}
