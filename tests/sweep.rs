@@ -393,3 +393,52 @@ fn status_retry_stale_subsets_richardson_and_plots() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("model.B3"));
 }
+
+/// SIGINT stops launching points and lets the running one finish: exit 3, every
+/// point with results complete, the rest unfinished; a rerun completes the sweep.
+#[test]
+fn sigint_lets_the_running_points_finish_and_leaves_a_resumable_directory() {
+    let (tmp, file) = study(HUNDRED);
+    let dir = tmp.path().join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args([
+            "sweep",
+            s(&file),
+            "--out",
+            s(&dir),
+            "--jobs",
+            "1",
+            "--quiet",
+        ])
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while complete(&dir).len() < 5 {
+        assert!(t.elapsed() < Duration::from_secs(60), "no progress");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    Command::new("kill")
+        .arg("-INT")
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert_eq!(child.wait().unwrap().code(), Some(3));
+    let all = ids(&dir);
+    let with_results: Vec<&String> = all
+        .iter()
+        .filter(|id| results(&dir, id).is_some())
+        .collect();
+    assert!(with_results.len() < 100, "the sweep did not stop");
+    for id in &with_results {
+        assert_eq!(
+            results(&dir, id).unwrap()["status"],
+            "complete",
+            "{id}: cut short"
+        );
+    }
+    let o = rodnet(&["sweep", s(&file), "--out", s(&dir), "--quiet"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(complete(&dir).len(), 100);
+    let log = std::fs::read_to_string(dir.join("points").join(&all[0]).join("log.txt")).unwrap();
+    assert!(log.contains("step 5/5"), "the point's log: {log:?}");
+}

@@ -12,6 +12,8 @@
 //! - Richardson extrapolation on Case 3: the estimate against the true error.
 //! - The large-deflection cantilever: edges for a 1e-4 L tip error, and the wall
 //!   time of the whole `rodnet run` process.
+//! - The cost of a point: `rodnet run` against the in-process solve (Fig. 9 Case 1,
+//!   the 40-edge cantilever), and the sweep executor's speed-up on 2 cores.
 
 use super::plot::{Chart, Figure, Panel, Series, Style, BLUE_C, ORANGE};
 use crate::analytic::elastica::force_for_shortening;
@@ -136,6 +138,112 @@ fn cantilever_section(reps: usize) -> Result<String, String> {
         "\n{n} edges reach a tip error below 1e-4 L; the whole `rodnet run` process (start, parse, solve, write results.json) takes {:.3} s (median of {reps}).\n",
         median(times)
     );
+    Ok(md)
+}
+
+/// Median wall time of `reps` runs of the `rodnet` executable with `args`.
+fn process_time(args: &[&std::ffi::OsStr]) -> Result<f64, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let t = Instant::now();
+    let status = std::process::Command::new(&exe)
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .map_err(|e| e.to_string())?;
+    if !status.success() && status.code() != Some(3) {
+        return Err(format!("rodnet {args:?}: {status}"));
+    }
+    Ok(t.elapsed().as_secs_f64())
+}
+
+/// The cost outside the solve: `rodnet run` of a scene (one thread) against the
+/// in-process `driver::solve` of the same scene on one thread, interleaved run by run,
+/// as medians of `reps` pairs; and the local sweep executor on 40 small scenes with 2
+/// jobs against 1.
+fn point_cost_section(reps: usize) -> Result<String, String> {
+    let dir = std::env::temp_dir().join(format!("rodnet-bench-point-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let cantilever = std::fs::read_to_string(super::scene_dir().join("cantilever-tip-load.json"))
+        .map_err(|e| format!("cantilever scene: {e}"))?
+        .replace("\"edges\": 64", "\"edges\": 40");
+    let fig9 = std::fs::read_to_string(super::scene_dir().join("fig6-9-case1-compression.json"))
+        .map_err(|e| format!("Fig. 9 scene: {e}"))?;
+    let mut md = String::from("## The cost of a point: `rodnet run` against the in-process solve\n\nOne thread each; medians of interleaved pairs (the process: start, parse, solve, steps.jsonl and results.json; the solve: `driver::solve` without writing).\n\n| scene | in-process s | process s | ratio | process - 1.3 x in-process (ms) |\n|---|---|---|---|---|\n");
+    for (name, text) in [
+        ("Fig. 9 Case 1 (m = 8, 50 steps)", &fig9),
+        ("cantilever, 40 edges", &cantilever),
+    ] {
+        let scene = dir.join("scene.json");
+        std::fs::write(&scene, text).map_err(|e| e.to_string())?;
+        let parsed = crate::scene::parse(text.as_bytes()).map_err(|e| e.to_string())?;
+        let (mut inner, mut outer, mut ratios) = (vec![], vec![], vec![]);
+        for _ in 0..reps {
+            let a = on_threads(1, || {
+                let t = Instant::now();
+                driver::solve(&parsed, None, false, |_| {}).map(|_| t.elapsed().as_secs_f64())
+            })?
+            .map_err(|e| e.to_string())?;
+            let out = dir.join("out");
+            let b = process_time(&[
+                "run".as_ref(),
+                scene.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+                "--quiet".as_ref(),
+                "--threads".as_ref(),
+                "1".as_ref(),
+            ])?;
+            inner.push(a);
+            outer.push(b);
+            ratios.push(b / a);
+        }
+        let (a, b) = (median(inner), median(outer));
+        let _ = writeln!(
+            md,
+            "| {name} | {a:.4} | {b:.4} | {:.2} | {:.1} |",
+            median(ratios),
+            (b - 1.3 * a) * 1e3
+        );
+    }
+    // the executor: 40 small scenes, 2 jobs against 1 (interleaved)
+    let base = dir.join("base.json");
+    std::fs::write(&base, cantilever.replace("\"steps\": 4", "\"steps\": 8"))
+        .map_err(|e| e.to_string())?;
+    let sweep = dir.join("sweep.json");
+    std::fs::write(
+        &sweep,
+        r#"{"base": "base.json", "vary": {"loads.0.force.1": {"from": -0.25, "to": -2.0, "count": 20}, "model.B3": [0.77, 1.0]}}"#,
+    )
+    .map_err(|e| e.to_string())?;
+    let (mut one, mut two, mut ratios) = (vec![], vec![], vec![]);
+    for _ in 0..reps {
+        let mut t = [0.0; 2];
+        for (k, jobs) in ["1", "2"].into_iter().enumerate() {
+            let out = dir.join(format!("sweep-{jobs}"));
+            let _ = std::fs::remove_dir_all(&out);
+            t[k] = process_time(&[
+                "sweep".as_ref(),
+                sweep.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+                "--jobs".as_ref(),
+                jobs.as_ref(),
+                "--quiet".as_ref(),
+            ])?;
+        }
+        one.push(t[0]);
+        two.push(t[1]);
+        ratios.push(t[0] / t[1]);
+    }
+    let _ = writeln!(
+        md,
+        "\n## The local sweep executor (40 cantilever points of 8 steps)\n\n1 job {:.3} s, 2 jobs {:.3} s: speed-up {:.2}x (median of {reps} interleaved pairs; target 1.8x on 2 cores).\n",
+        median(one),
+        median(two),
+        median(ratios)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
     Ok(md)
 }
 
@@ -328,6 +436,7 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
         100.0 * worst_ratio
     );
     md.push_str(&cantilever_section(reps.max(3))?);
+    md.push_str(&point_cost_section(reps.max(5))?);
 
     // 7. the Fig. 3 stability diagram (`rodnet stability --study fig3 --mesh 8`)
     let settings = if quick {

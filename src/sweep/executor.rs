@@ -2,7 +2,8 @@
 //! at a time, each with `threads` assembly threads (jobs x threads <= cores).
 //!
 //! Each child runs `rodnet run DIR/points/<id>/scene.json --out DIR/points/<id>
-//! --quiet --threads T`, its stderr in DIR/points/<id>/log.txt. The children
+//! --threads T`, its stderr (a plain line per step, warnings, why it stopped) in
+//! DIR/points/<id>/log.txt. The children
 //! are in a process group of their own (a Ctrl-C at the terminal reaches only
 //! the executor) and are killed by the kernel if the executor dies, however it
 //! dies (Linux's parent-death signal, SIGKILL): no point process outlives it.
@@ -85,7 +86,6 @@ fn spawn(dir: &Path, id: &str, s: &Settings) -> std::io::Result<std::process::Ch
         .arg(pdir.join("scene.json"))
         .arg("--out")
         .arg(&pdir)
-        .arg("--quiet")
         .arg("--threads")
         .arg(s.threads.to_string())
         .stdin(std::process::Stdio::null())
