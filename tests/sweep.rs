@@ -154,6 +154,8 @@ fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrup
         );
         std::thread::sleep(Duration::from_millis(10));
     }
+    // (an outliving point would finish and write its results; see also
+    // point_processes_die_with_the_executor)
     let finished = complete(&cut);
     assert!(
         finished.len() >= 30 && finished.len() < 100,
@@ -441,4 +443,63 @@ fn sigint_lets_the_running_points_finish_and_leaves_a_resumable_directory() {
     assert_eq!(complete(&dir).len(), 100);
     let log = std::fs::read_to_string(dir.join("points").join(&all[0]).join("log.txt")).unwrap();
     assert!(log.contains("step 5/5"), "the point's log: {log:?}");
+}
+
+/// Two slow points (about 1.5 s each) killed with the executor a moment after they
+/// started: once their processes are gone, their results still say "in progress"
+/// (a point that outlived the executor would have finished and written "complete").
+#[test]
+fn point_processes_die_with_the_executor() {
+    let (tmp, file) = study(
+        r#"{"base": {"assembly": {"pairs": 4, "turns": 1.0, "length": 1.0, "height": 0.64},
+             "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"},
+             "boundary": {"case": 1}, "mesh": {"edges_between_joints": 8},
+             "continuation": {"to_strain": -0.5, "steps": 1000}},
+            "vary": {"boundary.case": [1, 2]}}"#,
+    );
+    let dir = tmp.path().join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args([
+            "sweep",
+            s(&file),
+            "--out",
+            s(&dir),
+            "--jobs",
+            "2",
+            "--quiet",
+        ])
+        .spawn()
+        .unwrap();
+    let started = |dir: &Path| {
+        dir.join("index.json").exists()
+            && ids(dir).iter().all(|id| {
+                results(dir, id)
+                    .is_some_and(|r| r["steps"].as_array().is_some_and(|a| !a.is_empty()))
+            })
+    };
+    let t = Instant::now();
+    while !started(&dir) {
+        assert!(
+            t.elapsed() < Duration::from_secs(60),
+            "the points did not start"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let t = Instant::now();
+    while !processes_mentioning(s(&dir)).is_empty() {
+        assert!(
+            t.elapsed() < Duration::from_secs(30),
+            "point processes still running"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    for id in ids(&dir) {
+        let r = results(&dir, &id).unwrap();
+        assert_eq!(
+            r["failure"], "in progress",
+            "point {id} outlived the executor"
+        );
+    }
 }
