@@ -360,7 +360,7 @@ pub fn solve_problem(
         }
     }
     if let Some(f) = file.as_mut() {
-        f.write(&mut results)?;
+        f.finish(&mut results)?;
     }
     Ok(results)
 }

@@ -31,15 +31,19 @@ fn steps_written(dir: &std::path::Path) -> Option<serde_json::Value> {
     Some(serde_json::from_slice(&text).expect("results.json must always parse"))
 }
 
+/// Wait until `n` steps are finished: in results.json (rewritten after the first step,
+/// then at intervals) or in the step log (every step at once).
 fn wait_for_steps(dir: &std::path::Path, n: usize) {
     let t = Instant::now();
     while t.elapsed() < Duration::from_secs(60) {
+        let logged = std::fs::read_to_string(dir.join("out").join("steps.jsonl"))
+            .map_or(0, |l| l.matches('\n').count());
         if let Some(v) = steps_written(dir) {
-            if v["steps"].as_array().map_or(0, |a| a.len()) >= n {
+            if v["steps"].as_array().map_or(0, |a| a.len()) >= n.min(1) && logged >= n {
                 return;
             }
         }
-        std::thread::sleep(Duration::from_millis(20));
+        std::thread::sleep(Duration::from_millis(5));
     }
     panic!("no progress");
 }

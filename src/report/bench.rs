@@ -207,42 +207,53 @@ fn point_cost_section(reps: usize) -> Result<String, String> {
         );
     }
     // the executor: 40 small scenes, 2 jobs against 1 (interleaved)
-    let base = dir.join("base.json");
-    std::fs::write(&base, cantilever.replace("\"steps\": 4", "\"steps\": 8"))
-        .map_err(|e| e.to_string())?;
-    let sweep = dir.join("sweep.json");
-    std::fs::write(
-        &sweep,
-        r#"{"base": "base.json", "vary": {"loads.0.force.1": {"from": -0.25, "to": -2.0, "count": 20}, "model.B3": [0.77, 1.0]}}"#,
-    )
-    .map_err(|e| e.to_string())?;
-    let (mut one, mut two, mut ratios) = (vec![], vec![], vec![]);
-    for _ in 0..reps {
-        let mut t = [0.0; 2];
-        for (k, jobs) in ["1", "2"].into_iter().enumerate() {
-            let out = dir.join(format!("sweep-{jobs}"));
-            let _ = std::fs::remove_dir_all(&out);
-            t[k] = process_time(&[
-                "sweep".as_ref(),
-                sweep.as_os_str(),
-                "--out".as_ref(),
-                out.as_os_str(),
-                "--jobs".as_ref(),
-                jobs.as_ref(),
-                "--quiet".as_ref(),
-            ])?;
+    let small_assembly = fig9.replace("\"edges_between_joints\": 8", "\"edges_between_joints\": 4");
+    let studies = [
+        (
+            "a small assembly (the Fig. 9 scene at m = 4, 25 steps; Cases 1-4 x 10 strains)",
+            small_assembly,
+            r#"{"base": "base.json", "vary": {"boundary.case": [1, 2, 3, 4], "continuation.to_strain": {"from": -0.05, "to": -0.5, "count": 10}}}"#,
+        ),
+        (
+            "a tiny cantilever (40 edges, 8 steps; 20 loads x 2 K3)",
+            cantilever.replace("\"steps\": 4", "\"steps\": 8"),
+            r#"{"base": "base.json", "vary": {"loads.0.force.1": {"from": -0.25, "to": -2.0, "count": 20}, "model.B3": [0.77, 1.0]}}"#,
+        ),
+    ];
+    md.push_str("\n## The local sweep executor: 40 points, 2 jobs against 1 on 2 cores\n\nWhole `rodnet sweep` processes from an empty DIR, medians of interleaved pairs; target 1.8x.\n\n| points | 1 job s | 2 jobs s | speed-up |\n|---|---|---|---|\n");
+    for (name, base, def) in studies {
+        std::fs::write(dir.join("base.json"), base).map_err(|e| e.to_string())?;
+        let sweep = dir.join("sweep.json");
+        std::fs::write(&sweep, def).map_err(|e| e.to_string())?;
+        let (mut one, mut two, mut ratios) = (vec![], vec![], vec![]);
+        for _ in 0..reps {
+            let mut t = [0.0; 2];
+            for (k, jobs) in ["1", "2"].into_iter().enumerate() {
+                let out = dir.join(format!("sweep-{jobs}"));
+                let _ = std::fs::remove_dir_all(&out);
+                t[k] = process_time(&[
+                    "sweep".as_ref(),
+                    sweep.as_os_str(),
+                    "--out".as_ref(),
+                    out.as_os_str(),
+                    "--jobs".as_ref(),
+                    jobs.as_ref(),
+                    "--quiet".as_ref(),
+                ])?;
+            }
+            one.push(t[0]);
+            two.push(t[1]);
+            ratios.push(t[0] / t[1]);
         }
-        one.push(t[0]);
-        two.push(t[1]);
-        ratios.push(t[0] / t[1]);
+        let _ = writeln!(
+            md,
+            "| {name} | {:.3} | {:.3} | {:.2}x |",
+            median(one),
+            median(two),
+            median(ratios)
+        );
     }
-    let _ = writeln!(
-        md,
-        "\n## The local sweep executor (40 cantilever points of 8 steps)\n\n1 job {:.3} s, 2 jobs {:.3} s: speed-up {:.2}x (median of {reps} interleaved pairs; target 1.8x on 2 cores).\n",
-        median(one),
-        median(two),
-        median(ratios)
-    );
+    md.push('\n');
     let _ = std::fs::remove_dir_all(&dir);
     Ok(md)
 }

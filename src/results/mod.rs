@@ -6,7 +6,7 @@
 pub mod file;
 pub mod log;
 
-pub use file::{write_atomic, ResultsFile};
+pub use file::{write_atomic, write_text_atomic, Durability, ResultsFile};
 pub use log::{recover, StepLog};
 
 use crate::continuation::{LeftSaddle, StepRecord};

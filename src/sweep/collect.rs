@@ -16,7 +16,7 @@
 
 use super::index::Index;
 use super::point::canonical;
-use super::status::{self, State};
+use super::status::{self, State, StepSummary};
 use serde_json::{Map, Value};
 use std::path::Path;
 
@@ -44,13 +44,9 @@ pub const COLUMNS: [&str; 17] = [
 /// One row: the varied values and the columns of [`COLUMNS`], by name.
 pub type Row = Vec<(String, Value)>;
 
-/// The rows of every point of the index, from DIR.
-pub fn rows(dir: &Path, index: &Index) -> Vec<Row> {
-    let statuses: Vec<status::PointStatus> = index
-        .points
-        .iter()
-        .map(|p| status::read(dir, &p.id))
-        .collect();
+/// The rows of every point of the index, from DIR and the points' `statuses` (in the
+/// index's order, [`status::read_all`]).
+pub fn rows(dir: &Path, index: &Index, statuses: &[status::PointStatus]) -> Vec<Row> {
     // each point's scene, canonical with its mesh doubled, to pair meshes m and 2m
     let scenes: Vec<Option<Value>> = index
         .points
@@ -62,6 +58,12 @@ pub fn rows(dir: &Path, index: &Index) -> Vec<Row> {
         })
         .collect();
     let plain: Vec<Option<String>> = scenes.iter().map(|s| s.as_ref().map(canonical)).collect();
+    let final_force = |s: &status::PointStatus| {
+        s.results
+            .as_ref()
+            .filter(|_| s.state == State::Done)
+            .and_then(|r| r.steps.last()?.force)
+    };
     index
         .points
         .iter()
@@ -75,45 +77,29 @@ pub fn rows(dir: &Path, index: &Index) -> Vec<Row> {
                 .collect();
             let st = &statuses[k];
             let r = st.results.as_ref();
-            let steps = r.and_then(|r| r["steps"].as_array());
+            let steps = r.map(|r| &r.steps);
             let last = steps.and_then(|s| s.last());
             let extreme = steps.and_then(|s| {
-                s.iter().filter(|x| x["force"].is_number()).max_by(|a, b| {
-                    let f = |x: &Value| x["force"].as_f64().unwrap_or(0.0).abs();
+                s.iter().filter(|x| x.force.is_some()).max_by(|a, b| {
+                    let f = |x: &StepSummary| x.force.unwrap_or(0.0).abs();
                     f(a).total_cmp(&f(b))
                 })
             });
-            let first_negative = steps.and_then(|s| {
-                s.iter()
-                    .position(|x| x["negative_eigenvalues"].as_u64().unwrap_or(0) > 0)
-                    .map(|i| Value::from(i + 1))
-            });
-            let critical = r
-                .and_then(|r| r["critical_points"].as_array())
-                .and_then(|c| c.first());
-            let critical_lambda = critical.map(|c| {
-                if c["lambda"].is_number() {
-                    c["lambda"].clone()
-                } else {
-                    c["lambda_after"].clone()
-                }
-            });
+            let first_negative = steps
+                .and_then(|s| s.iter().position(|x| x.negative_eigenvalues > 0))
+                .map(|i| i + 1);
+            let critical = r.and_then(|r| r.critical_points.first());
             let fine = scenes[k]
                 .as_ref()
                 .and_then(doubled_mesh)
                 .and_then(|d| plain.iter().position(|q| q.as_deref() == Some(d.as_str())));
             let rich = fine.and_then(|j| {
-                let force = |s: &status::PointStatus| {
-                    s.results
-                        .as_ref()
-                        .and_then(|r| r["steps"].as_array()?.last()?["force"].as_f64())
-                };
-                let ok = |s: &status::PointStatus| s.state == State::Done;
-                (ok(st) && ok(&statuses[j]))
-                    .then(|| Some(crate::driver::richardson(force(st)?, force(&statuses[j])?)))
-                    .flatten()
+                Some(crate::driver::richardson(
+                    final_force(st)?,
+                    final_force(&statuses[j])?,
+                ))
             });
-            let get = |v: Option<&Value>, k: &str| v.map_or(Value::Null, |v| v[k].clone());
+            let num = |x: Option<f64>| x.map_or(Value::Null, Value::from);
             let cols: [Value; 17] = [
                 Value::from(p.id.clone()),
                 Value::from(match st.state {
@@ -122,22 +108,25 @@ pub fn rows(dir: &Path, index: &Index) -> Vec<Row> {
                     State::Unfinished => "unfinished",
                 }),
                 match st.state {
-                    State::Unfinished => Value::Null,
-                    _ => get(r, "failure"),
+                    State::Failed => r
+                        .and_then(|r| r.failure.clone())
+                        .map_or(Value::Null, Value::from),
+                    _ => Value::Null,
                 },
                 steps.map_or(Value::Null, |s| Value::from(s.len())),
-                get(last, "force"),
-                get(last, "force_hat"),
-                get(extreme, "force"),
-                get(extreme, "force_hat"),
-                get(last, "measure"),
-                first_negative.unwrap_or(Value::Null),
-                critical_lambda.unwrap_or(Value::Null),
-                get(critical, "kind"),
-                rich.map_or(Value::Null, |(e, _)| Value::from(e)),
-                rich.map_or(Value::Null, |(_, e)| Value::from(e)),
-                get(r, "rodnet_version"),
-                r.map_or(Value::Null, |r| r["statistics"]["seconds"].clone()),
+                num(last.and_then(|x| x.force)),
+                num(last.and_then(|x| x.force_hat)),
+                num(extreme.and_then(|x| x.force)),
+                num(extreme.and_then(|x| x.force_hat)),
+                num(last.and_then(|x| x.measure)),
+                first_negative.map_or(Value::Null, Value::from),
+                num(critical.and_then(|c| c.lambda.or(c.lambda_after))),
+                critical.and_then(|c| c.kind.clone()).unwrap_or(Value::Null),
+                num(rich.map(|(e, _)| e)),
+                num(rich.map(|(_, e)| e)),
+                r.and_then(|r| r.rodnet_version.clone())
+                    .map_or(Value::Null, Value::from),
+                num(r.and_then(|r| r.statistics.seconds)),
                 Value::from(format!("points/{}/log.txt", p.id)),
             ];
             row.extend(COLUMNS.iter().map(|c| c.to_string()).zip(cols));
@@ -216,17 +205,36 @@ pub fn jsonl(rows: &[Row]) -> String {
 
 /// Rebuild DIR/sweep.csv and DIR/sweep.jsonl from the index and the points on disk;
 /// returns the rows.
-pub fn collect(dir: &Path) -> Result<Vec<Row>, String> {
+pub fn collect(dir: &Path) -> Result<Collected, String> {
     let index = Index::read(dir)?;
-    let rows = rows(dir, &index);
+    let statuses = status::read_all(dir, index.points.iter().map(|p| p.id.as_str()));
+    let rows = rows(dir, &index, &statuses);
     let write = |name: &str, text: &str| {
         let p = dir.join(name);
-        crate::results::file::write_text_atomic(&p, &[text.trim_end_matches('\n')])
-            .map_err(|e| format!("{}: {e}", p.display()))
+        crate::results::write_text_atomic(
+            &p,
+            &[text.trim_end_matches('\n')],
+            crate::results::Durability::Unsynced,
+        )
+        .map_err(|e| format!("{}: {e}", p.display()))
     };
     write("sweep.csv", &csv(&rows, &index.paths))?;
     write("sweep.jsonl", &jsonl(&rows))?;
-    Ok(rows)
+    Ok(Collected {
+        counts: status::Counts::of(&statuses),
+        rows,
+        index,
+    })
+}
+
+/// What [`collect`] read and wrote.
+pub struct Collected {
+    /// The index of DIR.
+    pub index: Index,
+    /// The rows written.
+    pub rows: Vec<Row>,
+    /// The points' counts by status.
+    pub counts: status::Counts,
 }
 
 /// A row as a JSON object (for callers that look columns up by name).

@@ -33,7 +33,12 @@ fn lay_out(dir: &Path, sweep: &Sweep) -> Result<(), String> {
         let file = pdir.join("scene.json");
         let text = runnable(&p.scene, &sweep.base_dir)?;
         if std::fs::read_to_string(&file).ok().as_deref() != Some(text.as_str()) {
-            crate::results::file::write_text_atomic(&file, &[&text]).map_err(|e| io(&file, e))?;
+            crate::results::write_text_atomic(
+                &file,
+                &[&text],
+                crate::results::Durability::Unsynced,
+            )
+            .map_err(|e| io(&file, e))?;
         }
     }
     Index::of(sweep).write(dir).map_err(|e| io(dir, e))
@@ -80,27 +85,13 @@ fn parse_filter(f: &str) -> Result<(String, Value), String> {
 }
 
 fn report(dir: &Path, sum: &Summary, quiet: bool) -> i32 {
-    let rows = match collect::collect(dir) {
-        Ok(r) => r,
+    let c = match collect::collect(dir) {
+        Ok(c) => c,
         Err(e) => {
             eprintln!("sweep: {e}");
             return EXIT_OTHER;
         }
     };
-    let index = match Index::read(dir) {
-        Ok(i) => i,
-        Err(e) => {
-            eprintln!("sweep: {e}");
-            return EXIT_OTHER;
-        }
-    };
-    let counts = Counts::of(
-        &index
-            .points
-            .iter()
-            .map(|p| status::read(dir, &p.id))
-            .collect::<Vec<_>>(),
-    );
     if !quiet {
         eprintln!(
             "{}: this run: {} complete, {} failed, {} unfinished{}; the sweep: {}; wrote sweep.csv and sweep.jsonl ({} rows)",
@@ -109,11 +100,11 @@ fn report(dir: &Path, sum: &Summary, quiet: bool) -> i32 {
             sum.failed,
             sum.unfinished,
             if sum.interrupted { " (interrupted)" } else { "" },
-            describe(&counts),
-            rows.len()
+            describe(&c.counts),
+            c.rows.len()
         );
     }
-    if counts.done == index.points.len() {
+    if c.counts.done == c.index.points.len() {
         EXIT_OK
     } else {
         EXIT_INCOMPLETE
@@ -238,12 +229,10 @@ pub fn run_points(dir: &Path, ids: &[String], jobs: Option<usize>, quiet: bool) 
 pub fn status(dir: &Path) -> i32 {
     match Index::read(dir) {
         Ok(index) => {
-            let all: Vec<_> = index
-                .points
-                .iter()
-                .map(|p| status::read(dir, &p.id))
-                .collect();
-            let c = Counts::of(&all);
+            let c = Counts::of(&status::read_all(
+                dir,
+                index.points.iter().map(|p| p.id.as_str()),
+            ));
             println!(
                 "{}: {} points: {}",
                 dir.display(),
@@ -262,11 +251,11 @@ pub fn status(dir: &Path) -> i32 {
 /// `rodnet sweep --collect DIR`.
 pub fn collect_command(dir: &Path) -> i32 {
     match collect::collect(dir) {
-        Ok(rows) => {
+        Ok(c) => {
             eprintln!(
                 "wrote {} and sweep.jsonl ({} rows)",
                 dir.join("sweep.csv").display(),
-                rows.len()
+                c.rows.len()
             );
             EXIT_OK
         }

@@ -173,6 +173,7 @@ pub fn run(dir: &Path, ids: &[String], s: &Settings) -> std::io::Result<Summary>
     // pid of each running point
     let mut running: HashMap<String, u32> = HashMap::new();
     let mut forwarded = false;
+    let mut ended: Vec<(String, f64)> = vec![];
     let mut first_error = None;
     loop {
         let signals = SIGNALS.load(Ordering::SeqCst);
@@ -204,19 +205,26 @@ pub fn run(dir: &Path, ids: &[String], s: &Settings) -> std::io::Result<Summary>
             }
             forwarded = true;
         }
+        // the points that ended are read after their successors were launched
+        for (id, seconds) in ended.drain(..) {
+            let state = status::read(dir, &id).state;
+            match state {
+                State::Done => sum.done += 1,
+                State::Failed => sum.failed += 1,
+                State::Unfinished => sum.unfinished += 1,
+            }
+            progress.point(&sum, &id, state, seconds);
+        }
         if running.is_empty() {
             break;
         }
         match rx.recv_timeout(Duration::from_millis(50)) {
-            Ok((id, seconds)) => {
-                running.remove(&id);
-                let state = status::read(dir, &id).state;
-                match state {
-                    State::Done => sum.done += 1,
-                    State::Failed => sum.failed += 1,
-                    State::Unfinished => sum.unfinished += 1,
+            Ok(first) => {
+                ended.push(first);
+                ended.extend(rx.try_iter());
+                for (id, _) in &ended {
+                    running.remove(id);
                 }
-                progress.point(&sum, &id, state, seconds);
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {}
             Err(mpsc::RecvTimeoutError::Disconnected) => break,

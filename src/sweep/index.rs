@@ -46,7 +46,12 @@ impl Index {
 
     /// Write DIR/index.json atomically.
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
-        crate::results::write_atomic(&dir.join(INDEX), self)
+        let text = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
+        crate::results::write_text_atomic(
+            &dir.join(INDEX),
+            &[&text],
+            crate::results::Durability::Unsynced,
+        )
     }
 
     /// Read DIR/index.json.

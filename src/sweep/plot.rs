@@ -41,7 +41,8 @@ pub fn plot(dir: &Path, x: &str, y: &str, group: Option<&str>) -> Result<PathBuf
     if let Some(g) = group.filter(|g| index.column(g).is_none()) {
         return Err(format!("--group {g}: not a varied path"));
     }
-    let rows = collect::rows(dir, &index);
+    let statuses = super::status::read_all(dir, index.points.iter().map(|p| p.id.as_str()));
+    let rows = collect::rows(dir, &index, &statuses);
     let mut groups: Vec<(Value, Vec<(f64, f64)>)> = vec![];
     for r in &rows {
         let (Some(xv), Some(yv)) = (number(r, x), number(r, y)) else {
