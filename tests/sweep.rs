@@ -98,6 +98,31 @@ fn processes_mentioning(needle: &str) -> Vec<String> {
     out
 }
 
+/// Start `rodnet sweep FILE --out DIR --jobs JOBS --quiet` in the background.
+fn start_sweep(file: &Path, dir: &Path, jobs: usize) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_rodnet"))
+        .args(["sweep", s(file), "--out", s(dir), "--quiet", "--jobs"])
+        .arg(jobs.to_string())
+        .spawn()
+        .unwrap()
+}
+
+/// SIGKILL the executor, then wait (at most `seconds`) until no point process of `dir`
+/// is left.
+fn kill_and_wait_for_the_points(mut child: std::process::Child, dir: &Path, seconds: u64) {
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let t = Instant::now();
+    while !processes_mentioning(s(dir)).is_empty() {
+        assert!(
+            t.elapsed() < Duration::from_secs(seconds),
+            "point processes outlived the executor: {:?}",
+            processes_mentioning(s(dir))
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 #[test]
 fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrupted_run() {
     let (tmp, file) = study(HUNDRED);
@@ -121,18 +146,7 @@ fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrup
     }
 
     let cut = tmp.path().join("cut");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args([
-            "sweep",
-            s(&file),
-            "--out",
-            s(&cut),
-            "--jobs",
-            "2",
-            "--quiet",
-        ])
-        .spawn()
-        .unwrap();
+    let mut child = start_sweep(&file, &cut, 2);
     let t = Instant::now();
     while complete(&cut).len() < 30 {
         assert!(t.elapsed() < Duration::from_secs(60), "no progress");
@@ -142,18 +156,8 @@ fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrup
         );
         std::thread::sleep(Duration::from_millis(5));
     }
-    child.kill().unwrap();
-    child.wait().unwrap();
     // the running points die with the executor
-    let t = Instant::now();
-    while !processes_mentioning(s(&cut)).is_empty() {
-        assert!(
-            t.elapsed() < Duration::from_secs(5),
-            "point processes outlived the executor: {:?}",
-            processes_mentioning(s(&cut))
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    kill_and_wait_for_the_points(child, &cut, 5);
     // (an outliving point would finish and write its results; see also
     // point_processes_die_with_the_executor)
     let finished = complete(&cut);
@@ -402,18 +406,7 @@ fn status_retry_stale_subsets_richardson_and_plots() {
 fn sigint_lets_the_running_points_finish_and_leaves_a_resumable_directory() {
     let (tmp, file) = study(HUNDRED);
     let dir = tmp.path().join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args([
-            "sweep",
-            s(&file),
-            "--out",
-            s(&dir),
-            "--jobs",
-            "1",
-            "--quiet",
-        ])
-        .spawn()
-        .unwrap();
+    let mut child = start_sweep(&file, &dir, 1);
     let t = Instant::now();
     while complete(&dir).len() < 5 {
         assert!(t.elapsed() < Duration::from_secs(60), "no progress");
@@ -458,18 +451,7 @@ fn point_processes_die_with_the_executor() {
             "vary": {"boundary.case": [1, 2]}}"#,
     );
     let dir = tmp.path().join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args([
-            "sweep",
-            s(&file),
-            "--out",
-            s(&dir),
-            "--jobs",
-            "2",
-            "--quiet",
-        ])
-        .spawn()
-        .unwrap();
+    let child = start_sweep(&file, &dir, 2);
     let started = |dir: &Path| {
         dir.join("index.json").exists()
             && ids(dir).iter().all(|id| {
@@ -485,16 +467,7 @@ fn point_processes_die_with_the_executor() {
         );
         std::thread::sleep(Duration::from_millis(5));
     }
-    child.kill().unwrap();
-    child.wait().unwrap();
-    let t = Instant::now();
-    while !processes_mentioning(s(&dir)).is_empty() {
-        assert!(
-            t.elapsed() < Duration::from_secs(30),
-            "point processes still running"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    kill_and_wait_for_the_points(child, &dir, 30);
     for id in ids(&dir) {
         let r = results(&dir, &id).unwrap();
         assert_eq!(

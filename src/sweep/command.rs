@@ -84,14 +84,38 @@ fn parse_filter(f: &str) -> Result<(String, Value), String> {
     Ok((p.to_string(), value))
 }
 
-fn report(dir: &Path, sum: &Summary, quiet: bool) -> i32 {
-    let c = match collect::collect(dir) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("sweep: {e}");
-            return EXIT_OTHER;
-        }
-    };
+/// Why a command stops early: the message for stderr and the exit code.
+struct Stop {
+    code: i32,
+    message: String,
+}
+
+fn invalid(message: impl std::fmt::Display) -> Stop {
+    Stop {
+        code: EXIT_INVALID,
+        message: message.to_string(),
+    }
+}
+
+fn other(message: impl std::fmt::Display) -> Stop {
+    Stop {
+        code: EXIT_OTHER,
+        message: format!("sweep: {message}"),
+    }
+}
+
+/// The exit code of a command's result, printing the message of a stop.
+fn exit(r: Result<i32, Stop>) -> i32 {
+    r.unwrap_or_else(|s| {
+        eprintln!("{}", s.message);
+        s.code
+    })
+}
+
+/// Collect the table and print the run's and the sweep's counts: exit 0 when every point
+/// is complete, 3 otherwise.
+fn report(dir: &Path, sum: &Summary, quiet: bool) -> Result<i32, Stop> {
+    let c = collect::collect(dir).map_err(other)?;
     if !quiet {
         eprintln!(
             "{}: this run: {} complete, {} failed, {} unfinished{}; the sweep: {}; wrote sweep.csv and sweep.jsonl ({} rows)",
@@ -104,11 +128,11 @@ fn report(dir: &Path, sum: &Summary, quiet: bool) -> i32 {
             c.rows.len()
         );
     }
-    if c.counts.done == c.index.points.len() {
+    Ok(if c.counts.done == c.index.points.len() {
         EXIT_OK
     } else {
         EXIT_INCOMPLETE
-    }
+    })
 }
 
 fn describe(c: &Counts) -> String {
@@ -118,49 +142,47 @@ fn describe(c: &Counts) -> String {
     )
 }
 
+/// Run points with the local executor (SIGINT/SIGTERM as its module doc says).
+fn execute(
+    dir: &Path,
+    ids: &[String],
+    settings: &Settings,
+    announce: impl FnOnce(&Settings),
+) -> Result<Summary, Stop> {
+    announce(settings);
+    let _ = ctrlc::set_handler(executor::signal);
+    executor::run(dir, ids, settings).map_err(|e| other(format!("{}: {e}", dir.display())))
+}
+
 /// `rodnet sweep SWEEP --out DIR`: expand and check every point (exit 2 naming the point
 /// and the path, nothing run or written), lay out DIR, run the selected points that are
 /// due (unfinished; failed with `retry`; stale with `rerun_stale`), collect. Exit 0 when
 /// every point is complete, 3 when some are not.
 pub fn sweep(file: &Path, dir: &Path, sel: &Selection, jobs: Option<usize>, quiet: bool) -> i32 {
-    let sweep = match definition::load(file) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("{e}");
-            return if e.io { EXIT_OTHER } else { EXIT_INVALID };
-        }
-    };
+    exit(sweep_into(file, dir, sel, jobs, quiet))
+}
+
+fn sweep_into(
+    file: &Path,
+    dir: &Path,
+    sel: &Selection,
+    jobs: Option<usize>,
+    quiet: bool,
+) -> Result<i32, Stop> {
+    let sweep = definition::load(file).map_err(|e| Stop {
+        code: if e.io { EXIT_OTHER } else { EXIT_INVALID },
+        message: e.to_string(),
+    })?;
     let index = Index::of(&sweep);
-    let filters = match sel
+    let filters = sel
         .filters
         .iter()
         .map(|f| parse_filter(f))
         .collect::<Result<Vec<_>, _>>()
-    {
-        Ok(f) => f,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INVALID;
-        }
-    };
-    let only = match resolve_only(&index, &sel.only) {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("{e}");
-            return EXIT_INVALID;
-        }
-    };
-    let settings = match Settings::new(jobs, quiet) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("sweep: {e}");
-            return EXIT_OTHER;
-        }
-    };
-    if let Err(e) = lay_out(dir, &sweep) {
-        eprintln!("sweep: {e}");
-        return EXIT_OTHER;
-    }
+        .map_err(invalid)?;
+    let only = resolve_only(&index, &sel.only).map_err(invalid)?;
+    let settings = Settings::new(jobs, quiet).map_err(other)?;
+    lay_out(dir, &sweep).map_err(other)?;
     let ids: Vec<String> = sweep
         .points
         .iter()
@@ -169,23 +191,23 @@ pub fn sweep(file: &Path, dir: &Path, sel: &Selection, jobs: Option<usize>, quie
         .filter(|p| status::should_run(&status::read(dir, &p.id), sel.retry, sel.rerun_stale))
         .map(|p| p.id.clone())
         .collect();
-    if !quiet {
-        eprintln!(
-            "{}: {} points, {} to run ({} jobs x {} threads)",
-            file.display(),
-            sweep.points.len(),
-            ids.len(),
-            settings.jobs,
-            settings.threads
-        );
-    }
-    let _ = ctrlc::set_handler(executor::signal);
-    match executor::run(dir, &ids, &settings) {
+    let announce = |s: &Settings| {
+        if !quiet {
+            eprintln!(
+                "{}: {} points, {} to run ({} jobs x {} threads)",
+                file.display(),
+                sweep.points.len(),
+                ids.len(),
+                s.jobs,
+                s.threads
+            );
+        }
+    };
+    match execute(dir, &ids, &settings, announce) {
         Ok(sum) => report(dir, &sum, quiet),
-        Err(e) => {
-            eprintln!("sweep: {}: {e}", dir.display());
+        Err(stop) => {
             let _ = collect::collect(dir);
-            EXIT_OTHER
+            Err(stop)
         }
     }
 }
@@ -193,89 +215,58 @@ pub fn sweep(file: &Path, dir: &Path, sel: &Selection, jobs: Option<usize>, quie
 /// `rodnet sweep --run-point DIR ID...`: run these points of DIR's index (what an array
 /// task runs), then collect.
 pub fn run_points(dir: &Path, ids: &[String], jobs: Option<usize>, quiet: bool) -> i32 {
-    let index = match Index::read(dir) {
-        Ok(i) => i,
-        Err(e) => {
-            eprintln!("sweep: {e}");
-            return EXIT_INVALID;
-        }
-    };
-    let ids = match resolve_only(&index, ids) {
-        Ok(i) => i,
-        Err(e) => {
-            eprintln!("{}", e.replace("--only", "--run-point"));
-            return EXIT_INVALID;
-        }
-    };
-    let settings = match Settings::new(jobs, quiet) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("sweep: {e}");
-            return EXIT_OTHER;
-        }
-    };
-    let _ = ctrlc::set_handler(executor::signal);
-    match executor::run(dir, &ids, &settings) {
-        Ok(sum) if sum.done == ids.len() => EXIT_OK,
-        Ok(_) => EXIT_INCOMPLETE,
-        Err(e) => {
-            eprintln!("sweep: {}: {e}", dir.display());
-            EXIT_OTHER
-        }
-    }
+    exit((|| {
+        let index = Index::read(dir).map_err(invalid)?;
+        let ids =
+            resolve_only(&index, ids).map_err(|e| invalid(e.replace("--only", "--run-point")))?;
+        let settings = Settings::new(jobs, quiet).map_err(other)?;
+        let sum = execute(dir, &ids, &settings, |_| {})?;
+        Ok(if sum.done == ids.len() {
+            EXIT_OK
+        } else {
+            EXIT_INCOMPLETE
+        })
+    })())
 }
 
 /// `rodnet sweep --status DIR`: the counts of done, failed, unfinished and stale points.
 pub fn status(dir: &Path) -> i32 {
-    match Index::read(dir) {
-        Ok(index) => {
-            let c = Counts::of(&status::read_all(
-                dir,
-                index.points.iter().map(|p| p.id.as_str()),
-            ));
-            println!(
-                "{}: {} points: {}",
-                dir.display(),
-                index.points.len(),
-                describe(&c)
-            );
-            EXIT_OK
-        }
-        Err(e) => {
-            eprintln!("sweep: {e}");
-            EXIT_OTHER
-        }
-    }
+    exit((|| {
+        let index = Index::read(dir).map_err(other)?;
+        let c = Counts::of(&status::read_all(
+            dir,
+            index.points.iter().map(|p| p.id.as_str()),
+        ));
+        println!(
+            "{}: {} points: {}",
+            dir.display(),
+            index.points.len(),
+            describe(&c)
+        );
+        Ok(EXIT_OK)
+    })())
 }
 
 /// `rodnet sweep --collect DIR`.
 pub fn collect_command(dir: &Path) -> i32 {
-    match collect::collect(dir) {
-        Ok(c) => {
-            eprintln!(
-                "wrote {} and sweep.jsonl ({} rows)",
-                dir.join("sweep.csv").display(),
-                c.rows.len()
-            );
-            EXIT_OK
-        }
-        Err(e) => {
-            eprintln!("sweep: {e}");
-            EXIT_OTHER
-        }
-    }
+    exit(collect::collect(dir).map_err(other).map(|c| {
+        eprintln!(
+            "wrote {} and sweep.jsonl ({} rows)",
+            dir.join("sweep.csv").display(),
+            c.rows.len()
+        );
+        EXIT_OK
+    }))
 }
 
 /// `rodnet sweep --plot DIR --x PATH --y COLUMN [--group PATH]`.
 pub fn plot_command(dir: &Path, x: &str, y: &str, group: Option<&str>) -> i32 {
-    match super::plot::plot(dir, x, y, group) {
-        Ok(stem) => {
-            eprintln!("wrote {}.png and .svg", stem.display());
-            EXIT_OK
-        }
-        Err(e) => {
-            eprintln!("sweep --plot: {e}");
-            EXIT_INVALID
-        }
-    }
+    exit(
+        super::plot::plot(dir, x, y, group)
+            .map_err(|e| invalid(format!("sweep --plot: {e}")))
+            .map(|stem| {
+                eprintln!("wrote {}.png and .svg", stem.display());
+                EXIT_OK
+            }),
+    )
 }
