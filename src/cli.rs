@@ -209,9 +209,9 @@ pub struct SweepArgs {
     /// The column (or varied path) on the y axis of --plot.
     #[arg(long, value_name = "COLUMN")]
     pub y: Option<String>,
-    /// One line per value of this varied path in --plot.
-    #[arg(long, value_name = "PATH")]
-    pub group: Option<String>,
+    /// One line per value of these varied paths in --plot (comma-separated).
+    #[arg(long, value_name = "PATH", value_delimiter = ',')]
+    pub group: Vec<String>,
     /// Run these points of DIR (DIR ID...): what an array task runs.
     #[arg(long, value_name = "DIR ID", num_args = 2.., conflicts_with = "sweep")]
     pub run_point: Vec<String>,
@@ -228,7 +228,7 @@ fn sweep_command(a: SweepArgs) -> i32 {
         return command::collect_command(dir);
     }
     if let (Some(dir), Some(x), Some(y)) = (&a.plot, &a.x, &a.y) {
-        return command::plot_command(dir, x, y, a.group.as_deref());
+        return command::plot_command(dir, x, y, &a.group);
     }
     if let Some((dir, ids)) = a.run_point.split_first() {
         return command::run_points(Path::new(dir), ids, jobs, a.quiet);

@@ -259,8 +259,8 @@ pub fn collect_command(dir: &Path) -> i32 {
     }))
 }
 
-/// `rodnet sweep --plot DIR --x PATH --y COLUMN [--group PATH]`.
-pub fn plot_command(dir: &Path, x: &str, y: &str, group: Option<&str>) -> i32 {
+/// `rodnet sweep --plot DIR --x PATH --y COLUMN [--group PATH,...]`.
+pub fn plot_command(dir: &Path, x: &str, y: &str, group: &[String]) -> i32 {
     exit(
         super::plot::plot(dir, x, y, group)
             .map_err(|e| invalid(format!("sweep --plot: {e}")))

@@ -1,5 +1,6 @@
-//! `rodnet sweep --plot DIR --x PATH --y COLUMN [--group PATH]`: a column of the
-//! collected table against a varied value, one line per value of `--group`,
+//! `rodnet sweep --plot DIR --x PATH --y COLUMN [--group PATH,...]`: a column of the
+//! collected table against a varied value, one line per combination of the values
+//! of the `--group` paths,
 //! drawn as DIR/plot-<y>-vs-<x>.png and .svg. Points whose cells are not numbers
 //! (unfinished, or no force) are left out.
 
@@ -26,7 +27,7 @@ fn number(row: &Row, name: &str) -> Option<f64> {
 }
 
 /// Draw the plot; returns the files' stem (DIR/plot-<y>-vs-<x>).
-pub fn plot(dir: &Path, x: &str, y: &str, group: Option<&str>) -> Result<PathBuf, String> {
+pub fn plot(dir: &Path, x: &str, y: &str, group: &[String]) -> Result<PathBuf, String> {
     let index = Index::read(dir)?;
     let known = |name: &str| index.column(name).is_some() || collect::COLUMNS.contains(&name);
     if index.column(x).is_none() {
@@ -38,19 +39,24 @@ pub fn plot(dir: &Path, x: &str, y: &str, group: Option<&str>) -> Result<PathBuf
     if !known(y) {
         return Err(format!("--y {y}: not a varied path or a column"));
     }
-    if let Some(g) = group.filter(|g| index.column(g).is_none()) {
+    if let Some(g) = group.iter().find(|g| index.column(g).is_none()) {
         return Err(format!("--group {g}: not a varied path"));
     }
     let statuses = super::status::read_all(dir, index.points.iter().map(|p| p.id.as_str()));
     let rows = collect::rows(dir, &index, &statuses);
-    let mut groups: Vec<(Value, Vec<(f64, f64)>)> = vec![];
+    let mut groups: Vec<(Vec<Value>, Vec<(f64, f64)>)> = vec![];
     for r in &rows {
         let (Some(xv), Some(yv)) = (number(r, x), number(r, y)) else {
             continue;
         };
-        let key = group
-            .and_then(|g| r.iter().find(|(n, _)| n == g))
-            .map_or(Value::Null, |(_, v)| v.clone());
+        let key: Vec<Value> = group
+            .iter()
+            .map(|g| {
+                r.iter()
+                    .find(|(n, _)| n == g)
+                    .map_or(Value::Null, |(_, v)| v.clone())
+            })
+            .collect();
         match groups.iter_mut().find(|(k, _)| *k == key) {
             Some((_, pts)) => pts.push((xv, yv)),
             None => groups.push((key, vec![(xv, yv)])),
@@ -64,9 +70,15 @@ pub fn plot(dir: &Path, x: &str, y: &str, group: Option<&str>) -> Result<PathBuf
         .enumerate()
         .map(|(k, (key, mut pts))| {
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let label = match (group, &key) {
-                (Some(g), v) => format!("{g} = {v}"),
-                (None, _) => y.to_string(),
+            let label = if group.is_empty() {
+                y.to_string()
+            } else {
+                group
+                    .iter()
+                    .zip(&key)
+                    .map(|(g, v)| format!("{g} = {v}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             };
             Series::new(&label, pts, COLOURS[k % COLOURS.len()], Style::Line)
         })
