@@ -22,6 +22,9 @@ const COLOURS: [RGBColor; 8] = [
     RGBColor(90, 90, 90),
 ];
 
+/// The (x, y) points of one line of the plot.
+type Line = Vec<(f64, f64)>;
+
 fn number(row: &Row, name: &str) -> Option<f64> {
     row.iter().find(|(n, _)| n == name)?.1.as_f64()
 }
@@ -44,7 +47,7 @@ pub fn plot(dir: &Path, x: &str, y: &str, group: &[String]) -> Result<PathBuf, S
     }
     let statuses = super::status::read_all(dir, index.points.iter().map(|p| p.id.as_str()));
     let rows = collect::rows(dir, &index, &statuses);
-    let mut groups: Vec<(Vec<Value>, Vec<(f64, f64)>)> = vec![];
+    let mut groups: Vec<(Vec<Value>, Line)> = vec![];
     for r in &rows {
         let (Some(xv), Some(yv)) = (number(r, x), number(r, y)) else {
             continue;
