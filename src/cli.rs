@@ -179,6 +179,9 @@ pub struct SweepArgs {
     /// Points run at once (default: the cores); each gets cores / jobs threads.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub jobs: Option<u32>,
+    /// Threads of each point (default: cores / jobs).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub threads: Option<u32>,
     /// Also rerun points that failed with a reason.
     #[arg(long)]
     pub retry: bool,
@@ -212,6 +215,40 @@ pub struct SweepArgs {
     /// One line per value of these varied paths in --plot (comma-separated).
     #[arg(long, value_name = "PATH", value_delimiter = ',')]
     pub group: Vec<String>,
+    /// Submit the points as Slurm job arrays instead of running them here (DIR must be
+    /// on a file system the nodes share).
+    #[arg(long)]
+    pub slurm: bool,
+    /// Slurm partition.
+    #[arg(long, requires = "slurm")]
+    pub partition: Option<String>,
+    /// Slurm time limit of each array task (HH:MM:SS).
+    #[arg(long, requires = "slurm", value_name = "HH:MM:SS")]
+    pub time: Option<String>,
+    /// CPUs of each array task (also each point's threads).
+    #[arg(long, requires = "slurm", value_parser = clap::value_parser!(u32).range(1..))]
+    pub cpus_per_task: Option<u32>,
+    /// Memory of each array task (as sbatch --mem takes it).
+    #[arg(long, requires = "slurm")]
+    pub mem: Option<String>,
+    /// Slurm account.
+    #[arg(long, requires = "slurm")]
+    pub account: Option<String>,
+    /// Slurm quality of service.
+    #[arg(long, requires = "slurm")]
+    pub qos: Option<String>,
+    /// Points per array task.
+    #[arg(long, requires = "slurm", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub chunk: u32,
+    /// Shell lines at the top of the job script (e.g. module loads).
+    #[arg(long, requires = "slurm", value_name = "LINES")]
+    pub setup: Option<String>,
+    /// Submit the arrays held (release them with `scontrol release JOBID`).
+    #[arg(long, requires = "slurm")]
+    pub hold: bool,
+    /// Write the job scripts and manifests, submit nothing.
+    #[arg(long, requires = "slurm")]
+    pub dry_run: bool,
     /// Run these points of DIR (DIR ID...): what an array task runs.
     #[arg(long, value_name = "DIR ID", num_args = 2.., conflicts_with = "sweep")]
     pub run_point: Vec<String>,
@@ -220,7 +257,23 @@ pub struct SweepArgs {
 /// Run `rodnet sweep`.
 fn sweep_command(a: SweepArgs) -> i32 {
     use crate::sweep::command;
-    let jobs = a.jobs.map(|j| j as usize);
+    let run = command::Run {
+        jobs: a.jobs.map(|j| j as usize),
+        threads: a.threads.map(|t| t as usize),
+        quiet: a.quiet,
+        slurm: a.slurm.then(|| crate::sweep::slurm::SlurmOptions {
+            partition: a.partition.clone(),
+            time: a.time.clone(),
+            cpus_per_task: a.cpus_per_task,
+            mem: a.mem.clone(),
+            account: a.account.clone(),
+            qos: a.qos.clone(),
+            chunk: a.chunk as usize,
+            setup: a.setup.clone(),
+            hold: a.hold,
+            dry_run: a.dry_run,
+        }),
+    };
     if let Some(dir) = &a.status {
         return command::status(dir);
     }
@@ -231,7 +284,7 @@ fn sweep_command(a: SweepArgs) -> i32 {
         return command::plot_command(dir, x, y, &a.group);
     }
     if let Some((dir, ids)) = a.run_point.split_first() {
-        return command::run_points(Path::new(dir), ids, jobs, a.quiet);
+        return command::run_points(Path::new(dir), ids, &run);
     }
     let (Some(file), Some(out)) = (&a.sweep, &a.out) else {
         eprintln!("sweep: give SWEEP.json --out DIR, or --status/--collect/--plot DIR");
@@ -243,7 +296,7 @@ fn sweep_command(a: SweepArgs) -> i32 {
         only: a.only,
         filters: a.filters,
     };
-    command::sweep(file, out, &sel, jobs, a.quiet)
+    command::sweep(file, out, &sel, &run)
 }
 
 /// A study of `rodnet stability --study`.

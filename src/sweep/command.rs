@@ -10,6 +10,19 @@ use crate::exit::{EXIT_INCOMPLETE, EXIT_INVALID, EXIT_OK, EXIT_OTHER};
 use serde_json::Value;
 use std::path::Path;
 
+/// How to run a sweep's points: where, how many at once, how loud.
+#[derive(Clone, Debug, Default)]
+pub struct Run {
+    /// Points at once (local executor; default: the cores).
+    pub jobs: Option<usize>,
+    /// Threads of each point (default: cores / jobs).
+    pub threads: Option<usize>,
+    /// No progress output.
+    pub quiet: bool,
+    /// Submit to Slurm instead of running here.
+    pub slurm: Option<super::slurm::SlurmOptions>,
+}
+
 /// Which points of a sweep to run now.
 #[derive(Clone, Debug, Default)]
 pub struct Selection {
@@ -158,17 +171,12 @@ fn execute(
 /// and the path, nothing run or written), lay out DIR, run the selected points that are
 /// due (unfinished; failed with `retry`; stale with `rerun_stale`), collect. Exit 0 when
 /// every point is complete, 3 when some are not.
-pub fn sweep(file: &Path, dir: &Path, sel: &Selection, jobs: Option<usize>, quiet: bool) -> i32 {
-    exit(sweep_into(file, dir, sel, jobs, quiet))
+pub fn sweep(file: &Path, dir: &Path, sel: &Selection, run: &Run) -> i32 {
+    exit(sweep_into(file, dir, sel, run))
 }
 
-fn sweep_into(
-    file: &Path,
-    dir: &Path,
-    sel: &Selection,
-    jobs: Option<usize>,
-    quiet: bool,
-) -> Result<i32, Stop> {
+fn sweep_into(file: &Path, dir: &Path, sel: &Selection, run: &Run) -> Result<i32, Stop> {
+    let quiet = run.quiet;
     let sweep = definition::load(file).map_err(|e| Stop {
         code: if e.io { EXIT_OTHER } else { EXIT_INVALID },
         message: e.to_string(),
@@ -181,7 +189,12 @@ fn sweep_into(
         .collect::<Result<Vec<_>, _>>()
         .map_err(invalid)?;
     let only = resolve_only(&index, &sel.only).map_err(invalid)?;
-    let settings = Settings::new(jobs, quiet).map_err(other)?;
+    let settings = Settings::new(run.jobs, run.threads, quiet).map_err(other)?;
+    let dir = &std::path::absolute(dir).map_err(|e| other(format!("{}: {e}", dir.display())))?;
+    if run.slurm.as_ref().is_some_and(|o| !o.dry_run) {
+        // before anything is written
+        super::slurm::refuse_if_busy(dir).map_err(other)?;
+    }
     lay_out(dir, &sweep).map_err(other)?;
     let ids: Vec<String> = sweep
         .points
@@ -191,6 +204,9 @@ fn sweep_into(
         .filter(|p| status::should_run(&status::read(dir, &p.id), sel.retry, sel.rerun_stale))
         .map(|p| p.id.clone())
         .collect();
+    if let Some(opts) = &run.slurm {
+        return submit(dir, &ids, opts, quiet);
+    }
     let announce = |s: &Settings| {
         if !quiet {
             eprintln!(
@@ -212,14 +228,50 @@ fn sweep_into(
     }
 }
 
+/// Write and submit the arrays of the points `ids` (or only write them, `dry_run`).
+fn submit(
+    dir: &Path,
+    ids: &[String],
+    opts: &super::slurm::SlurmOptions,
+    quiet: bool,
+) -> Result<i32, Stop> {
+    if ids.is_empty() {
+        if !quiet {
+            eprintln!(
+                "{}: nothing to submit: every point is finished",
+                dir.display()
+            );
+        }
+        return report(dir, &Summary::default(), true);
+    }
+    let written = super::slurm::submit(dir, ids, opts).map_err(other)?;
+    for m in &written {
+        let points: usize = m.tasks.iter().map(Vec::len).sum();
+        match &m.job_id {
+            Some(job) => println!(
+                "submitted job {job}: {points} points in {} array tasks{} ({})",
+                m.tasks.len(),
+                if m.held { ", held" } else { "" },
+                m.script
+            ),
+            None => println!(
+                "wrote {} (dry run, not submitted): {points} points in {} array tasks",
+                m.script,
+                m.tasks.len()
+            ),
+        }
+    }
+    Ok(EXIT_OK)
+}
+
 /// `rodnet sweep --run-point DIR ID...`: run these points of DIR's index (what an array
 /// task runs), then collect.
-pub fn run_points(dir: &Path, ids: &[String], jobs: Option<usize>, quiet: bool) -> i32 {
+pub fn run_points(dir: &Path, ids: &[String], run: &Run) -> i32 {
     exit((|| {
         let index = Index::read(dir).map_err(invalid)?;
         let ids =
             resolve_only(&index, ids).map_err(|e| invalid(e.replace("--only", "--run-point")))?;
-        let settings = Settings::new(jobs, quiet).map_err(other)?;
+        let settings = Settings::new(run.jobs, run.threads, run.quiet).map_err(other)?;
         let sum = execute(dir, &ids, &settings, |_| {})?;
         Ok(if sum.done == ids.len() {
             EXIT_OK
@@ -233,18 +285,53 @@ pub fn run_points(dir: &Path, ids: &[String], jobs: Option<usize>, quiet: bool) 
 pub fn status(dir: &Path) -> i32 {
     exit((|| {
         let index = Index::read(dir).map_err(other)?;
-        let c = Counts::of(&status::read_all(
-            dir,
-            index.points.iter().map(|p| p.id.as_str()),
-        ));
+        let all = status::read_all(dir, index.points.iter().map(|p| p.id.as_str()));
         println!(
             "{}: {} points: {}",
             dir.display(),
             index.points.len(),
-            describe(&c)
+            describe(&Counts::of(&all))
         );
+        for m in super::slurm::manifests(dir).map_err(other)? {
+            let of_it = m.tasks.iter().flatten().filter_map(|id| {
+                let k = index.points.iter().position(|p| &p.id == id)?;
+                Some(&all[k])
+            });
+            println!(
+                "submission {} ({} tasks): {}; its points: {}",
+                m.submission,
+                m.tasks.len(),
+                queue_state(&m),
+                describe(&Counts::of(of_it))
+            );
+        }
         Ok(EXIT_OK)
     })())
+}
+
+/// What the cluster says of a submission's array: its tasks' states, counted.
+fn queue_state(m: &super::slurm::Manifest) -> String {
+    let Some(job) = &m.job_id else {
+        return "not submitted (dry run)".into();
+    };
+    match super::slurm::queued_tasks(job) {
+        Ok(t) if t.is_empty() => format!("job {job}: no task queued or running"),
+        Ok(t) => {
+            let mut states: Vec<(String, usize)> = vec![];
+            for (_, st) in &t {
+                match states.iter_mut().find(|(s, _)| s == st) {
+                    Some((_, n)) => *n += 1,
+                    None => states.push((st.clone(), 1)),
+                }
+            }
+            let list: Vec<String> = states
+                .iter()
+                .map(|(s, n)| format!("{n} {}", s.to_lowercase()))
+                .collect();
+            format!("job {job}: {}", list.join(", "))
+        }
+        Err(e) => format!("job {job}: the cluster does not answer ({e})"),
+    }
 }
 
 /// `rodnet sweep --collect DIR`.

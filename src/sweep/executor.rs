@@ -42,13 +42,18 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// `jobs` points at once (default: the cores), each with cores / jobs threads (at least 1).
-    pub fn new(jobs: Option<usize>, quiet: bool) -> Result<Settings, String> {
+    /// `jobs` points at once (default: the cores), each with `threads` threads (default
+    /// cores / jobs, at least 1).
+    pub fn new(
+        jobs: Option<usize>,
+        threads: Option<usize>,
+        quiet: bool,
+    ) -> Result<Settings, String> {
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let jobs = jobs.unwrap_or(cores).max(1);
         Ok(Settings {
             jobs,
-            threads: (cores / jobs).max(1),
+            threads: threads.unwrap_or(cores / jobs).max(1),
             quiet,
             exe: std::env::current_exe().map_err(|e| format!("the rodnet executable: {e}"))?,
         })

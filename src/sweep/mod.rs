@@ -3,7 +3,8 @@
 //! ([`point`]) in DIR/points/<id>/; runs are resumable from what is on disk
 //! ([`status`], [`index`]); the local executor runs points in parallel as
 //! child processes ([`executor`]); the results are collected into one table
-//! ([`collect`]) and drawn ([`plot`]). `rodnet sweep` is [`command`].
+//! ([`collect`]) and drawn ([`plot`]); or the points run as Slurm job arrays
+//! ([`slurm`]). `rodnet sweep` is [`command`].
 
 pub mod collect;
 #[cfg(feature = "cli")]
@@ -16,6 +17,8 @@ pub mod path;
 #[cfg(feature = "cli")]
 pub mod plot;
 pub mod point;
+#[cfg(feature = "cli")]
+pub mod slurm;
 pub mod status;
 
 pub use definition::{load, parse, Sweep, SweepError};
