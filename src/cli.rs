@@ -86,7 +86,7 @@ pub enum Command {
     Schema,
     /// Parameter studies: run a sweep into DIR (resumable: a rerun runs only what is not
     /// finished), or look at one: --status, --collect, --plot; --run-point runs given points.
-    Sweep(SweepArgs),
+    Sweep(Box<SweepArgs>),
     /// Rebuild DIR/results.json of a killed run from DIR/steps.jsonl (every step it
     /// finished); a finished run is left as it is.
     Recover {
@@ -579,7 +579,7 @@ pub fn main_with(cli: Cli) -> i32 {
             }
         }
         Command::Bench { out, quick } => crate::report::bench(&out, quick),
-        Command::Sweep(a) => sweep_command(a),
+        Command::Sweep(a) => sweep_command(*a),
         Command::Recover { dir } => match crate::results::recover(&dir) {
             Ok(r) if r.finished => {
                 eprintln!(
