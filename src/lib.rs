@@ -10,7 +10,8 @@
 //! - [`continuation`]: load stepping with predictors, step halving, saddle policy.
 //! - [`response`]: reactions, forces, strains of converged states; [`mode_shape`]: which way a
 //!   critical mode of an assembly buckles.
-//! - [`analytic`]: closed forms used by tests and the report.
+//! - [`analytic`]: closed forms used by tests and the report; [`edge_layers`]: how far from
+//!   its ends an assembly departs from the cylindrical state.
 //! - [`scene`]: the scene JSON format, validation, and building a structure from it.
 //! - [`results`]: the results.json record, the step log and recovery.
 //! - [`sweep`]: parameter studies: points of a base scene, resumable, run in parallel, collected.
@@ -31,6 +32,7 @@ pub mod cli;
 pub mod continuation;
 pub mod control;
 pub mod driver;
+pub mod edge_layers;
 pub mod energy;
 pub mod evaluation;
 pub mod exit;
