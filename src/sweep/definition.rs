@@ -12,7 +12,11 @@
 //! significant digits (count = 1 gives `from`); integers when `from` and `to` are
 //! integers and the value is whole. `product` makes every combination, the first
 //! path varying slowest (nested loops in the order written); `zip` takes the i-th
-//! value of every path, which must all have as many values.
+//! value of every path, which must all have as many values. A key of several paths
+//! joined by commas (`"assembly.height,continuation.to_height"`) varies them together:
+//! each of its values is a list of one value per path. `vary` may also be a list of
+//! such blocks: the points of each block, one after the other (a study that is not
+//! one product).
 
 use super::path::{self, Placed};
 use super::point::Point;
@@ -35,8 +39,8 @@ pub enum Combine {
 /// A sweep read and expanded: its points, in the order of the definition.
 #[derive(Clone, Debug)]
 pub struct Sweep {
-    /// The varied paths and their values, in the order written.
-    pub vary: Vec<(String, Vec<Value>)>,
+    /// Every varied path, in the order first written.
+    pub paths: Vec<String>,
     /// How they combine.
     pub combine: Combine,
     /// The points, every one a valid scene.
@@ -62,9 +66,20 @@ pub struct SweepError {
 #[serde(deny_unknown_fields)]
 struct SweepFile {
     base: Value,
-    vary: Ordered,
+    vary: VaryDef,
     #[serde(default)]
     combine: Combine,
+}
+
+/// `vary`: one block of paths, or a list of blocks whose points are concatenated.
+#[derive(Deserialize)]
+#[serde(
+    untagged,
+    expecting = "an object from paths to values, or a list of such objects"
+)]
+enum VaryDef {
+    One(Ordered),
+    Blocks(Vec<Ordered>),
 }
 
 /// A JSON object's entries in the order written (serde_json's map sorts its keys).
@@ -158,40 +173,91 @@ pub fn parse(bytes: &[u8], dir: &Path, file: &str) -> Result<Sweep, SweepError> 
             ))
         }
     };
-    if def.vary.0.is_empty() {
+    let blocks = match def.vary {
+        VaryDef::One(b) => vec![b],
+        VaryDef::Blocks(b) => b,
+    };
+    if blocks.is_empty() || blocks.iter().any(|b| b.0.is_empty()) {
         return Err(fail("vary: nothing to vary".into()));
     }
-    let mut vary = vec![];
-    for (p, spec) in def.vary.0 {
-        path::segments(&p).map_err(|m| fail(format!("vary.{p}: {m}")))?;
-        let values = values(&spec).map_err(|m| fail(format!("vary.{p}: {m}")))?;
-        vary.push((p, values));
-    }
-    let combos = combinations(&vary, def.combine).map_err(fail)?;
-    let mut points: Vec<Point> = Vec::with_capacity(combos.len());
-    for (k, combo) in combos.into_iter().enumerate() {
-        let values: Vec<(String, Value)> = vary
-            .iter()
-            .zip(combo)
-            .map(|((p, v), i)| (p.clone(), v[i].clone()))
-            .collect();
-        let point = make_point(&base, values, k, &base_dir).map_err(fail)?;
-        if let Some(j) = points.iter().position(|q| q.id == point.id) {
-            return Err(fail(format!(
-                "points {} and {} are the same scene ({})",
-                j + 1,
-                k + 1,
-                label(&point.values)
-            )));
+    let mut paths: Vec<String> = vec![];
+    let mut points: Vec<Point> = vec![];
+    for (bk, block) in blocks.into_iter().enumerate() {
+        let at = |key: &str| {
+            if bk == 0 {
+                format!("vary.{key}")
+            } else {
+                format!("vary.{bk}.{key}")
+            }
+        };
+        let mut vary = vec![];
+        for (key, spec) in block.0 {
+            let keys: Vec<String> = key.split(',').map(|k| k.trim().to_string()).collect();
+            for k in &keys {
+                path::segments(k).map_err(|m| fail(format!("{}: {m}", at(&key))))?;
+                if !paths.contains(k) {
+                    paths.push(k.clone());
+                }
+            }
+            let vals = values(&spec).map_err(|m| fail(format!("{}: {m}", at(&key))))?;
+            if keys.len() > 1 {
+                if let Some(bad) = vals
+                    .iter()
+                    .find(|v| v.as_array().is_none_or(|a| a.len() != keys.len()))
+                {
+                    return Err(fail(format!(
+                        "{}: each value of {} paths is a list of {} values, got {bad}",
+                        at(&key),
+                        keys.len(),
+                        keys.len()
+                    )));
+                }
+            }
+            vary.push((keys, vals));
         }
-        points.push(point);
+        let combos = combinations(&vary, def.combine).map_err(fail)?;
+        for combo in combos {
+            let mut values: Vec<(String, Value)> = vec![];
+            for ((keys, v), i) in vary.iter().zip(combo) {
+                match keys.as_slice() {
+                    [one] => values.push((one.clone(), v[i].clone())),
+                    many => {
+                        for (k, x) in many.iter().zip(v[i].as_array().into_iter().flatten()) {
+                            values.push((k.clone(), x.clone()));
+                        }
+                    }
+                }
+            }
+            push_point(&base, values, &base_dir, &mut points).map_err(fail)?;
+        }
     }
     Ok(Sweep {
-        vary,
+        paths,
         combine: def.combine,
         points,
         base_dir,
     })
+}
+
+/// Make the next point and add it, unless it repeats one.
+fn push_point(
+    base: &Value,
+    values: Vec<(String, Value)>,
+    base_dir: &Path,
+    points: &mut Vec<Point>,
+) -> Result<(), String> {
+    let k = points.len();
+    let point = make_point(base, values, k, base_dir)?;
+    if let Some(j) = points.iter().position(|q| q.id == point.id) {
+        return Err(format!(
+            "points {} and {} are the same scene ({})",
+            j + 1,
+            k + 1,
+            label(&point.values)
+        ));
+    }
+    points.push(point);
+    Ok(())
 }
 
 /// The values of one path: a non-empty list, or a range.
@@ -246,8 +312,8 @@ pub fn range_value(x: f64, integers: bool) -> Value {
 }
 
 /// The index of each path's value at every point.
-fn combinations(
-    vary: &[(String, Vec<Value>)],
+fn combinations<K: std::fmt::Debug>(
+    vary: &[(K, Vec<Value>)],
     combine: Combine,
 ) -> Result<Vec<Vec<usize>>, String> {
     match combine {
@@ -255,7 +321,7 @@ fn combinations(
             let n = vary[0].1.len();
             if let Some((p, v)) = vary.iter().find(|(_, v)| v.len() != n) {
                 return Err(format!(
-                    "combine zip: `{}` has {n} values, `{p}` has {}",
+                    "combine zip: {:?} has {n} values, {p:?} has {}",
                     vary[0].0,
                     v.len()
                 ));
@@ -372,6 +438,38 @@ mod tests {
         assert!(values(&json!([])).unwrap_err().contains("empty list"));
         assert!(values(&json!({"from": 0, "to": 1})).is_err());
         assert!(values(&json!(3)).is_err());
+    }
+
+    #[test]
+    fn blocks_concatenate_and_joined_paths_vary_together() {
+        let text = r#"{"base": {"rods": [{"name": "A", "shape": {"straight": {"from": [0, 0, 0], "to": [1, 0, 0]}}}],
+            "supports": [{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}],
+            "loads": [{"rod": "A", "end": "end", "force": [0, -1.0, 0]}],
+            "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
+            "mesh": {"edges": 8}, "continuation": {"steps": 2}},
+          "vary": [{"mesh.edges": [8, 16]},
+                   {"model.B3,mesh.edges": [[0.5, 8], [0.6, 12]]}]}"#;
+        let s = parse(text.as_bytes(), Path::new("."), "sweep.json").unwrap();
+        assert_eq!(s.paths, vec!["mesh.edges", "model.B3"]);
+        assert_eq!(s.points.len(), 4);
+        assert_eq!(
+            s.points[3].values,
+            vec![
+                ("model.B3".to_string(), json!(0.6)),
+                ("mesh.edges".to_string(), json!(12))
+            ]
+        );
+        // the index fills a path a block does not vary from the point's scene
+        let index = super::super::index::Index::of(&s);
+        assert_eq!(index.points[0].values, vec![json!(8), json!(0.77)]);
+        assert_eq!(index.points[2].values, vec![json!(8), json!(0.5)]);
+        let bad = text.replace("[0.6, 12]", "[0.6]");
+        let e = parse(bad.as_bytes(), Path::new("."), "sweep.json").unwrap_err();
+        assert!(
+            e.message.contains("vary.1.model.B3,mesh.edges"),
+            "{}",
+            e.message
+        );
     }
 
     #[test]

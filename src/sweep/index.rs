@@ -32,13 +32,23 @@ impl Index {
     /// The index of an expanded sweep.
     pub fn of(sweep: &Sweep) -> Index {
         Index {
-            paths: sweep.vary.iter().map(|(p, _)| p.clone()).collect(),
+            paths: sweep.paths.clone(),
+            // a path its block does not vary has the point's scene's value there
             points: sweep
                 .points
                 .iter()
                 .map(|p| IndexPoint {
                     id: p.id.clone(),
-                    values: p.values.iter().map(|(_, v)| v.clone()).collect(),
+                    values: sweep
+                        .paths
+                        .iter()
+                        .map(|path| match p.values.iter().find(|(q, _)| q == path) {
+                            Some((_, v)) => v.clone(),
+                            None => super::path::get(&p.scene, path)
+                                .cloned()
+                                .unwrap_or(Value::Null),
+                        })
+                        .collect(),
                 })
                 .collect(),
         }
