@@ -87,6 +87,15 @@ pub enum Command {
     /// Parameter studies: run a sweep into DIR (resumable: a rerun runs only what is not
     /// finished), or look at one: --status, --collect, --plot; --run-point runs given points.
     Sweep(Box<SweepArgs>),
+    /// The edge-layer study's section (EDGE_LAYERS.md and its figures) from a sweep's
+    /// directory, e.g. of scenes/studies/edge-layers.json run locally or on Slurm.
+    EdgeLayers {
+        /// The sweep's output directory.
+        dir: PathBuf,
+        /// Where to write EDGE_LAYERS.md and the figures (default: DIR).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Rebuild DIR/results.json of a killed run from DIR/steps.jsonl (every step it
     /// finished); a finished run is left as it is.
     Recover {
@@ -580,6 +589,27 @@ pub fn main_with(cli: Cli) -> i32 {
         }
         Command::Bench { out, quick } => crate::report::bench(&out, quick),
         Command::Sweep(a) => sweep_command(*a),
+        Command::EdgeLayers { dir, out } => {
+            let out = out.unwrap_or_else(|| dir.clone());
+            let written = std::fs::create_dir_all(&out)
+                .map_err(|e| format!("{}: {e}", out.display()))
+                .and_then(|_| crate::report::edge_layers::section(&dir, &out))
+                .and_then(|md| {
+                    let p = out.join("EDGE_LAYERS.md");
+                    std::fs::write(&p, md).map_err(|e| format!("{}: {e}", p.display()))?;
+                    Ok(p)
+                });
+            match written {
+                Ok(p) => {
+                    eprintln!("wrote {}", p.display());
+                    EXIT_OK
+                }
+                Err(e) => {
+                    eprintln!("edge-layers: {e}");
+                    EXIT_OTHER
+                }
+            }
+        }
         Command::Recover { dir } => match crate::results::recover(&dir) {
             Ok(r) if r.finished => {
                 eprintln!(

@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod diagram;
+pub mod edge_layers;
 pub mod figures;
 pub mod plot;
 pub mod stability;
@@ -255,6 +256,55 @@ pub fn reproduce(out: &Path, quick_mode: bool) -> i32 {
                 code = EXIT_INCOMPLETE;
             }
         }
+    }
+    // the edge-layer study (issue "The paper's open question"): a sweep, resumed in
+    // out/edge-layers-study when it is there
+    let study = scene_dir().join("studies").join(if quick_mode {
+        edge_layers::QUICK_STUDY
+    } else {
+        edge_layers::STUDY
+    });
+    let study_dir = out.join("edge-layers-study");
+    let t_study = std::time::Instant::now();
+    let swept = crate::sweep::command::sweep(
+        &study,
+        &study_dir,
+        &crate::sweep::command::Selection::default(),
+        &crate::sweep::command::Run {
+            quiet: true,
+            ..Default::default()
+        },
+    );
+    match edge_layers::section(&study_dir, out) {
+        Ok(text) => {
+            md.push_str(
+                "# Edge layers
+
+",
+            );
+            let _ = writeln!(
+                md,
+                "The sweep `{}` (`rodnet sweep {} --out {}`; {:.0} s here, reusing the points already in that directory).\n",
+                study.display(),
+                study.display(),
+                study_dir.display(),
+                t_study.elapsed().as_secs_f64()
+            );
+            md.push_str(&text);
+        }
+        Err(e) => {
+            eprintln!("edge layers: {e}");
+            let _ = writeln!(
+                md,
+                "# Edge layers
+
+Not run: {e}
+"
+            );
+        }
+    }
+    if swept != EXIT_OK && code == EXIT_OK {
+        code = EXIT_INCOMPLETE;
     }
     let total = t0.elapsed().as_secs_f64();
     let _ = writeln!(
