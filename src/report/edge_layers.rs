@@ -167,14 +167,14 @@ pub fn pair(all: &[Measured]) -> Vec<Paired> {
     out
 }
 
-fn find<'a>(
-    p: &'a [Paired],
+fn find(
+    p: &[Paired],
     case: u32,
     load: Load,
     h0: f64,
     n: f64,
     k3: f64,
-) -> Option<&'a Paired> {
+) -> Option<&Paired> {
     p.iter().find(|q| {
         q.fine.case == case
             && q.fine.load == load
