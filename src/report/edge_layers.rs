@@ -167,14 +167,7 @@ pub fn pair(all: &[Measured]) -> Vec<Paired> {
     out
 }
 
-fn find(
-    p: &[Paired],
-    case: u32,
-    load: Load,
-    h0: f64,
-    n: f64,
-    k3: f64,
-) -> Option<&Paired> {
+fn find(p: &[Paired], case: u32, load: Load, h0: f64, n: f64, k3: f64) -> Option<&Paired> {
     p.iter().find(|q| {
         q.fine.case == case
             && q.fine.load == load
@@ -190,6 +183,21 @@ fn fmt_l(p: &Paired) -> String {
     } else {
         "no bulk".into()
     }
+}
+
+/// The least-squares slope of y against x (None with fewer than two distinct x).
+fn slope(pts: &[(f64, f64)]) -> Option<f64> {
+    let n = pts.len() as f64;
+    if pts.len() < 2 {
+        return None;
+    }
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
 }
 
 /// The reference K3 of the study.
@@ -314,6 +322,28 @@ pub fn section(dir: &Path, out: &Path) -> Result<String, String> {
             );
         }
     }
+    // the mid-height deviation against n: a power law fitted at the reference h0 and K3
+    for load in [Load::Compression, Load::Extension] {
+        for c in [1, 2, 4] {
+            let of: Vec<&Paired> = ns
+                .iter()
+                .filter_map(|&n| find(&paired, c, load, H0, n, K3))
+                .collect();
+            let pts: Vec<(f64, f64)> = of
+                .iter()
+                .map(|p| (p.fine.n.ln(), p.middle().ln()))
+                .collect();
+            if let (Some(slope), Some(first), Some(last)) = (slope(&pts), of.first(), of.last()) {
+                let _ = writeln!(
+                    md,
+                    "- {load:?}, Case {c} (h0 = {H0} L): the envelope at mid-height falls like n^{slope:.2} over n = {}..{} ({} stable points).",
+                    first.fine.n,
+                    last.fine.n,
+                    pts.len()
+                );
+            }
+        }
+    }
     // K3 dependence
     for &n in &ns {
         let row: Vec<String> = [0.5, K3, 1.3]
@@ -332,6 +362,29 @@ pub fn section(dir: &Path, out: &Path) -> Result<String, String> {
         }
     }
     md.push('\n');
+    // l/H against h0 and n, compression, each case
+    for c in [1, 2, 4] {
+        let _ = writeln!(
+            md,
+            "### Compression to eps = -0.5, Case {c}, K3 = {K3}: l/H by h0/L (rows) and n (columns)\n\n| h0/L | {} |\n|---|{}",
+            ns.iter().map(|n| format!("n = {n}")).collect::<Vec<_>>().join(" | "),
+            "---|".repeat(ns.len())
+        );
+        for &h0 in &h0s {
+            let cells: Vec<String> = ns
+                .iter()
+                .map(|&n| match find(&paired, c, Load::Compression, h0, n, K3) {
+                    Some(p) if p.fine.layer.bulk => {
+                        format!("{:.3} ± {:.3}", p.length(), p.length_error)
+                    }
+                    Some(p) => format!("no bulk ({:.1}%)", 100.0 * p.middle()),
+                    None => "unstable".into(),
+                })
+                .collect();
+            let _ = writeln!(md, "| {h0} | {} |", cells.join(" | "));
+        }
+        md.push('\n');
+    }
     // figures
     let colour = |k: usize| [BLUE_C, ORANGE, GREEN_C, RED_C][k % 4];
     let mut panels = vec![];
