@@ -478,6 +478,17 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
         "Total time of this benchmark run: {:.1} s.",
         t_all.elapsed().as_secs_f64()
     );
+    // a section measured by hand (whole studies, too long for this run) is kept as it was
+    if let Some(kept) = std::fs::read_to_string(out)
+        .ok()
+        .and_then(|old| old.find(HAND_MEASURED).map(|i| old[i..].to_string()))
+    {
+        md.push('\n');
+        md.push_str(&kept);
+    }
     std::fs::write(out, &md).map_err(|e| format!("{}: {e}", out.display()))?;
     Ok(md)
 }
+
+/// The heading of BENCHMARKS.md's last section, measured by hand and kept by `rodnet bench`.
+const HAND_MEASURED: &str = "## Studies (measured by hand";

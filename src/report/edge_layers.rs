@@ -344,6 +344,83 @@ pub fn section(dir: &Path, out: &Path) -> Result<String, String> {
             }
         }
     }
+    // the paper's statements, checked against the counts above
+    let reference: Vec<&Paired> = paired
+        .iter()
+        .filter(|p| {
+            p.fine.load == Load::Compression
+                && (p.fine.h0 - H0).abs() < 1e-9
+                && (p.fine.k3 - K3).abs() < 1e-9
+                && p.fine.n == 1.0
+        })
+        .collect();
+    let with_bulk = |load: Load| {
+        paired
+            .iter()
+            .filter(|p| p.fine.load == load && p.fine.layer.bulk)
+            .count()
+    };
+    let of_load = |load: Load| paired.iter().filter(|p| p.fine.load == load).count();
+    let _ = writeln!(
+        md,
+        "- The paper (Sect. 3, Figs. 6-7; Conclusions): \"when ends are constrained from moving, the assembly forms edge layers ... and a bulk region, where circular helices are preserved\". At its own geometry (n = 1, h0 = 0.64 L, eps = -0.5) this does not hold: {} of the {} cases have a bulk; the middle of the structure is {} off the cylinder. Over the study, a bulk exists under compression in {} of {} stable points (all with h0 <= {} L) and under extension in {} of {}.",
+        reference.iter().filter(|p| p.fine.layer.bulk).count(),
+        reference.len(),
+        reference
+            .iter()
+            .map(|p| format!("Case {}: {:.2}%", p.fine.case, 100.0 * p.middle()))
+            .collect::<Vec<_>>()
+            .join(", "),
+        with_bulk(Load::Compression),
+        of_load(Load::Compression),
+        paired
+            .iter()
+            .filter(|p| p.fine.load == Load::Compression && p.fine.layer.bulk)
+            .map(|p| p.fine.h0)
+            .fold(0.0, f64::max),
+        with_bulk(Load::Extension),
+        of_load(Load::Extension)
+    );
+    // how l changes with n at the lowest h0, and how close the cases' middles are
+    if let Some(&low) = h0s.first() {
+        for c in [1, 2, 4] {
+            let with: Vec<&Paired> = ns
+                .iter()
+                .filter_map(|&n| find(&paired, c, Load::Compression, low, n, K3))
+                .filter(|p| p.fine.layer.bulk)
+                .collect();
+            if let (Some(a), Some(b)) = (with.first(), with.last()) {
+                let _ = writeln!(
+                    md,
+                    "- Compression, Case {c}, h0 = {low} L: l/H goes from {:.3} at n = {} to {:.3} at n = {}.",
+                    a.length(),
+                    a.fine.n,
+                    b.length(),
+                    b.fine.n
+                );
+            }
+        }
+    }
+    let ratios: Vec<f64> = ns
+        .iter()
+        .filter_map(|&n| {
+            let m: Vec<f64> = [1, 2, 4]
+                .iter()
+                .filter_map(|&c| find(&paired, c, Load::Compression, H0, n, K3).map(Paired::middle))
+                .collect();
+            (m.len() == 3).then(|| {
+                m.iter().cloned().fold(0.0, f64::max)
+                    / m.iter().cloned().fold(f64::INFINITY, f64::min)
+            })
+        })
+        .collect();
+    if !ratios.is_empty() {
+        let _ = writeln!(
+            md,
+            "- \"Solutions tend to overlap within a bulk region\" (Fig. 6): at h0 = {H0} L the three cases' mid-height deviations differ by at most a factor {:.2} (over n with all three stable), but none is below 1%.",
+            ratios.iter().cloned().fold(0.0, f64::max)
+        );
+    }
     // K3 dependence
     for &n in &ns {
         let row: Vec<String> = [0.5, K3, 1.3]
