@@ -48,3 +48,15 @@ fn case2_n3_low_has_a_bulk_behind_an_edge_layer_of_a_tenth_of_the_height() {
         l(&b)
     );
 }
+
+/// Cases 2 and 4 at n = 1, h0 = 0.64 L: no bulk either; the middle is 5.18% and 4.50%
+/// off (the report's and README's numbers, m = 16).
+#[test]
+fn cases_2_and_4_at_n1_have_no_bulk_either() {
+    for (case, mid) in [(2, 0.0518), (4, 0.0450)] {
+        let m = solve(case, 1.0, 0.64, 16);
+        assert!(m.stable && !m.layer.bulk, "Case {case}");
+        let got = m.layer.envelope.last().unwrap().1;
+        assert!((got - mid).abs() < 5e-5, "Case {case}: {got}");
+    }
+}

@@ -44,8 +44,14 @@ fn quick_report_has_every_figure() {
         (12, (900, 850)),
     ];
     // the edge-layer study (its quick form): the section, its numbers and figures
-    assert!(md.contains("# Edge layers"), "REPORT.md misses the edge layers");
-    assert!(md.contains("Case 1: 5.69%"), "the n = 1 mid-height deviation");
+    assert!(
+        md.contains("# Edge layers"),
+        "REPORT.md misses the edge layers"
+    );
+    assert!(
+        md.contains("Case 1: 5.69%"),
+        "the n = 1 mid-height deviation"
+    );
     for stem in ["edge-layers-length", "edge-layers-profiles"] {
         let (_, _, var) = decode(&out.join(format!("{stem}.png")));
         assert!(var > 50.0, "{stem}.png looks blank");
