@@ -9,19 +9,13 @@
 //! `.ci/run` does both). Without the variable they skip and say so on stderr; with
 //! it and no cluster answering they fail.
 
+mod common;
+use common::sweeps::*;
 use serde_json::Value;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
-
-const BASE: &str = r#"{"name": "elastica",
- "rods": [{"name": "A", "shape": {"straight": {"from": [0, 0, 0], "to": [1, 0, 0]}}}],
- "supports": [
-   {"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
-   {"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.3, 0, 0]}],
- "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
- "mesh": {"edges": 16}, "continuation": {"steps": 5}}"#;
 
 /// 6 moves x 2 meshes x `k3` values of B3.
 fn sweep_text(k3: &str) -> String {
@@ -51,25 +45,6 @@ fn cluster(test: &str) -> bool {
         String::from_utf8_lossy(&out.stderr)
     );
     true
-}
-
-fn rodnet(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn study(text: &str) -> (tempfile::TempDir, PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("base.json"), BASE).unwrap();
-    let file = dir.path().join("sweep.json");
-    std::fs::write(&file, text).unwrap();
-    (dir, file)
 }
 
 fn max_array_size() -> usize {
@@ -133,33 +108,6 @@ fn point_results(dir: &Path, id: &str) -> Option<Value> {
     Some(v)
 }
 
-fn ids(dir: &Path) -> Vec<String> {
-    let v: Value = serde_json::from_slice(&std::fs::read(dir.join("index.json")).unwrap()).unwrap();
-    v["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["id"].as_str().unwrap().to_string())
-        .collect()
-}
-
-/// sweep.csv without its `seconds` column.
-fn table(dir: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
-    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let col = header.iter().position(|h| *h == "seconds").unwrap();
-    text.lines()
-        .map(|l| {
-            l.split(',')
-                .enumerate()
-                .filter(|(k, _)| *k != col)
-                .map(|(_, c)| c)
-                .collect::<Vec<_>>()
-                .join(",")
-        })
-        .collect()
-}
-
 fn local(file: &Path, dir: &Path) {
     let o = rodnet(&["sweep", s(file), "--out", s(dir), "--quiet"]);
     assert_eq!(o.status.code(), Some(0), "{o:?}");
@@ -208,7 +156,7 @@ fn the_same_sweep_locally_and_on_the_cluster_gives_the_same_results() {
         assert!(b.is_some(), "point {id} did not run on the cluster");
         assert!(a == b, "point {id} differs between here and the cluster");
     }
-    assert_eq!(table(&here), table(&there));
+    assert_eq!(table_without_times(&here), table_without_times(&there));
     let status =
         String::from_utf8_lossy(&rodnet(&["sweep", "--status", s(&there)]).stdout).to_string();
     assert!(status.contains("24 done"), "{status}");
@@ -278,7 +226,7 @@ fn a_cancelled_task_leaves_exactly_its_points_and_a_rerun_submits_only_those() {
         rodnet(&["sweep", "--collect", s(&there)]).status.code(),
         Some(0)
     );
-    assert_eq!(table(&here), table(&there));
+    assert_eq!(table_without_times(&here), table_without_times(&there));
     // nothing left: a third run submits nothing
     let o = submit(&file, &there, &[]);
     assert_eq!(o.status.code(), Some(0));

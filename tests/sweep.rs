@@ -3,86 +3,18 @@
 //! run; bad sweep files name the point and the path and run nothing; status,
 //! retry, stale results, subsets, collection and plots.
 
+mod common;
+use common::sweeps::*;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// A clamped-clamped elastica of 5 steps (about 5 ms a point).
-const BASE: &str = r#"{"name": "elastica",
- "rods": [{"name": "A", "shape": {"straight": {"from": [0, 0, 0], "to": [1, 0, 0]}}}],
- "supports": [
-   {"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"},
-   {"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped", "move": [-0.3, 0, 0]}],
- "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"},
- "mesh": {"edges": 16}, "continuation": {"steps": 5}}"#;
-
 /// 25 x 2 x 2 = 100 points.
 const HUNDRED: &str = r#"{"base": "base.json",
  "vary": {"supports.1.move.0": {"from": -0.05, "to": -0.3, "count": 25},
           "mesh.edges": [16, 32], "model.B3": [0.77, 1.0]}}"#;
-
-fn rodnet(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rodnet"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// A directory with base.json and the sweep file `text`; returns (dir, sweep file).
-fn study(text: &str) -> (tempfile::TempDir, PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("base.json"), BASE).unwrap();
-    let file = dir.path().join("sweep.json");
-    std::fs::write(&file, text).unwrap();
-    (dir, file)
-}
-
-fn results(dir: &Path, id: &str) -> Option<Value> {
-    let b = std::fs::read(dir.join("points").join(id).join("results.json")).ok()?;
-    serde_json::from_slice(&b).ok()
-}
-
-fn ids(dir: &Path) -> Vec<String> {
-    let v: Value = serde_json::from_slice(&std::fs::read(dir.join("index.json")).unwrap()).unwrap();
-    v["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["id"].as_str().unwrap().to_string())
-        .collect()
-}
-
-fn complete(dir: &Path) -> Vec<String> {
-    if !dir.join("index.json").exists() {
-        return vec![];
-    }
-    ids(dir)
-        .into_iter()
-        .filter(|id| results(dir, id).is_some_and(|r| r["status"] == "complete"))
-        .collect()
-}
-
-/// sweep.csv without its `seconds` column (the only one that differs between runs).
-fn table_without_times(dir: &Path) -> Vec<Vec<String>> {
-    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = header.iter().position(|h| *h == "seconds").unwrap();
-    std::iter::once(header.iter().map(|h| h.to_string()).collect())
-        .chain(lines.map(|l| {
-            l.split(',')
-                .enumerate()
-                .filter(|(k, _)| *k != col)
-                .map(|(_, c)| c.to_string())
-                .collect()
-        }))
-        .collect()
-}
 
 /// Processes whose command line mentions `needle` (the point runs of a directory).
 fn processes_mentioning(needle: &str) -> Vec<String> {

@@ -1,4 +1,5 @@
 #![allow(dead_code)]
+pub mod sweeps;
 use rodnet::results::Results;
 
 /// Parse a scene given as JSON text and solve it (no output files).
