@@ -65,9 +65,15 @@ install_packages() {
         chmod 755 /usr/sbin/policy-rc.d
         policy=1
     fi
-    local rc=0
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-        --no-install-recommends slurmctld slurmd slurm-client munge >/dev/null || rc=$?
+    local rc=0 attempt
+    # twice, a few seconds apart: a mirror's hiccup should not fail the run
+    for attempt in 1 2; do
+        rc=0
+        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+            --no-install-recommends slurmctld slurmd slurm-client munge >/dev/null || rc=$?
+        [ "$rc" -eq 0 ] && break
+        [ "$attempt" -eq 1 ] && sleep 5
+    done
     if [ -n "$policy" ]; then rm -f /usr/sbin/policy-rc.d; fi
     [ "$rc" -eq 0 ] || { echo "slurm-local: apt-get install failed ($rc)" >&2; exit "$rc"; }
     say "packages installed"
