@@ -21,22 +21,56 @@ pub struct InputError {
     pub io: bool,
 }
 
+/// Where a typed JSON read failed: at the JSON path of the bad field (with its line and
+/// column), or at `line L, column C` for a syntax error.
+pub fn located(e: serde_path_to_error::Error<serde_json::Error>) -> SceneError {
+    let inner = e.inner();
+    let path = e.path().to_string();
+    let loc = format!("line {}, column {}", inner.line(), inner.column());
+    let msg = inner.to_string();
+    // serde_json appends " at line L column C"; keep the message alone.
+    let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
+    if inner.is_syntax() || inner.is_eof() || path == "." {
+        SceneError::new(loc, msg)
+    } else {
+        SceneError::new(path, format!("{msg} ({loc})"))
+    }
+}
+
+/// Why a file's bytes were not taken: unreadable (`io`, exit 1), or over
+/// [`MAX_SCENE_BYTES`] (invalid input, exit 2).
+#[derive(Debug)]
+pub struct ReadFailure {
+    /// What went wrong, without the file's name.
+    pub message: String,
+    /// The file could not be read.
+    pub io: bool,
+}
+
+/// Read a file of at most [`MAX_SCENE_BYTES`].
+pub fn read_limited(path: &Path) -> Result<Vec<u8>, ReadFailure> {
+    let io = |e: std::io::Error| ReadFailure {
+        message: format!("cannot read: {e}"),
+        io: true,
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if meta.len() > MAX_SCENE_BYTES {
+        return Err(ReadFailure {
+            message: format!(
+                "file of {} bytes is over the limit of {} bytes (64 MiB)",
+                meta.len(),
+                MAX_SCENE_BYTES
+            ),
+            io: false,
+        });
+    }
+    std::fs::read(path).map_err(io)
+}
+
 /// Parse and check a scene from its bytes.
 pub fn parse(bytes: &[u8]) -> Result<Scene, SceneError> {
     let mut de = serde_json::Deserializer::from_slice(bytes);
-    let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let inner = e.inner();
-        let path = e.path().to_string();
-        let loc = format!("line {}, column {}", inner.line(), inner.column());
-        let msg = inner.to_string();
-        // serde_json appends " at line L column C"; keep the message alone.
-        let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
-        if inner.is_syntax() || inner.is_eof() || path == "." {
-            SceneError::new(loc, msg)
-        } else {
-            SceneError::new(path, format!("{msg} ({loc})"))
-        }
-    })?;
+    let scene: Scene = serde_path_to_error::deserialize(&mut de).map_err(located)?;
     de.end().map_err(|e| {
         SceneError::new(
             format!("line {}, column {}", e.line(), e.column()),
@@ -55,23 +89,11 @@ pub fn load(path: &Path) -> Result<Scene, InputError> {
         error,
         io: false,
     };
-    let io = |e: std::io::Error| InputError {
+    let bytes = read_limited(path).map_err(|r| InputError {
         file: file.clone(),
-        error: SceneError::new("", format!("cannot read: {e}")),
-        io: true,
-    };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if meta.len() > MAX_SCENE_BYTES {
-        return Err(fail(SceneError::new(
-            "",
-            format!(
-                "file of {} bytes is over the limit of {} bytes (64 MiB)",
-                meta.len(),
-                MAX_SCENE_BYTES
-            ),
-        )));
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
+        error: SceneError::new("", r.message),
+        io: r.io,
+    })?;
     let mut scene = parse(&bytes).map_err(fail)?;
     // a checkpoint's path is relative to the scene file
     if let (Some(f), Some(dir)) = (scene.continuation.start_from.as_mut(), path.parent()) {

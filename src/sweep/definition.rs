@@ -20,6 +20,7 @@
 
 use super::path::{self, Placed};
 use super::point::Point;
+use crate::scene::load::{located, read_limited};
 use serde::de::{MapAccess, Visitor};
 use serde::Deserialize;
 use serde_json::{Number, Value};
@@ -108,23 +109,12 @@ impl<'de> Deserialize<'de> for Ordered {
 /// Read a sweep file and expand it ([`parse`]).
 pub fn load(path: &Path) -> Result<Sweep, SweepError> {
     let file = path.display().to_string();
-    let bytes = read_limited(path).map_err(|message| SweepError {
+    let bytes = read_limited(path).map_err(|r| SweepError {
         file: file.clone(),
-        message,
-        io: true,
+        message: r.message,
+        io: r.io,
     })?;
     parse(&bytes, path.parent().unwrap_or(Path::new(".")), &file)
-}
-
-fn read_limited(path: &Path) -> Result<Vec<u8>, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
-    if meta.len() > crate::scene::load::MAX_SCENE_BYTES {
-        return Err(format!(
-            "file of {} bytes is over the limit of 64 MiB",
-            meta.len()
-        ));
-    }
-    std::fs::read(path).map_err(|e| format!("cannot read: {e}"))
 }
 
 /// Parse a sweep file's bytes (`dir`: the directory a base file name is relative to,
@@ -137,24 +127,15 @@ pub fn parse(bytes: &[u8], dir: &Path, file: &str) -> Result<Sweep, SweepError> 
         io: false,
     };
     let mut de = serde_json::Deserializer::from_slice(bytes);
-    let def: SweepFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let inner = e.inner();
-        let msg = inner.to_string();
-        let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
-        let loc = format!("line {}, column {}", inner.line(), inner.column());
-        if inner.is_syntax() || inner.is_eof() || e.path().to_string() == "." {
-            fail(format!("{loc}: {msg}"))
-        } else {
-            fail(format!("{}: {msg} ({loc})", e.path()))
-        }
-    })?;
+    let def: SweepFile =
+        serde_path_to_error::deserialize(&mut de).map_err(|e| fail(located(e).to_string()))?;
     let (base, base_dir) = match def.base {
         Value::String(name) => {
             let p = dir.join(&name);
-            let bytes = read_limited(&p).map_err(|m| SweepError {
+            let bytes = read_limited(&p).map_err(|r| SweepError {
                 file: file.to_string(),
-                message: format!("base: {}: {m}", p.display()),
-                io: true,
+                message: format!("base: {}: {}", p.display(), r.message),
+                io: r.io,
             })?;
             let v: Value = serde_json::from_slice(&bytes).map_err(|e| {
                 fail(format!(
