@@ -101,24 +101,32 @@ pub fn measure(samples: &[(f64, f64)], height: f64, window: f64) -> EdgeLayer {
         .map(|&(d, v)| (d, v.ln()))
         .collect();
     let decay_length = (fit.len() >= 3)
-        .then(|| {
-            let n = fit.len() as f64;
-            let (mx, my) = (
-                fit.iter().map(|p| p.0).sum::<f64>() / n,
-                fit.iter().map(|p| p.1).sum::<f64>() / n,
-            );
-            let sxy: f64 = fit.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-            let sxx: f64 = fit.iter().map(|p| (p.0 - mx).powi(2)).sum();
-            let slope = sxy / sxx;
-            (sxx > 0.0 && slope < 0.0).then_some(-1.0 / slope)
-        })
-        .flatten();
+        .then(|| slope(&fit))
+        .flatten()
+        .filter(|&s| s < 0.0)
+        .map(|s| -1.0 / s);
     EdgeLayer {
         length,
         bulk,
         decay_length,
         envelope: env,
     }
+}
+
+/// The least-squares slope of y against x over the points (x, y); None with fewer
+/// than two distinct x.
+pub fn slope(pts: &[(f64, f64)]) -> Option<f64> {
+    if pts.len() < 2 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
 }
 
 #[cfg(test)]

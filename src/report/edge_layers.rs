@@ -185,19 +185,12 @@ fn fmt_l(p: &Paired) -> String {
     }
 }
 
-/// The least-squares slope of y against x (None with fewer than two distinct x).
-fn slope(pts: &[(f64, f64)]) -> Option<f64> {
-    let n = pts.len() as f64;
-    if pts.len() < 2 {
-        return None;
-    }
-    let (mx, my) = (
-        pts.iter().map(|p| p.0).sum::<f64>() / n,
-        pts.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    (sxx > 0.0).then(|| sxy / sxx)
+/// The distinct values, in increasing order.
+fn distinct(values: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = values.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
 }
 
 /// The reference K3 of the study.
@@ -223,22 +216,13 @@ pub fn section(dir: &Path, out: &Path) -> Result<String, String> {
         unstable.len(),
         all.len()
     );
-    let ns: Vec<f64> = {
-        let mut v: Vec<f64> = paired.iter().map(|p| p.fine.n).collect();
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
-    };
-    let h0s: Vec<f64> = {
-        let mut v: Vec<f64> = paired
+    let ns = distinct(paired.iter().map(|p| p.fine.n));
+    let h0s = distinct(
+        paired
             .iter()
             .filter(|p| (p.fine.k3 - K3).abs() < 1e-9)
-            .map(|p| p.fine.h0)
-            .collect();
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
-    };
+            .map(|p| p.fine.h0),
+    );
     // tables: l/H against n for each case and load at the reference h0 and K3
     for load in [Load::Compression, Load::Extension] {
         let _ = writeln!(
@@ -333,7 +317,9 @@ pub fn section(dir: &Path, out: &Path) -> Result<String, String> {
                 .iter()
                 .map(|p| (p.fine.n.ln(), p.middle().ln()))
                 .collect();
-            if let (Some(slope), Some(first), Some(last)) = (slope(&pts), of.first(), of.last()) {
+            if let (Some(slope), Some(first), Some(last)) =
+                (edge_layers::slope(&pts), of.first(), of.last())
+            {
                 let _ = writeln!(
                     md,
                     "- {load:?}, Case {c} (h0 = {H0} L): the envelope at mid-height falls like n^{slope:.2} over n = {}..{} ({} stable points).",

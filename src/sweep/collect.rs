@@ -17,7 +17,7 @@
 use super::index::Index;
 use super::point::canonical;
 use super::status::{self, State, StepSummary};
-use serde_json::{Map, Value};
+use serde_json::Value;
 use std::path::Path;
 
 /// The columns after the varied paths.
@@ -235,9 +235,4 @@ pub struct Collected {
     pub rows: Vec<Row>,
     /// The points' counts by status.
     pub counts: status::Counts,
-}
-
-/// A row as a JSON object (for callers that look columns up by name).
-pub fn object(row: &Row) -> Map<String, Value> {
-    row.iter().cloned().collect()
 }

@@ -210,11 +210,10 @@ pub fn refuse_if_busy(dir: &Path) -> Result<(), String> {
 }
 
 /// Write and (unless a dry run) submit the arrays that run `ids`; returns the manifests
-/// written. `dir` must be absolute (the nodes run the script from elsewhere).
+/// written. `dir` must be absolute (the nodes run the script from elsewhere). The caller
+/// refuses first, before it writes anything to DIR, while an earlier array is busy
+/// ([`refuse_if_busy`]).
 pub fn submit(dir: &Path, ids: &[String], opts: &SlurmOptions) -> Result<Vec<Manifest>, String> {
-    if !opts.dry_run {
-        refuse_if_busy(dir)?;
-    }
     let max_array = match max_array_size() {
         Ok(m) => m,
         Err(_) if opts.dry_run => 1001,
