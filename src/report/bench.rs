@@ -115,23 +115,17 @@ fn cantilever_section(reps: usize) -> Result<String, String> {
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let scene = dir.join("cantilever.json");
     std::fs::write(&scene, &text).map_err(|e| e.to_string())?;
-    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-    let mut times = vec![];
-    for _ in 0..reps {
-        let t = Instant::now();
-        let status = std::process::Command::new(&exe)
-            .arg("run")
-            .arg(&scene)
-            .arg("--out")
-            .arg(dir.join("out"))
-            .arg("--quiet")
-            .status()
-            .map_err(|e| e.to_string())?;
-        times.push(t.elapsed().as_secs_f64());
-        if !status.success() {
-            return Err(format!("rodnet run on the cantilever: {status}"));
-        }
-    }
+    let out = dir.join("out");
+    let args = [
+        "run".as_ref(),
+        scene.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+    ];
+    let times = (0..reps)
+        .map(|_| process_time(&args))
+        .collect::<Result<Vec<_>, _>>()?;
     let _ = std::fs::remove_dir_all(&dir);
     let _ = writeln!(
         md,
@@ -141,7 +135,8 @@ fn cantilever_section(reps: usize) -> Result<String, String> {
     Ok(md)
 }
 
-/// Median wall time of `reps` runs of the `rodnet` executable with `args`.
+/// The wall time of one run of this `rodnet` executable with `args` (an error unless it
+/// exits 0).
 fn process_time(args: &[&std::ffi::OsStr]) -> Result<f64, String> {
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let t = Instant::now();
@@ -151,7 +146,7 @@ fn process_time(args: &[&std::ffi::OsStr]) -> Result<f64, String> {
         .stderr(std::process::Stdio::null())
         .status()
         .map_err(|e| e.to_string())?;
-    if !status.success() && status.code() != Some(3) {
+    if !status.success() {
         return Err(format!("rodnet {args:?}: {status}"));
     }
     Ok(t.elapsed().as_secs_f64())
