@@ -47,18 +47,9 @@ fn cluster(test: &str) -> bool {
     true
 }
 
+/// The cluster's MaxArraySize, as `rodnet sweep --slurm` reads it.
 fn max_array_size() -> usize {
-    let out = Command::new("scontrol")
-        .args(["show", "config"])
-        .output()
-        .unwrap();
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .find_map(|l| {
-            let (k, v) = l.split_once('=')?;
-            (k.trim() == "MaxArraySize").then(|| v.trim().parse().ok())?
-        })
-        .unwrap()
+    rodnet::sweep::slurm::max_array_size().unwrap()
 }
 
 fn manifest(dir: &Path, n: usize) -> Value {
@@ -102,8 +93,7 @@ fn timeless(v: &mut Value) {
 }
 
 fn point_results(dir: &Path, id: &str) -> Option<Value> {
-    let b = std::fs::read(dir.join("points").join(id).join("results.json")).ok()?;
-    let mut v: Value = serde_json::from_slice(&b).ok()?;
+    let mut v = results(dir, id)?;
     timeless(&mut v);
     Some(v)
 }
@@ -278,6 +268,10 @@ fn a_dry_run_writes_scripts_that_parse_split_at_the_max_array_size() {
     );
     assert_eq!(o.status.code(), Some(0), "{o:?}");
     let max = max_array_size();
+    // the value the cluster was configured with (.ci/slurm-local.sh), when known
+    if let Ok(set) = std::env::var("RODNET_SLURM_MAX_ARRAY") {
+        assert_eq!(max, set.parse::<usize>().unwrap(), "MaxArraySize as read");
+    }
     let submissions = 12usize.div_ceil(max);
     let mut tasks = 0;
     for n in 0..submissions {
