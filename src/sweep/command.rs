@@ -1,7 +1,7 @@
 //! `rodnet sweep`: run a sweep into DIR (resumable), and the follow-ups
 //! `--status`, `--collect`, `--plot` and `--run-point`.
 
-use super::definition::{self, runnable, Sweep};
+use super::definition::{self, Sweep};
 use super::executor::{self, Settings, Summary};
 use super::index::Index;
 use super::status::{self, Counts};
@@ -44,14 +44,10 @@ fn lay_out(dir: &Path, sweep: &Sweep) -> Result<(), String> {
         let pdir = status::point_dir(dir, &p.id);
         std::fs::create_dir_all(&pdir).map_err(|e| io(&pdir, e))?;
         let file = pdir.join("scene.json");
-        let text = runnable(&p.scene, &sweep.base_dir)?;
+        let text = &p.text;
         if std::fs::read_to_string(&file).ok().as_deref() != Some(text.as_str()) {
-            crate::results::write_text_atomic(
-                &file,
-                &[&text],
-                crate::results::Durability::Unsynced,
-            )
-            .map_err(|e| io(&file, e))?;
+            crate::results::write_text_atomic(&file, &[text], crate::results::Durability::Unsynced)
+                .map_err(|e| io(&file, e))?;
         }
     }
     Index::of(sweep).write(dir).map_err(|e| io(dir, e))

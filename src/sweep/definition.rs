@@ -24,7 +24,7 @@ use crate::scene::load::{located, read_limited};
 use serde::de::{MapAccess, Visitor};
 use serde::Deserialize;
 use serde_json::{Number, Value};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// How the varied values combine into points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
@@ -46,9 +46,6 @@ pub struct Sweep {
     pub combine: Combine,
     /// The points, every one a valid scene.
     pub points: Vec<Point>,
-    /// The directory relative paths of the base scene refer to (its file's, or the sweep
-    /// file's for an inline base).
-    pub base_dir: PathBuf,
 }
 
 /// A bad sweep file: the file and what is wrong in it (naming the point and the path).
@@ -216,7 +213,6 @@ pub fn parse(bytes: &[u8], dir: &Path, file: &str) -> Result<Sweep, SweepError> 
         paths,
         combine: def.combine,
         points,
-        base_dir,
     })
 }
 
@@ -354,34 +350,36 @@ fn make_point(
             Err(m) => return Err(format!("{}: {p}: {m}", at())),
         }
     }
-    let checked = runnable(&scene, base_dir)
-        .and_then(|text| crate::scene::parse(text.as_bytes()).map_err(|e| e.to_string()))
-        .and_then(|s| {
-            crate::driver::problem(&s)
-                .map(|_| ())
-                .map_err(|e| e.to_string())
-        });
-    if let Err(m) = checked {
-        // the line and column are the generated point text's, which no file holds
-        let m = match m.rfind(" (line ") {
-            Some(i) if m.ends_with(')') => m[..i].to_string(),
-            _ => m,
-        };
-        return Err(match added.first() {
-            Some(p) if m.contains("unknown field") => format!(
+    let checked = runnable(&scene, base_dir).and_then(|text| {
+        crate::scene::parse(text.as_bytes())
+            .and_then(|s| crate::driver::problem(&s).map(|_| ()))
+            .map(|_| text)
+            .map_err(|e| e.to_string())
+    });
+    let text = match checked {
+        Ok(text) => text,
+        Err(m) => {
+            // the line and column are the generated point text's, which no file holds
+            let m = match m.rfind(" (line ") {
+                Some(i) if m.ends_with(')') => m[..i].to_string(),
+                _ => m,
+            };
+            return Err(match added.first() {
+                Some(p) if m.contains("unknown field") => format!(
                 "{}: {p}: not in the base scene, and not a key the scene format has there ({m})",
                 at()
             ),
-            _ => format!("{}: {m}", at()),
-        });
-    }
-    Ok(Point::new(values, scene))
+                _ => format!("{}: {m}", at()),
+            });
+        }
+    };
+    Ok(Point::new(values, scene, text))
 }
 
 /// The text of a point's scene as written to DIR/points/<id>/scene.json: the scene
 /// with the file names it holds (`continuation.start_from`) made absolute, since the
 /// point's file lives elsewhere than the base.
-pub fn runnable(scene: &Value, base_dir: &Path) -> Result<String, String> {
+fn runnable(scene: &Value, base_dir: &Path) -> Result<String, String> {
     let mut s = scene.clone();
     for key in ["state", "results"] {
         let p = format!("continuation.start_from.{key}");

@@ -19,15 +19,20 @@ pub struct Point {
     pub values: Vec<(String, Value)>,
     /// The scene (the base with the values put in).
     pub scene: Value,
+    /// The text of DIR/points/<id>/scene.json: the scene with the file names it holds made
+    /// absolute (`definition::runnable`), as checked before anything runs.
+    pub text: String,
 }
 
 impl Point {
-    /// A point from its values and scene; the id is computed here.
-    pub fn new(values: Vec<(String, Value)>, scene: Value) -> Self {
+    /// A point from its values, its scene and its file's text; the id is computed here,
+    /// from the scene.
+    pub fn new(values: Vec<(String, Value)>, scene: Value, text: String) -> Self {
         Point {
             id: id(&scene),
             values,
             scene,
+            text,
         }
     }
 }
