@@ -134,6 +134,14 @@ fn arclength_options(scene: &Scene) -> continuation::ArclengthOptions {
         target_iterations: c.target_iterations.unwrap_or(4),
         lambda_min: c.lambda_min.unwrap_or(-0.5),
         lambda_max: c.lambda_max.unwrap_or(1.0),
+        height: scene
+            .assembly
+            .as_ref()
+            .map(|a| continuation::arclength::HeightLimits {
+                h0: a.height,
+                h1: crate::scene::assembly::target_height(a, c),
+                length: a.length,
+            }),
     }
 }
 

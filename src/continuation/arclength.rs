@@ -14,7 +14,8 @@
 //! degrees (the inner-product orientation would be fooled), halves ds down to
 //! `min_step`. The run ends at lambda = 1 (the step that crosses it is landed
 //! on 1 by Newton in lambda), after `max_steps` steps, or when lambda leaves
-//! [`lambda_min`, `lambda_max`] (incomplete, with the reason). Zero modes are
+//! [`lambda_min`, `lambda_max`], or, on an assembly, when the height it
+//! prescribes leaves (0, L) (incomplete, with the reason). Zero modes are
 //! held by phase conditions, as in natural continuation. Only `on_saddle:
 //! stay` is allowed (a saddle on the path is followed, not left). A branch
 //! ([`PathStart::closes`]) also ends when it comes back to its start, within
@@ -61,6 +62,34 @@ pub struct ArclengthOptions {
     pub lambda_min: f64,
     /// ... or rises above this (and ends at lambda = 1 when it crosses it upwards).
     pub lambda_max: f64,
+    /// Assemblies: the height lambda prescribes; the run also stops when it
+    /// leaves (0, L) (a flat or inverted assembly, or one taller than its rods).
+    pub height: Option<HeightLimits>,
+}
+
+/// The height h = h0 + lambda (h1 - h0) of an assembly and the open interval
+/// (0, L) it must stay in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeightLimits {
+    /// h0, the height at lambda = 0.
+    pub h0: f64,
+    /// h1, the height at lambda = 1.
+    pub h1: f64,
+    /// L, the rods' length.
+    pub length: f64,
+}
+
+impl HeightLimits {
+    /// The height at `lambda`.
+    pub fn at(&self, lambda: f64) -> f64 {
+        self.h0 + lambda * (self.h1 - self.h0)
+    }
+
+    /// Whether the height at `lambda` lies in (0, L).
+    pub fn contains(&self, lambda: f64) -> bool {
+        let h = self.at(lambda);
+        h > 0.0 && h < self.length
+    }
 }
 
 /// The factor of the next step after a corrector of `iterations` Newton
@@ -275,6 +304,13 @@ pub fn trace(
                 lambda: sol.lambda,
                 lambda_min: arc.lambda_min,
                 lambda_max: arc.lambda_max,
+            });
+            break;
+        }
+        if let Some(h) = arc.height.filter(|h| !h.contains(sol.lambda)) {
+            failure = Some(Failure::LeftHeight {
+                height: h.at(sol.lambda),
+                length: h.length,
             });
             break;
         }

@@ -34,7 +34,10 @@
 //! not traced again. A branch that comes within one step of another located
 //! bifurcation of its parent ends there too (`closed`, reconnected): it is
 //! that point's branch of the sign of the side it arrives from, traced the
-//! other way, which is then not traced again (`covers`).
+//! other way, which is then not traced again (`covers`). A branch that comes
+//! within one step of a located nonsmooth point of its parent ends there as
+//! well (`closed`, reconnected at the kink: no branch starts there, so it
+//! covers none).
 //!
 //! **Order and limits.** Branches are traced breadth first: the primary
 //! path's bifurcations in order of lambda, + before -, then their own
@@ -142,20 +145,24 @@ fn branch_start(
     }
 }
 
-/// The critical points of `outcome` a branch is started at: located bifurcations.
-fn switchable(outcome: &Outcome) -> Vec<(usize, &Located)> {
+/// The located critical points of `outcome` a branch can start or end at:
+/// bifurcations (started at) and nonsmooth points (where a branch can meet
+/// its parent again, as the zeta = 0 Sadowsky assembly's frayed branch meets
+/// the cylinder at the kink; never started at).
+fn meeting_points(outcome: &Outcome) -> Vec<(usize, Located)> {
     outcome
         .critical_points
         .iter()
         .enumerate()
         .filter_map(|(i, c): (usize, &CriticalPoint)| {
             let l = c.located.as_ref()?;
-            (l.kind == CriticalKind::Bifurcation).then_some((i, l))
+            matches!(l.kind, CriticalKind::Bifurcation | CriticalKind::Nonsmooth)
+                .then(|| (i, l.clone()))
         })
         .collect()
 }
 
-/// A traced path's bifurcations waiting for their branches: the path's id,
+/// A traced path's meeting points waiting for their branches: the path's id,
 /// the children's level, and (index in the path's critical points, the point).
 type Pending = (usize, usize, Vec<(usize, Located)>);
 
@@ -174,20 +181,18 @@ pub fn trace_branches(
     let mut branches: Vec<Branch> = Vec::new();
     // (parent, point, sign) of the branches already traced, one way or the other
     let mut covered: std::collections::HashSet<(usize, usize, i32)> = Default::default();
-    // (parent id, depth of the children, the parent's switchable points), breadth first
+    // (parent id, depth of the children, the parent's meeting points), breadth first
     let mut queue: std::collections::VecDeque<Pending> = std::collections::VecDeque::new();
-    let own = |o: &Outcome| {
-        switchable(o)
-            .into_iter()
-            .map(|(i, l)| (i, l.clone()))
-            .collect::<Vec<_>>()
-    };
+    let own = meeting_points;
     queue.push_back((0, 1, own(primary)));
     while let Some((parent, depth, points)) = queue.pop_front() {
         if depth > branching.depth {
             continue;
         }
-        for (index, at) in &points {
+        let bifurcations = points
+            .iter()
+            .filter(|(_, l)| l.kind == CriticalKind::Bifurcation);
+        for (index, at) in bifurcations {
             let (index, at) = (*index, at);
             let others: Vec<(usize, State)> = points
                 .iter()
@@ -216,8 +221,11 @@ pub fn trace_branches(
                     target: Some(k), ..
                 }) = outcome.failure
                 {
-                    // reversed, it leaves point k on the side it arrived from
-                    if let Some((_, end)) = points.iter().find(|(i, _)| *i == k) {
+                    // reversed, it leaves point k (a bifurcation) on the side it arrived from
+                    if let Some((_, end)) = points
+                        .iter()
+                        .find(|(i, l)| *i == k && l.kind == CriticalKind::Bifurcation)
+                    {
                         covers.push((k, arrival_side(sys, end, &outcome.state)));
                     }
                 }

@@ -268,6 +268,13 @@ pub enum Failure {
         /// The range's upper end.
         lambda_max: f64,
     },
+    /// Arc length on an assembly: the height left (0, L) (not recorded as a step).
+    LeftHeight {
+        /// The height reached.
+        height: f64,
+        /// L, the rods' length.
+        length: f64,
+    },
     /// A branch came back to its bifurcation point (a closed loop), or
     /// reached another critical point of its parent path.
     Closed {
@@ -309,6 +316,10 @@ impl std::fmt::Display for Failure {
             } => write!(
                 f,
                 "lambda left [lambda_min, lambda_max] = [{lambda_min}, {lambda_max}] at lambda = {lambda:.6}"
+            ),
+            Self::LeftHeight { height, length } => write!(
+                f,
+                "the height left (0, L) = (0, {length}) at h = {height:.6}"
             ),
             Self::Closed {
                 steps,

@@ -63,9 +63,15 @@ pub struct BucklingMode {
     pub mode: Vec<f64>,
 }
 
-/// d(rhs)/dlambda at `st` by a central difference over +-1e-4 `dl` (moving
-/// what lambda prescribes can be strongly nonlinear, e.g. the edge lengths of
-/// an almost flat helix).
+/// d(rhs)/dlambda at `st`: central differences D(d) = (rhs(l + d) - rhs(l - d))/(2 d)
+/// over d = 1e-4 `dl` and d/2, extrapolated to (4 D(d/2) - D(d))/3, whose
+/// error is O(d^4) (moving what lambda prescribes can be strongly nonlinear,
+/// e.g. the edge lengths of an almost flat helix, so d is not made smaller:
+/// round-off grows like eps/d). The fourth order matters where the rate is
+/// large against the residual: in the arc-length corrector J dz - rate dl
+/// = -f cancels terms of |rate dl| >> |f|, so the rate's own error is what
+/// the corrector can reach (the second-order difference stalled the
+/// zeta = 0 Sadowsky assembly's branches at a scaled residual of 2e-7).
 pub fn rhs_rate<P: EquilibriumProblem>(p: &P, st: &P::State, dl: f64) -> Vec<f64> {
     let lambda = p.lambda(st);
     let delta = 1e-4 * dl;
@@ -74,10 +80,18 @@ pub fn rhs_rate<P: EquilibriumProblem>(p: &P, st: &P::State, dl: f64) -> Vec<f64
         p.set_lambda(&mut t, l);
         p.rhs(&p.evaluate(&t, Derivatives::Gradient), p.multipliers(&t))
     };
-    let (r1, r0) = (rhs_at(lambda + delta), rhs_at(lambda - delta));
-    r1.iter()
-        .zip(&r0)
-        .map(|(a, b)| (a - b) / (2.0 * delta))
+    let central = |d: f64| -> Vec<f64> {
+        let (r1, r0) = (rhs_at(lambda + d), rhs_at(lambda - d));
+        r1.iter()
+            .zip(&r0)
+            .map(|(a, b)| (a - b) / (2.0 * d))
+            .collect()
+    };
+    let (wide, narrow) = (central(delta), central(0.5 * delta));
+    narrow
+        .iter()
+        .zip(&wide)
+        .map(|(n, w)| (4.0 * n - w) / 3.0)
         .collect()
 }
 

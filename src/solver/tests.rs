@@ -440,3 +440,27 @@ fn lbfgs_reaches_the_kkt_point_of_a_convex_quadratic() {
         assert!((a - b).abs() <= 10.0 * reached, "{out:?} {rep:?}");
     }
 }
+
+/// The load rate d(rhs)/dlambda is fourth-order accurate: for
+/// f = y^2/2 - y exp(10 lambda) (rhs = exp(10 lambda) - y) it matches
+/// 10 exp(10 lambda) to 1e-10 relative, where the plain central difference
+/// over 1e-4 is off by 10^2 (1e-4)^2/6 = 1.7e-7.
+#[test]
+fn the_load_rate_is_fourth_order_accurate() {
+    let f = |y: &[f64], lambda: f64| -> Jet {
+        let e = (10.0 * lambda).exp();
+        (0.5 * y[0] * y[0] - y[0] * e, vec![y[0] - e], vec![1.0])
+    };
+    let p = Dense::new(1, 0, f, |_| vec![]);
+    for lambda in [-0.2, 0.3, 0.9] {
+        let st = Point::with(&[0.4], 0, lambda);
+        let rate = super::buckling::rhs_rate(&p, &st, 1.0);
+        let exact = 10.0 * (10.0 * lambda).exp();
+        let err = (rate[0] - exact).abs() / exact;
+        assert!(
+            err <= 1e-10,
+            "lambda {lambda}: rate {} against {exact} ({err:e})",
+            rate[0]
+        );
+    }
+}
