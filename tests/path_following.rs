@@ -9,7 +9,7 @@ use rodnet::driver::{self, RunError};
 use rodnet::evaluation::{Derivatives, System};
 use rodnet::results::Results;
 use rodnet::scene::load::parse;
-use rodnet::solver::{Mode, NewtonOptions};
+use rodnet::solver::{EquilibriumProblem, Mode, NewtonOptions};
 use std::f64::consts::PI;
 
 /// The load at lambda = 1 over the column's critical load.
@@ -300,4 +300,54 @@ fn bad_path_following_input_names_the_field() {
             ),
         }
     }
+}
+
+/// Arc length on an assembly ends when the height it prescribes leaves
+/// (0, L): a single helix (Case 1, m = 4, h = 0.1 (1 + lambda)) traced from
+/// h0 = 0.1 towards smaller lambda (its tangent oriented along -lambda) is
+/// compressed through the flat state; the path stops at the first step past
+/// h = 0, with lambda still inside [lambda_min, lambda_max] = [-3, 1], and
+/// records no step at h <= 0.
+#[test]
+fn arc_length_on_an_assembly_stops_when_the_height_leaves_0_l() {
+    let text = r#"{"assembly": {"pairs": 4, "turns": 1.0, "length": 1.0, "height": 0.1, "only": ["R0"]},
+ "model": {"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.769, "rest": "initial"},
+ "boundary": {"case": 1}, "mesh": {"edges_between_joints": 4},
+ "continuation": {"to_strain": 1.0, "steps": 20, "method": "arclength", "lambda_min": -3.0,
+                  "max_step": 0.05, "critical_points": "off"},
+ "solver": {"on_saddle": "stay"}}"#;
+    let scene = parse(text.as_bytes()).unwrap();
+    let pb = driver::problem(&scene).unwrap();
+    let mut sys = System::new(&pb.structure);
+    let opts = driver::options(&scene);
+    let arc = opts.arclength.clone().unwrap();
+    assert!(arc.height.is_some());
+    let dim = sys.n_unknowns() + sys.n_constraints();
+    let mut backwards = rodnet::solver::arclength::Tangent::along_lambda(dim);
+    backwards.lambda = -backwards.lambda;
+    let (tangent, _) =
+        rodnet::solver::arclength::tangent(&mut sys, &pb.state, &backwards, &[]).unwrap();
+    assert!(tangent.lambda < 0.0);
+    let start = rodnet::continuation::PathStart {
+        state: pb.state.clone(),
+        tangent,
+        ds: 0.05,
+        zero: rodnet::continuation::zero_modes::ZeroModes::new(&sys, vec![]),
+        count: Some(0),
+        arclength: 0.0,
+        closes: false,
+        ends_at: vec![],
+    };
+    let h = |lambda: f64| 0.1 * (1.0 + lambda);
+    let out = rodnet::continuation::arclength::trace(&mut sys, start, &opts, &arc, |_, _, _| true);
+    let failure = out
+        .failure
+        .as_ref()
+        .map(|f| f.to_string())
+        .unwrap_or_default();
+    assert!(failure.contains("the height left (0, L)"), "{failure}");
+    assert!(!out.steps.is_empty());
+    assert!(out.steps.iter().all(|s| h(s.lambda) > 0.0));
+    let last = out.steps.last().unwrap().lambda;
+    assert!(last > -3.0 && h(last) < 0.05, "{last}");
 }

@@ -4,7 +4,9 @@
 //! difference justifies.
 
 use rodnet::continuation::CriticalKind;
-use rodnet::report::stability::{ends, load, strain_of, study_scene, unstable_intervals};
+use rodnet::report::stability::{
+    at_height, branch_comparison, ends, load, strain_of, study_scene, unstable_intervals,
+};
 use rodnet::results::Results;
 
 fn solve(
@@ -221,10 +223,15 @@ fn case1_branch_is_traced_round_its_folds() {
 /// The zeta = 0 Sadowsky assembly in Case 3: unstable for h in [0.7080,
 /// 0.8812) at m = 8; the lower end is nonsmooth (at the kink, m = 16:
 /// 0.7082), the upper a bifurcation (0.8921 at m = 16: the mesh moves it by
-/// 0.011, the tolerance here 0.02).
+/// 0.011, the tolerance here 0.02). The frayed branch from the upper end,
+/// both signs (mirror images), is stable below it, has a potential below the
+/// cylinder's, and ends at the lower end, where it rejoins the cylinder: the
+/// largest potential gap is 0.003257 at m = 8 and 0.002546 at m = 16 (a
+/// difference of 7.1e-4: tolerance 1e-3 about the m = 16 value); the last
+/// steps are 0.0033 (m = 8) and 0.0016 (m = 16) from the nonsmooth point.
 #[test]
-fn sadowsky_interval_ends_classified() {
-    let r = solve("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 98, false);
+fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
+    let r = solve("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 98, true);
     assert_eq!(r.status, "complete", "{:?}", r.failure);
     let e = ends(&r, |c| c.height.unwrap());
     assert_eq!(e.len(), 2, "{:?}", r.critical_points);
@@ -234,4 +241,40 @@ fn sadowsky_interval_ends_classified() {
     assert_eq!(e[1].kind, Some(CriticalKind::Bifurcation));
     assert!((e[1].at - 0.8921).abs() < 0.02, "{}", e[1].at);
     assert_eq!(e[1].counts, (1, 0));
+    let nonsmooth = r
+        .critical_points
+        .iter()
+        .position(|c| c.branch == 0 && c.kind == Some(CriticalKind::Nonsmooth))
+        .unwrap();
+    assert_eq!(r.branches.len(), 2);
+    for b in &r.branches {
+        assert_eq!(b.status, "closed", "{:?}", b.failure);
+        let end = b.failure.as_deref().unwrap_or("");
+        assert!(
+            end.contains(&format!("the parent's point {nonsmooth}")),
+            "{end}"
+        );
+        let c = branch_comparison(&r, b).unwrap();
+        assert!(
+            (c.end_height.unwrap() - e[0].at).abs() < 0.005,
+            "{:?}",
+            c.end_height
+        );
+        assert!(c.mirror.unwrap() < 1e-5, "{:?}", c.mirror);
+        assert!((c.lowest.1 + 0.002546).abs() < 1e-3, "{:?}", c.lowest);
+        // below the bifurcation (away from the point and from the kink) the
+        // branch is stable and below the cylinder in energy
+        for s in &b.steps {
+            let h = s.height.unwrap();
+            if h > e[0].at + 0.005 && h < e[1].at - 0.005 {
+                assert_eq!(s.negative_eigenvalues, 0, "h = {h}");
+                let (_, cylinder) = at_height(&r.steps, h).unwrap();
+                assert!(
+                    s.potential < cylinder,
+                    "h = {h}: {} {cylinder}",
+                    s.potential
+                );
+            }
+        }
+    }
 }

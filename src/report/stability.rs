@@ -25,7 +25,7 @@ use super::plot::*;
 use crate::analytic::haringx;
 use crate::continuation::CriticalKind;
 use crate::driver;
-use crate::results::{CriticalOut, Results, StepOut};
+use crate::results::{BranchOut, CriticalOut, Results, StepOut};
 use crate::scene::format::{
     BranchModeDef, BranchesDef, ContinuationMethodDef, CriticalPointsDef, Model, OnSaddleDef, Steps,
 };
@@ -465,12 +465,19 @@ fn branch_rows(r: &Results, x: impl Fn(&StepOut) -> Option<f64>, md: &mut String
             .critical_points
             .iter()
             .filter(|c| c.branch == b.id)
-            .map(|c| {
-                format!(
-                    "{} at {:.4}",
-                    kind_text(c.kind),
-                    x_of_point(r, c).unwrap_or(f64::NAN)
-                )
+            .map(|c| match x_of_point(r, c) {
+                Some(at) => format!("{} at {at:.4}", kind_text(c.kind)),
+                // `step` is 1-based: the bracket is steps[step - 2], steps[step - 1]
+                None => {
+                    let side = |k: usize| b.steps.get(k).and_then(&x).unwrap_or(f64::NAN);
+                    format!(
+                        "count {} -> {}, not located, between {:.6} and {:.6}",
+                        c.negative_eigenvalues_before,
+                        c.negative_eigenvalues_after,
+                        side(c.step.saturating_sub(2)),
+                        side(c.step - 1)
+                    )
+                }
             })
             .collect();
         let _ = writeln!(
@@ -611,12 +618,13 @@ pub fn cases(dir: &Path, settings: &Settings) -> Result<Section, String> {
 pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
     let t0 = std::time::Instant::now();
     let mut curves = Vec::new();
-    for (i, &m) in settings.meshes.iter().enumerate() {
+    for &m in settings.meshes.iter() {
         let s = load("fig12-ribbon-zeta-0")?;
         let name = format!("sadowsky-zeta0-case3-m{m}");
         // steps of 0.01 in h (0.02 with --quick)
         let steps = (98 * settings.steps).div_ceil(38);
-        let s = study_scene(s, &name, m, steps, settings.branches && i == 0);
+        // branches at every mesh: they close at the cylinder's nonsmooth point
+        let s = study_scene(s, &name, m, steps, settings.branches);
         curves.push(Curve {
             structure: "assembly",
             n: 1.0,
@@ -662,22 +670,12 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
         let _ = writeln!(md, "\nBranches at m = {} from the located points (heights, stable steps; force and potential against the cylinder's at the same height):\n\n| branch | from point | sign | status | steps | height range | stable steps | critical points on it | end |\n|---|---|---|---|---|---|---|---|---|", c.mesh);
         branch_rows(&c.results, |s| s.height, &mut md);
         for b in &c.results.branches {
-            if let Some(last) = b.steps.last() {
-                let h = last.height.unwrap_or(f64::NAN);
-                if let Some((f, p)) = at_height(&c.results.steps, h) {
-                    let _ = writeln!(
-                        md,
-                        "\nBranch {}: its last state (h = {h:.5}) has F = {:.6} and potential {:.6}; the cylinder there F = {f:.6}, potential {p:.6}.",
-                        b.id,
-                        last.force.unwrap_or(f64::NAN),
-                        last.potential
-                    );
-                }
-            }
+            branch_against_cylinder(&c.results, b, &mut md);
         }
     }
     let mut eig = Vec::new();
     let mut force = Vec::new();
+    let mut energy = Vec::new();
     let colours = [BLUE_C, RED_C];
     for (i, c) in curves.iter().enumerate() {
         let pts = |steps: &[StepOut], y: fn(&StepOut) -> Option<f64>| -> Vec<(f64, f64)> {
@@ -705,6 +703,24 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
                 GREEN_C,
                 Style::Markers,
             ));
+            let gap: Vec<(f64, f64)> = b
+                .steps
+                .iter()
+                .filter_map(|s| {
+                    let h = s.height?;
+                    Some((h, s.potential - at_height(&c.results.steps, h)?.1))
+                })
+                .collect();
+            energy.push(Series::new(
+                &format!("m = {}, branch {}", c.mesh, b.id),
+                gap,
+                colours[i % 2],
+                if b.sign > 0 {
+                    Style::Line
+                } else {
+                    Style::Markers
+                },
+            ));
         }
     }
     let panels = vec![
@@ -715,22 +731,147 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
             eig,
         ),
         chart("force F = dE/dh", "height h/L", "F", force),
+        chart(
+            "frayed branches: potential minus the cylinder's",
+            "height h/L",
+            "E - E_cylinder (B/L)",
+            energy,
+        ),
     ];
     section(dir, "stability-sadowsky", panels, md, curves, seconds)
 }
 
-/// Force and potential of the path `steps` at height h (linear between steps).
-fn at_height(steps: &[StepOut], h: f64) -> Option<(f64, f64)> {
+/// How a branch compares with the cylinder it left: at every branch step
+/// with the cylinder on both sides, the potential difference (Hermite, see
+/// [`at_height`]) and the force difference; the largest of each, where, and
+/// whether the branch is below the cylinder throughout; its stable steps;
+/// where it ends; and, for a branch of the other sign from the same point,
+/// how far it is from this one's mirror image (equal force and potential at
+/// equal heights).
+pub fn branch_comparison(r: &Results, b: &BranchOut) -> Option<BranchComparison> {
+    let diffs: Vec<(f64, f64, f64)> = b
+        .steps
+        .iter()
+        .filter_map(|s| {
+            let h = s.height?;
+            let (f, e) = at_height(&r.steps, h)?;
+            Some((h, s.potential - e, s.force? - f))
+        })
+        .collect();
+    let lowest = diffs.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
+    let mirror = r
+        .branches
+        .iter()
+        .find(|o| {
+            o.id != b.id && o.from_critical_point == b.from_critical_point && o.sign == -b.sign
+        })
+        .map(|o| {
+            b.steps
+                .iter()
+                .filter_map(|s| {
+                    let (f, e) = at_height(&o.steps, s.height?)?;
+                    Some(((s.force? - f).abs() / f.abs()).max((s.potential - e).abs() / e.abs()))
+                })
+                .fold(0.0f64, f64::max)
+        });
+    Some(BranchComparison {
+        compared: diffs.len(),
+        below: diffs.iter().filter(|d| d.1 < 0.0).count(),
+        lowest: (lowest.0, lowest.1),
+        largest_force_difference: diffs.iter().map(|d| d.2.abs()).fold(0.0, f64::max),
+        stable: b
+            .steps
+            .iter()
+            .filter(|s| s.negative_eigenvalues == 0)
+            .count(),
+        end_height: b.steps.last().and_then(|s| s.height),
+        nearest_point: b.steps.last().and_then(|s| s.height).and_then(|h| {
+            r.critical_points
+                .iter()
+                .filter(|c| c.branch == b.parent)
+                .filter_map(|c| Some((c.height?, c.kind)))
+                .min_by(|a, b| (a.0 - h).abs().total_cmp(&(b.0 - h).abs()))
+        }),
+        mirror,
+    })
+}
+
+/// [`branch_comparison`]'s numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BranchComparison {
+    /// Branch steps with the cylinder on both sides of their height.
+    pub compared: usize,
+    /// ... of which the branch's potential is below the cylinder's.
+    pub below: usize,
+    /// The height and value of the lowest E_branch - E_cylinder.
+    pub lowest: (f64, f64),
+    /// The largest |F_branch - F_cylinder|.
+    pub largest_force_difference: f64,
+    /// Steps without a negative eigenvalue.
+    pub stable: usize,
+    /// The height of the branch's last step.
+    pub end_height: Option<f64>,
+    /// The located critical point of the parent path nearest to it: its height and kind.
+    pub nearest_point: Option<(f64, Option<CriticalKind>)>,
+    /// The largest relative difference of force or potential from the branch
+    /// of the other sign at equal heights (None without one).
+    pub mirror: Option<f64>,
+}
+
+/// The sentence of [`branch_comparison`] for the report.
+fn branch_against_cylinder(r: &Results, b: &BranchOut, md: &mut String) {
+    let Some(c) = branch_comparison(r, b) else {
+        return;
+    };
+    let _ = write!(
+        md,
+        "\nBranch {}: stable at {} of its {} steps; its potential is below the cylinder's at {} of the {} heights where both are known, by at most {:.6} (at h = {:.4}; forces within {:.4}); its last state is at h = {:.4}",
+        b.id,
+        c.stable,
+        b.steps.len(),
+        c.below,
+        c.compared,
+        -c.lowest.1,
+        c.lowest.0,
+        c.largest_force_difference,
+        c.end_height.unwrap_or(f64::NAN)
+    );
+    if let Some((h, kind)) = c.nearest_point {
+        let _ = write!(
+            md,
+            " ({:.4} from the cylinder's {} point at h = {h:.4})",
+            (c.end_height.unwrap_or(f64::NAN) - h).abs(),
+            kind_text(kind)
+        );
+    }
+    match c.mirror {
+        Some(m) => {
+            let _ = writeln!(md, "; the branch of the other sign is its mirror image (force and potential equal at equal heights within {m:.1e} relative).");
+        }
+        None => md.push_str(".\n"),
+    }
+}
+
+/// The force and potential of a path at height `h`, between the two steps
+/// that bracket it: the force linearly, the potential by the cubic Hermite
+/// interpolant of (E, dE/dh = F) at both steps (F = dE/dh of the whole
+/// structure), exact to O(dh^4) where E is smooth (a linear one is off by
+/// E'' dh^2/8: 0.006 for the Sadowsky cylinder's steps of 0.01, the size of
+/// the energy differences compared). None if no two consecutive steps bracket h.
+pub fn at_height(steps: &[StepOut], h: f64) -> Option<(f64, f64)> {
     steps.windows(2).find_map(|w| {
         let (a, b) = (w[0].height?, w[1].height?);
         if (a - h) * (b - h) > 0.0 || a == b {
             return None;
         }
-        let t = (h - a) / (b - a);
-        Some((
-            w[0].force? + t * (w[1].force? - w[0].force?),
-            w[0].potential + t * (w[1].potential - w[0].potential),
-        ))
+        let (fa, fb) = (w[0].force?, w[1].force?);
+        let (d, t) = (b - a, (h - a) / (b - a));
+        let (t2, t3) = (t * t, t * t * t);
+        let potential = (2.0 * t3 - 3.0 * t2 + 1.0) * w[0].potential
+            + (t3 - 2.0 * t2 + t) * d * fa
+            + (3.0 * t2 - 2.0 * t3) * w[1].potential
+            + (t3 - t2) * d * fb;
+        Some((fa + t * (fb - fa), potential))
     })
 }
 
