@@ -182,7 +182,9 @@ fn cases_2_and_4_intervals() {
 }
 
 /// Case 1 (n = 1) with branches: the branch of the first bifurcation leaves
-/// it subcritically, turns at folds (eps = -0.6859 and -0.7949 at m = 8), is
+/// it subcritically, turns at folds (eps = -0.6859 and -0.7949 at m = 8,
+/// -0.6846 and -0.7951 at m = 16: differences 1.3e-3 and 2e-4, tolerance
+/// 2e-3 about the m = 16 values), is
 /// stable between them (the up-down asymmetric state), and ends where it
 /// meets the path again, at its second bifurcation (whose branches it and its
 /// mirror image are, so they are not traced again).
@@ -212,8 +214,8 @@ fn case1_branch_is_traced_round_its_folds() {
         .filter(|c| c.branch == b.id && c.kind == Some(CriticalKind::Fold))
         .map(|c| c.height.unwrap() / h0 - 1.0)
         .collect();
-    assert!(folds.iter().any(|e| (e + 0.6859).abs() < 2e-3), "{folds:?}");
-    assert!(folds.iter().any(|e| (e + 0.7949).abs() < 2e-3), "{folds:?}");
+    assert!(folds.iter().any(|e| (e + 0.6846).abs() < 2e-3), "{folds:?}");
+    assert!(folds.iter().any(|e| (e + 0.7951).abs() < 2e-3), "{folds:?}");
     // subcritical: the first steps are less compressed than the point, and unstable
     let lambda_c = r.critical_points[0].lambda.unwrap();
     assert!(b.steps[0].lambda < lambda_c && b.steps[0].negative_eigenvalues == 1);

@@ -514,11 +514,12 @@ pub fn cases(dir: &Path, settings: &Settings) -> Result<Section, String> {
     let t0 = std::time::Instant::now();
     let mut curves = Vec::new();
     for case in [1u32, 2, 4] {
-        for (i, &m) in settings.meshes.iter().enumerate() {
+        for &m in settings.meshes.iter() {
             let mut s = load(&format!("fig6-9-case{case}-compression"))?;
             s.continuation.to_strain = Some(FINAL_STRAIN);
             let name = format!("case{case}-strong-compression-m{m}");
-            let s = study_scene(s, &name, m, settings.steps, settings.branches && i == 0);
+            // branches at every mesh: they close at the path's second point
+            let s = study_scene(s, &name, m, settings.steps, settings.branches);
             curves.push(Curve {
                 structure: "assembly",
                 n: 1.0,
@@ -535,7 +536,13 @@ pub fn cases(dir: &Path, settings: &Settings) -> Result<Section, String> {
     let _ = writeln!(
         md,
         "The assembly (n = 1, h0 = 0.64 L) compressed to eps = {FINAL_STRAIN} in {} steps, `on_saddle: stay`; the bifurcated branches traced by arc length from the located points (m = {}; at most 4 branches, max_step 0.05). Solved in {seconds:.1} s.\n",
-        settings.steps, settings.meshes[0]
+        settings.steps,
+        settings
+            .meshes
+            .iter()
+            .map(|m| m.to_string())
+            .collect::<Vec<_>>()
+            .join(" and ")
     );
     md.push_str("| case | m | unstable for eps in | ends (kind) | mode at the loss | seconds |\n|---|---|---|---|---|---|\n");
     for c in &curves {
