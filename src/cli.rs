@@ -330,7 +330,8 @@ pub struct RunFlags {
     /// Also write every step's configuration as VTK PolyData.
     #[arg(long)]
     pub states: bool,
-    /// Also solve with twice the mesh and extrapolate the force.
+    /// Also solve with twice the mesh and extrapolate the force (every step)
+    /// and the critical loads (every located critical point of the path).
     #[arg(long)]
     pub richardson: bool,
     /// Also write the K lowest load factors of the linear buckling analysis

@@ -646,6 +646,8 @@ fn critical_out(
                         pairs,
                     ))
                 }),
+                lambda_extrapolated: None,
+                lambda_error_estimate: None,
             }
         })
         .collect()
@@ -721,8 +723,35 @@ pub fn refined(scene: &Scene) -> Result<Scene, SceneError> {
 
 /// Add `force_extrapolated` and `force_error_estimate` to every step of `coarse`
 /// from a solve of the refined scene at the same lambda (second-order
-/// extrapolation: the scheme's force error is O(h^2)).
+/// extrapolation: the scheme's force error is O(h^2)), and
+/// `lambda_extrapolated` and `lambda_error_estimate` to every located critical
+/// point of the primary path that the refined solve has too: the k-th located
+/// point of its kind and counts on each (a critical load converges at O(h^2)
+/// like the force).
 pub fn add_richardson(coarse: &mut Results, fine: &Results) {
+    let signature = |c: &CriticalOut| {
+        (c.branch == 0 && c.lambda.is_some()).then_some((
+            c.kind,
+            c.negative_eigenvalues_before,
+            c.negative_eigenvalues_after,
+        ))
+    };
+    let mut seen: Vec<_> = Vec::new();
+    for c in coarse.critical_points.iter_mut() {
+        let Some(sig) = signature(c) else { continue };
+        let k = seen.iter().filter(|s| **s == sig).count();
+        seen.push(sig);
+        let twin = fine
+            .critical_points
+            .iter()
+            .filter(|f| signature(f) == Some(sig))
+            .nth(k);
+        if let (Some(lc), Some(lf)) = (c.lambda, twin.and_then(|f| f.lambda)) {
+            let (ext, err) = richardson(lc, lf);
+            c.lambda_extrapolated = Some(ext);
+            c.lambda_error_estimate = Some(err);
+        }
+    }
     for st in coarse.steps.iter_mut() {
         let matching = fine
             .steps

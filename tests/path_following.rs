@@ -177,6 +177,7 @@ fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
     let shooting = ArcFold::new(1.0, 1.0, 1.0, 0.3).limit_loads();
     let (p_max, p_min) = (shooting[0], shooting[1]);
     let mut errors = vec![];
+    let mut solved = vec![];
     for edges in [32, 64, 128] {
         let r = solve(&arc(edges, "arclength"));
         assert_eq!(r.status, "complete", "{:?}", r.failure);
@@ -209,10 +210,34 @@ fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
             assert!(e_max < 2e-3, "{e_max}");
         }
         errors.push(e_max);
+        solved.push(r);
     }
     for w in errors.windows(2) {
         let order = (w[0] / w[1]).log2();
         assert!(order >= 1.7, "order {order}: {errors:?}");
+    }
+    // --richardson on the critical points: from 32 and 64 edges the first
+    // limit load is within 1.6e-4 of the shooting one (measured 1.59e-4), from
+    // 64 and 128 within 1e-6 (measured 7.9e-7); the error estimate of the
+    // coarse mesh's load is its true error to 5% (the O(h^4) remainder)
+    for (i, bound) in [(0, 1.6e-4), (1, 1e-6)] {
+        let (coarse, fine) = (&solved[i], &solved[i + 1]);
+        let mut c = coarse.clone();
+        driver::add_richardson(&mut c, fine);
+        for (k, p) in [p_max, p_min].into_iter().enumerate() {
+            let cp = &c.critical_points[k];
+            let ext = 40.0 * cp.lambda_extrapolated.unwrap();
+            let est = 40.0 * cp.lambda_error_estimate.unwrap();
+            let true_error = (40.0 * cp.lambda.unwrap() - p).abs();
+            println!("richardson {i}: point {k} {ext:.8} error {:.2e}, estimate {est:.3e} true {true_error:.3e}", (ext - p).abs() / p);
+            if k == 0 {
+                assert!((ext - p).abs() / p < bound, "{ext} against {p}");
+            }
+            assert!(
+                (est - true_error).abs() < 0.05 * true_error,
+                "{est} {true_error}"
+            );
+        }
     }
     let r = solve(&arc(64, "natural"));
     assert_eq!(r.status, "incomplete");

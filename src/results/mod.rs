@@ -146,6 +146,13 @@ pub struct CriticalOut {
     /// Assemblies: which way the mode (the null vector) goes (`mode_shape`): its shares of
     /// bowing, axisymmetric and axial displacement and its up-down parity.
     pub mode: Option<crate::mode_shape::ModeShape>,
+    /// `--richardson`: lambda_2m + (lambda_2m - lambda_m)/3 from this located point and
+    /// the same point (the same path, kind and counts, in order) on the doubled mesh.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lambda_extrapolated: Option<f64>,
+    /// `--richardson`: estimated error of `lambda`, |lambda_extrapolated - lambda|.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lambda_error_estimate: Option<f64>,
 }
 
 /// One load factor of the linear buckling analysis (results.json `buckling[]`).
