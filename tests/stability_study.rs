@@ -249,6 +249,13 @@ fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
         .position(|c| c.branch == 0 && c.kind == Some(CriticalKind::Nonsmooth))
         .unwrap();
     assert_eq!(r.branches.len(), 2);
+    // the branches' own count changes (a tiny fold of the branch just past
+    // its start: 6e-6 in height at m = 8, 9e-7 at m = 16) are located (the
+    // corrector cannot solve some trial points there: midpoints replace them)
+    for c in r.critical_points.iter().filter(|c| c.branch > 0) {
+        assert!(c.kind.is_some(), "{c:?}");
+        assert!((c.height.unwrap() - e[1].at).abs() < 1e-5, "{c:?}");
+    }
     for b in &r.branches {
         assert_eq!(b.status, "closed", "{:?}", b.failure);
         let end = b.failure.as_deref().unwrap_or("");

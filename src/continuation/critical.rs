@@ -188,8 +188,9 @@ fn test_function(sys: &mut System, st: &State, phase: &[Vec<f64>]) -> Option<(f6
 }
 
 /// Locate and classify the crossing between the accepted steps `a` and `b`
-/// (module doc); `negative_before` is a's count, `zero` holds a's zero modes. None if a point of the segment
-/// cannot be solved or the test function cannot be evaluated.
+/// (module doc); `negative_before` is a's count, `zero` holds a's zero modes. A
+/// trial point that cannot be solved is replaced by the bracket's midpoint;
+/// None if that cannot be solved either, or the test function cannot be evaluated.
 pub(super) fn locate(
     sys: &mut System,
     seg: &Segment,
@@ -230,7 +231,15 @@ pub(super) fn locate(
         } else {
             0.5 * (lo + hi)
         };
-        let st = point_at(sys, seg, a, b, sigma, &newton)?;
+        // a trial point the corrector cannot solve (near a kink the bordered
+        // system can be singular there) is replaced by the bracket's midpoint
+        let (sigma, st) = match point_at(sys, seg, a, b, sigma, &newton) {
+            Some(st) => (sigma, st),
+            None => {
+                let mid = 0.5 * (lo + hi);
+                (mid, point_at(sys, seg, a, b, mid, &newton)?)
+            }
+        };
         evaluations += 1;
         let (f, phi) = test_function(sys, &st, &phase)?;
         let at_a_side = if secant {
