@@ -98,11 +98,6 @@ fn point_results(dir: &Path, id: &str) -> Option<Value> {
     Some(v)
 }
 
-fn local(file: &Path, dir: &Path) {
-    let o = rodnet(&["sweep", s(file), "--out", s(dir), "--quiet"]);
-    assert_eq!(o.status.code(), Some(0), "{o:?}");
-}
-
 fn submit(file: &Path, dir: &Path, extra: &[&str]) -> Output {
     let mut args = vec![
         "sweep",
@@ -124,7 +119,7 @@ fn the_same_sweep_locally_and_on_the_cluster_gives_the_same_results() {
     }
     let (tmp, file) = study(&sweep_text("[0.77, 1.0]"));
     let (here, there) = (tmp.path().join("local"), tmp.path().join("slurm"));
-    local(&file, &here);
+    sweep_ok(&file, &here, &[]);
     // 24 points in 8 tasks of 3, in arrays of at most MaxArraySize tasks
     let o = submit(&file, &there, &["--chunk", "3"]);
     assert_eq!(o.status.code(), Some(0), "{o:?}");
@@ -160,7 +155,7 @@ fn a_cancelled_task_leaves_exactly_its_points_and_a_rerun_submits_only_those() {
     }
     let (tmp, file) = study(&sweep_text("[0.77]"));
     let (here, there) = (tmp.path().join("local"), tmp.path().join("slurm"));
-    local(&file, &here);
+    sweep_ok(&file, &here, &[]);
     // 12 points in 4 tasks of 3, held: cancel task 1, release the rest
     let o = submit(&file, &there, &["--chunk", "3", "--hold"]);
     assert_eq!(o.status.code(), Some(0), "{o:?}");

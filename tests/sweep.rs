@@ -59,16 +59,7 @@ fn kill_and_wait_for_the_points(mut child: std::process::Child, dir: &Path, seco
 fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrupted_run() {
     let (tmp, file) = study(HUNDRED);
     let whole = tmp.path().join("whole");
-    let o = rodnet(&[
-        "sweep",
-        s(&file),
-        "--out",
-        s(&whole),
-        "--jobs",
-        "2",
-        "--quiet",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    sweep_ok(&file, &whole, &["--jobs", "2"]);
     assert_eq!(complete(&whole).len(), 100);
     for id in ids(&whole) {
         assert_eq!(
@@ -110,16 +101,7 @@ fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrup
         .map(|id| std::fs::read(cut.join("points").join(id).join("results.json")).unwrap())
         .collect();
 
-    let o = rodnet(&[
-        "sweep",
-        s(&file),
-        "--out",
-        s(&cut),
-        "--jobs",
-        "2",
-        "--quiet",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    sweep_ok(&file, &cut, &["--jobs", "2"]);
     assert_eq!(complete(&cut).len(), 100);
     for (id, b) in finished.iter().zip(&before) {
         let now = std::fs::read(cut.join("points").join(id).join("results.json")).unwrap();
@@ -127,8 +109,7 @@ fn a_sweep_killed_half_way_resumes_without_recomputing_and_matches_an_uninterrup
     }
     assert_eq!(table_without_times(&cut), table_without_times(&whole));
     // a rerun of a finished sweep runs nothing and changes nothing
-    let o = rodnet(&["sweep", s(&file), "--out", s(&cut), "--quiet"]);
-    assert_eq!(o.status.code(), Some(0));
+    sweep_ok(&file, &cut, &[]);
     assert_eq!(table_without_times(&cut), table_without_times(&whole));
 }
 
@@ -363,8 +344,7 @@ fn sigint_lets_the_running_points_finish_and_leaves_a_resumable_directory() {
             "{id}: cut short"
         );
     }
-    let o = rodnet(&["sweep", s(&file), "--out", s(&dir), "--quiet"]);
-    assert_eq!(o.status.code(), Some(0));
+    sweep_ok(&file, &dir, &[]);
     assert_eq!(complete(&dir).len(), 100);
     let log = std::fs::read_to_string(dir.join("points").join(&all[0]).join("log.txt")).unwrap();
     assert!(log.contains("step 5/5"), "the point's log: {log:?}");

@@ -22,6 +22,14 @@ pub fn rodnet(args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// `rodnet sweep FILE --out DIR --quiet EXTRA...`, which must exit 0.
+pub fn sweep_ok(file: &Path, dir: &Path, extra: &[&str]) {
+    let mut args = vec!["sweep", s(file), "--out", s(dir), "--quiet"];
+    args.extend_from_slice(extra);
+    let o = rodnet(&args);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+}
+
 /// A path as a string argument.
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
