@@ -270,7 +270,7 @@ fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
             c.end_height
         );
         assert!(c.mirror.unwrap() < 1e-5, "{:?}", c.mirror);
-        assert!((c.lowest.1 + 0.002546).abs() < 1e-3, "{:?}", c.lowest);
+        assert!((c.lowest().1 + 0.002546).abs() < 1e-3, "{:?}", c.lowest());
         // below the bifurcation (away from the point and from the kink) the
         // branch is stable and below the cylinder in energy
         for s in &b.steps {

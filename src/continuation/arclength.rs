@@ -67,8 +67,9 @@ pub struct ArclengthOptions {
     pub height: Option<HeightLimits>,
 }
 
-/// The height h = h0 + lambda (h1 - h0) of an assembly and the open interval
-/// (0, L) it must stay in.
+/// The height h = h0 + lambda (h1 - h0) of an assembly
+/// ([`crate::scene::assembly::height_at`]) and the open interval (0, L) it
+/// must stay in.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeightLimits {
     /// h0, the height at lambda = 0.
@@ -82,7 +83,7 @@ pub struct HeightLimits {
 impl HeightLimits {
     /// The height at `lambda`.
     pub fn at(&self, lambda: f64) -> f64 {
-        self.h0 + lambda * (self.h1 - self.h0)
+        crate::scene::assembly::height_at(self.h0, self.h1, lambda)
     }
 
     /// Whether the height at `lambda` lies in (0, L).

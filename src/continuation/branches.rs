@@ -183,8 +183,7 @@ pub fn trace_branches(
     let mut covered: std::collections::HashSet<(usize, usize, i32)> = Default::default();
     // (parent id, depth of the children, the parent's meeting points), breadth first
     let mut queue: std::collections::VecDeque<Pending> = std::collections::VecDeque::new();
-    let own = meeting_points;
-    queue.push_back((0, 1, own(primary)));
+    queue.push_back((0, 1, meeting_points(primary)));
     while let Some((parent, depth, points)) = queue.pop_front() {
         if depth > branching.depth {
             continue;
@@ -244,7 +243,7 @@ pub fn trace_branches(
                     outcome,
                 };
                 on_branch(&branch);
-                queue.push_back((id, depth + 1, own(&branch.outcome)));
+                queue.push_back((id, depth + 1, meeting_points(&branch.outcome)));
                 branches.push(branch);
             }
         }

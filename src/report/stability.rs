@@ -163,8 +163,11 @@ pub fn strain_of(h0: f64) -> impl Fn(&CriticalOut) -> f64 {
 /// The height of a critical point (lambda interpolated where not located).
 fn height_of(h0: f64, h1: f64) -> impl Fn(&CriticalOut) -> f64 {
     move |c| {
-        c.height
-            .unwrap_or(h0 + 0.5 * (c.lambda_before + c.lambda_after) * (h1 - h0))
+        c.height.unwrap_or(crate::scene::assembly::height_at(
+            h0,
+            h1,
+            0.5 * (c.lambda_before + c.lambda_after),
+        ))
     }
 }
 
@@ -710,14 +713,9 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
                 GREEN_C,
                 Style::Markers,
             ));
-            let gap: Vec<(f64, f64)> = b
-                .steps
-                .iter()
-                .filter_map(|s| {
-                    let h = s.height?;
-                    Some((h, s.potential - at_height(&c.results.steps, h)?.1))
-                })
-                .collect();
+            let gap: Vec<(f64, f64)> = branch_comparison(&c.results, b)
+                .map(|g| g.gaps.iter().map(|g| (g.0, g.1)).collect())
+                .unwrap_or_default();
             energy.push(Series::new(
                 &format!("m = {}, branch {}", c.mesh, b.id),
                 gap,
@@ -756,7 +754,7 @@ pub fn sadowsky(dir: &Path, settings: &Settings) -> Result<Section, String> {
 /// how far it is from this one's mirror image (equal force and potential at
 /// equal heights).
 pub fn branch_comparison(r: &Results, b: &BranchOut) -> Option<BranchComparison> {
-    let diffs: Vec<(f64, f64, f64)> = b
+    let gaps: Vec<(f64, f64, f64)> = b
         .steps
         .iter()
         .filter_map(|s| {
@@ -765,7 +763,10 @@ pub fn branch_comparison(r: &Results, b: &BranchOut) -> Option<BranchComparison>
             Some((h, s.potential - e, s.force? - f))
         })
         .collect();
-    let lowest = diffs.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
+    if gaps.is_empty() {
+        return None;
+    }
+    let end_height = b.steps.last().and_then(|s| s.height);
     let mirror = r
         .branches
         .iter()
@@ -782,17 +783,14 @@ pub fn branch_comparison(r: &Results, b: &BranchOut) -> Option<BranchComparison>
                 .fold(0.0f64, f64::max)
         });
     Some(BranchComparison {
-        compared: diffs.len(),
-        below: diffs.iter().filter(|d| d.1 < 0.0).count(),
-        lowest: (lowest.0, lowest.1),
-        largest_force_difference: diffs.iter().map(|d| d.2.abs()).fold(0.0, f64::max),
+        gaps,
         stable: b
             .steps
             .iter()
             .filter(|s| s.negative_eigenvalues == 0)
             .count(),
-        end_height: b.steps.last().and_then(|s| s.height),
-        nearest_point: b.steps.last().and_then(|s| s.height).and_then(|h| {
+        end_height,
+        nearest_point: end_height.and_then(|h| {
             r.critical_points
                 .iter()
                 .filter(|c| c.branch == b.parent)
@@ -806,14 +804,9 @@ pub fn branch_comparison(r: &Results, b: &BranchOut) -> Option<BranchComparison>
 /// [`branch_comparison`]'s numbers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BranchComparison {
-    /// Branch steps with the cylinder on both sides of their height.
-    pub compared: usize,
-    /// ... of which the branch's potential is below the cylinder's.
-    pub below: usize,
-    /// The height and value of the lowest E_branch - E_cylinder.
-    pub lowest: (f64, f64),
-    /// The largest |F_branch - F_cylinder|.
-    pub largest_force_difference: f64,
+    /// At each branch step with the cylinder on both sides of its height (at
+    /// least one): (h, E_branch - E_cylinder, F_branch - F_cylinder).
+    pub gaps: Vec<(f64, f64, f64)>,
     /// Steps without a negative eigenvalue.
     pub stable: usize,
     /// The height of the branch's last step.
@@ -823,6 +816,24 @@ pub struct BranchComparison {
     /// The largest relative difference of force or potential from the branch
     /// of the other sign at equal heights (None without one).
     pub mirror: Option<f64>,
+}
+
+impl BranchComparison {
+    /// Of the compared steps, those where the branch's potential is below the cylinder's.
+    pub fn below(&self) -> usize {
+        self.gaps.iter().filter(|g| g.1 < 0.0).count()
+    }
+
+    /// The height and value of the lowest E_branch - E_cylinder.
+    pub fn lowest(&self) -> (f64, f64) {
+        let g = self.gaps.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+        g.map_or((f64::NAN, f64::NAN), |g| (g.0, g.1))
+    }
+
+    /// The largest |F_branch - F_cylinder|.
+    pub fn largest_force_difference(&self) -> f64 {
+        self.gaps.iter().map(|g| g.2.abs()).fold(0.0, f64::max)
+    }
 }
 
 /// The sentence of [`branch_comparison`] for the report.
@@ -836,11 +847,11 @@ fn branch_against_cylinder(r: &Results, b: &BranchOut, md: &mut String) {
         b.id,
         c.stable,
         b.steps.len(),
-        c.below,
-        c.compared,
-        -c.lowest.1,
-        c.lowest.0,
-        c.largest_force_difference,
+        c.below(),
+        c.gaps.len(),
+        -c.lowest().1,
+        c.lowest().0,
+        c.largest_force_difference(),
         c.end_height.unwrap_or(f64::NAN)
     );
     if let Some((h, kind)) = c.nearest_point {

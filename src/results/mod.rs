@@ -421,7 +421,7 @@ pub fn step_out(s: &Structure, st: &State, drive: Drive, rec: &StepRecord) -> St
     let (height, strain) = match drive {
         Drive::Rods => (None, None),
         Drive::Height { h0, h1 } => {
-            let h = h0 + rec.lambda * (h1 - h0);
+            let h = crate::scene::assembly::height_at(h0, h1, rec.lambda);
             (Some(h), Some(h / h0 - 1.0))
         }
     };

@@ -42,6 +42,12 @@ pub fn end_conditions(b: &Boundary) -> (bool, RotationDef) {
     }
 }
 
+/// The height an assembly's continuation prescribes at `lambda`: linear from
+/// h0 at lambda = 0 to h1 at lambda = 1 ([`target_height`]).
+pub fn height_at(h0: f64, h1: f64, lambda: f64) -> f64 {
+    h0 + lambda * (h1 - h0)
+}
+
 /// Final height of the continuation.
 pub fn target_height(a: &Assembly, c: &Continuation) -> f64 {
     match (c.to_height, c.to_strain) {
