@@ -75,6 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         material: material.clone(),
         rest: Rest::Straight,
         remove_free_translations: false,
+        strain_measure: Default::default(),
     };
     let (s, st) = build_network(&net)?;
     let mut sys = System::new(&s);
@@ -112,6 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         material,
         rest: Rest::Straight,
         remove_free_translations: false,
+        strain_measure: Default::default(),
     };
     let (s, st) = build_network(&net)?;
     let mut sys = System::new(&s);

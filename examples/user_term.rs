@@ -97,6 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         rest: Rest::Straight,
         remove_free_translations: false,
+        strain_measure: Default::default(),
     };
     let (mut s, st) = build_network(&net)?;
     // the foundation: one spring per node, weighted by the node's share of length

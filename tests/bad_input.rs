@@ -47,6 +47,7 @@ fn malformed_scenes_are_rejected_with_their_path() {
         ("overflow", GOOD.replace("-0.1, 0, 0", "-1e999, 0, 0"), "line 3"),
         ("missing-field", GOOD.replacen(", \"rotation\": \"clamped\"}", "}", 1), "supports[0]"),
         ("wrong-type", GOOD.replace("\"edges\": 8", "\"edges\": \"eight\""), "mesh.edges"),
+        ("bad-strain-measure", GOOD.replace("\"edges\": 8", "\"edges\": 8, \"strain_measure\": \"tangent\""), "mesh.strain_measure"),
         ("stretching-move", GOOD.replace("-0.1, 0, 0", "0.5, 0, 0"), "supports[1].move"),
         ("redundant-supports", GOOD.replace(", \"move\": [-0.1, 0, 0]", ""), "redundant"),
         ("unknown-rod", GOOD.replace("{\"rod\": \"A\", \"end\": \"end\"", "{\"rod\": \"B\", \"end\": \"end\""), "supports[1].rod"),

@@ -151,8 +151,9 @@ fn euler_columns_critical_loads_located_and_classified() {
 
 /// The clamped arc (radius 1, opening 1 rad, B2 = 100 B1, stress-free) under
 /// a dead load at s = 0.3 L normal to the chord towards the centre, P = 40 at
-/// lambda = 1 (past the first limit load, about 32.67).
-fn arc(edges: usize, method: &str) -> String {
+/// lambda = 1 (past the first limit load, about 32.67), in the strain measure
+/// `measure` (`mesh.strain_measure`).
+fn arc(edges: usize, method: &str, measure: &str) -> String {
     format!(
         r#"{{"rods": [{{"name": "A", "shape": {{"arc": {{"center": [0, 0, 0], "radius": 1.0, "normal": [0, 0, 1],
         "start": [{}, {}, 0], "angle": 1.0}}}}}}],
@@ -160,7 +161,7 @@ fn arc(edges: usize, method: &str) -> String {
               {{"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped"}}],
  "loads": [{{"rod": "A", "s": 0.3, "force": [0, -40.0, 0]}}],
  "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 100.0, "B3": 1.0, "rest": "initial"}},
- "mesh": {{"edges": {edges}}},
+ "mesh": {{"edges": {edges}, "strain_measure": "{measure}"}},
  "continuation": {{"steps": 20, "method": "{method}", "measure": {{"rod": "A", "s": 0.3, "component": "y"}}}},
  "solver": {{"on_saddle": "stay"}}}}"#,
         0.5f64.sin(),
@@ -168,18 +169,16 @@ fn arc(edges: usize, method: &str) -> String {
     )
 }
 
-/// Arc length passes both limit points of the arc and returns to stable
-/// states (count 0 -> 1 -> 0), locating both as folds; the first limit load
-/// converges at order >= 1.7 to the shooting solution; natural continuation
-/// stops at the first fold.
-#[test]
-fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
-    let shooting = ArcFold::new(1.0, 1.0, 1.0, 0.3).limit_loads();
-    let (p_max, p_min) = (shooting[0], shooting[1]);
+/// The arc traced by arc length at 32, 64 and 128 edges in the strain measure
+/// `measure`: each path passes both limit points and returns to stable states
+/// (count 0 -> 1 -> 0), both located as simple folds. Returns the relative
+/// errors of the first and second limit loads against the shooting ones, per
+/// mesh, and the results.
+fn arc_limit_loads(measure: &str, p_max: f64, p_min: f64) -> (Vec<[f64; 2]>, Vec<Results>) {
     let mut errors = vec![];
     let mut solved = vec![];
     for edges in [32, 64, 128] {
-        let r = solve(&arc(edges, "arclength"));
+        let r = solve(&arc(edges, "arclength", measure));
         assert_eq!(r.status, "complete", "{:?}", r.failure);
         let counts: Vec<usize> = r.steps.iter().map(|s| s.negative_eigenvalues).collect();
         let mut runs = counts.clone();
@@ -202,19 +201,51 @@ fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
         let e_max = (folds[0] - p_max).abs() / p_max;
         let e_min = (folds[1] - p_min).abs() / p_min;
         println!(
-            "{edges} edges: limit loads {:.8} {:.8} (shooting {p_max:.8} {p_min:.8}), errors {e_max:.3e} {e_min:.3e}",
+            "{measure}, {edges} edges: limit loads {:.8} {:.8} (shooting {p_max:.8} {p_min:.8}), errors {e_max:.3e} {e_min:.3e}",
             folds[0], folds[1]
         );
-        if edges == 64 {
-            // measured 1.66e-3 (the 1e-3 aimed at is reached at 128 edges: 4.1e-4)
-            assert!(e_max < 2e-3, "{e_max}");
-        }
-        errors.push(e_max);
+        errors.push([e_max, e_min]);
         solved.push(r);
     }
-    for w in errors.windows(2) {
-        let order = (w[0] / w[1]).log2();
-        assert!(order >= 1.7, "order {order}: {errors:?}");
+    (errors, solved)
+}
+
+/// The observed orders of the errors of limit load k on the meshes of
+/// [`arc_limit_loads`] (each refinement halves h).
+fn orders(errors: &[[f64; 2]], k: usize) -> Vec<f64> {
+    errors
+        .windows(2)
+        .map(|w| (w[0][k] / w[1][k]).log2())
+        .collect()
+}
+
+/// Arc length passes both limit points of the arc and returns to stable
+/// states, locating both as folds, in both strain measures; the first limit
+/// load converges at order >= 1.7 to the shooting solution, and at 64 edges
+/// Bergou's measure (the DER of Bergou et al.) is within 1e-3 of it; Richardson
+/// extrapolation of the located loads; natural continuation stops at the first
+/// fold.
+#[test]
+fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
+    let shooting = ArcFold::new(1.0, 1.0, 1.0, 0.3).limit_loads();
+    let (p_max, p_min) = (shooting[0], shooting[1]);
+    // Bergou's measure: measured 9.14e-4 at 64 edges (3.11e-3 for the second
+    // limit load, which this measure approximates less well)
+    let (bergou, _) = arc_limit_loads("bergou", p_max, p_min);
+    assert!(bergou[1][0] < 1e-3, "{bergou:?}");
+    // the rotation vector (the default): measured 1.66e-3 at 64 edges (the
+    // 1e-3 is reached at 128 edges: 4.1e-4), 1.83e-3 for the second load
+    let (errors, solved) = arc_limit_loads("rotation", p_max, p_min);
+    assert!(errors[1][0] < 2e-3, "{errors:?}");
+    for (name, e) in [("bergou", &bergou), ("rotation", &errors)] {
+        for k in 0..2 {
+            let o = orders(e, k);
+            println!("{name}: orders of limit load {k}: {o:.3?}");
+            assert!(
+                o.iter().all(|&o| o >= 1.7),
+                "{name} load {k}: orders {o:?}: {e:?}"
+            );
+        }
     }
     // --richardson on the critical points: from 32 and 64 edges the first
     // limit load is within 1.6e-4 of the shooting one (measured 1.59e-4), from
@@ -239,7 +270,7 @@ fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
             );
         }
     }
-    let r = solve(&arc(64, "natural"));
+    let r = solve(&arc(64, "natural", "rotation"));
     assert_eq!(r.status, "incomplete");
     assert!(r.failure.as_deref().unwrap().contains("failed"));
     let last = 40.0 * r.steps.last().unwrap().lambda;

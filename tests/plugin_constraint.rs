@@ -59,6 +59,7 @@ fn propped(q: f64, edges: usize) -> (f64, f64) {
         },
         rest: Rest::Straight,
         remove_free_translations: false,
+        strain_measure: Default::default(),
     };
     let (mut s, mut st) = build_network(&net).unwrap();
     for t in EdgeLoad::on_rod(&s, &st, 0, Vector3::new(0.0, 0.0, -q), None, 0) {

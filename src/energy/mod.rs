@@ -5,6 +5,7 @@
 
 pub mod invariants;
 pub mod jet;
+pub mod measure;
 pub mod model;
 pub mod scalar;
 pub mod section;

@@ -7,7 +7,8 @@
 //! frame of a rigid body (a support or a joint: rotation vector w about its own
 //! axes, and an optional pin angle beta about its d2). With l the Voronoi length
 //! (half of each adjacent edge; half an edge when one side is a body), the
-//! strains are the rotation vector of the relative rotation from A to B, per l:
+//! strains are, by default, the rotation vector of the relative rotation from A
+//! to B, per l:
 //!
 //!   Q_ij = dA_i . dB_j,   w = theta/(2 sin theta) (Q32 - Q23, Q13 - Q31, Q21 - Q12)
 //!   (kappa1, kappa2, Omega) = w / l,    E = l W(kappa1, kappa2, Omega)
@@ -15,13 +16,15 @@
 //! With d_i' = u x d_i and u = kappa1 d1 + kappa2 d2 + Omega d3 this gives
 //! kappa1 = d2'.d3, kappa2 = d3'.d1, Omega = d1'.d2 (the paper's signs). Unlike the
 //! curvature binormal 2 tan(phi/2) and the parallel-transport twist of Bergou et
-//! al., it is exact for frames turning at a constant rate, so the half cells at
+//! al. (the other measure, `mesh.strain_measure: "bergou"`, `energy::measure`),
+//! it is exact for frames turning at a constant rate, so the half cells at
 //! joints and ends (length h/2) and the full cells (h) agree on a helix, and the
 //! discrete Case 3 state is screw-symmetric up to the chord-tangent tilt of the
 //! edge frames. Both measures are O(h^2) accurate.
 
 pub use crate::energy::invariants::{invariants, INVARIANTS};
 use crate::energy::jet;
+use crate::energy::measure::StrainMeasure;
 use crate::energy::model::Material;
 use crate::energy::scalar::{Dual1, Dual2, Scalar};
 use crate::geometry::rotation::{rotate_about, rotate_truncated};
@@ -188,53 +191,22 @@ impl FrameData {
     }
 }
 
-/// theta/(2 sin theta) as a smooth function of c = cos theta, theta in [0, pi):
-/// near c = 1 by its series in x = 1 - c, theta/sin theta = sum_k a_k x^k with
-/// a_k = 2^k (k!)^2/(2k+1)! (truncation error below 1e-19 for x < 1e-2, also in
-/// the first two derivatives), else atan2(sin, cos)/sin.
-fn half_angle_ratio<T: Scalar>(c: T) -> T {
-    let x = T::cst(1.0) - c;
-    if x.val() < 1e-2 {
-        const A: [f64; 8] = [
-            1.0,
-            1.0 / 3.0,
-            2.0 / 15.0,
-            2.0 / 35.0,
-            8.0 / 315.0,
-            8.0 / 693.0,
-            16.0 / 3003.0,
-            16.0 / 6435.0,
-        ];
-        let mut p = T::cst(A[7]);
-        for a in A[..7].iter().rev() {
-            p = p * x + *a;
-        }
-        p * 0.5
-    } else {
-        let sin = (T::cst(1.0) - c * c).sqrt();
-        sin.atan2(c) / sin * 0.5
-    }
-}
-
-/// Strains (kappa1, kappa2, Omega) between two frames with Voronoi length l: the
-/// rotation vector w of the relative rotation Q = A^T B (Q_ij = dA_i . dB_j, the
-/// rotation from frame A to frame B in A's material axes, which are also its
-/// components in B's), divided by l:
+/// Strains (kappa1, kappa2, Omega) between two frames with Voronoi length l, in the
+/// measure `measure` (`energy::measure`): by default the rotation vector w of the
+/// relative rotation Q = A^T B (Q_ij = dA_i . dB_j, the rotation from frame A to
+/// frame B in A's material axes, which are also its components in B's), divided by l:
 ///   w = theta/(2 sin theta) (Q32 - Q23, Q13 - Q31, Q21 - Q12),  cos theta = (tr Q - 1)/2.
 /// For frames that turn with a constant Darboux vector u (d_i' = u x d_i) this is
 /// exactly u = (kappa1, kappa2, Omega) whatever l, so cells of different lengths
 /// (the half cells at joints and ends) agree on a helix. Valid for relative
 /// rotations below pi per cell.
-pub fn strains<T: Scalar>(fa: &[V3<T>; 3], fb: &[V3<T>; 3], l: f64) -> [T; 3] {
-    strains_from_invariants(invariants(fa, fb), l)
-}
-
-/// The strains from the invariants u of [`invariants`]:
-/// (kappa1, kappa2, Omega) = theta/(2 sin theta) (u1, u2, u3) / l, cos theta = (u4 - 1)/2.
-pub fn strains_from_invariants<T: Scalar>(u: [T; 4], l: f64) -> [T; 3] {
-    let c = (u[3] - 1.0) * 0.5;
-    let f = half_angle_ratio(c) / l;
-    [u[0] * f, u[1] * f, u[2] * f]
+pub fn strains<T: Scalar>(
+    fa: &[V3<T>; 3],
+    fb: &[V3<T>; 3],
+    l: f64,
+    measure: StrainMeasure,
+) -> [T; 3] {
+    measure.strains(invariants(fa, fb), l)
 }
 
 /// One stencil: the two frame sources, Voronoi length, rest strains.
@@ -252,6 +224,8 @@ pub struct StencilInput<'a> {
     pub rest: [f64; 3],
     /// The density W of the cell's energy.
     pub material: &'a Material,
+    /// Which discrete strains the cell uses (`energy::measure`).
+    pub measure: StrainMeasure,
 }
 
 impl StencilInput<'_> {
@@ -266,7 +240,7 @@ impl StencilInput<'_> {
     /// strains are taken as rest strains has exactly zero bending-twist gradient).
     pub fn current_strains(&self) -> [f64; 3] {
         let (ja, jb) = (self.a.jet(false), self.b.jet(false));
-        strains_from_invariants(jet::invariants(&ja, &jb).0, self.l)
+        self.measure.strains(jet::invariants(&ja, &jb).0, self.l)
     }
 
     /// E from the two frames' jets (their values).
@@ -287,7 +261,7 @@ impl StencilInput<'_> {
 
     /// E = l W as a function of the invariants u of Q = A^T B.
     fn energy_of_invariants<T: Scalar>(&self, u: [T; 4]) -> T {
-        let [k1, k2, om] = strains_from_invariants(u, self.l);
+        let [k1, k2, om] = self.measure.strains(u, self.l);
         self.material.density(k1, k2, om, &self.rest) * self.l
     }
 
@@ -434,6 +408,9 @@ mod tests {
         (eg, eh)
     }
 
+    /// Both strain measures, for the derivative tests.
+    const MEASURES: [StrainMeasure; 2] = [StrainMeasure::Rotation, StrainMeasure::Bergou];
+
     fn material() -> Material {
         Material::Kirchhoff {
             b1: 1.0,
@@ -455,36 +432,39 @@ mod tests {
             (1.2, -2.9, true),  // rest far from the current state
             (0.7, 0.4, true),
         ];
-        for &(bend, twist, far) in cases {
-            for k in 0..4 {
-                let l = rng.uniform(0.05, 0.3);
-                let ea = rng.vector(1.0).normalize() * l;
-                let axis = ea.cross(&rng.vector(1.0)).normalize();
-                let eb = exp_map(&(axis * bend)) * ea * rng.uniform(0.8, 1.2);
-                let transported = k % 2 == 0;
-                let a = edge_with(ea, rng.uniform(-1.0, 1.0), &mut rng, transported);
-                let b = edge_with(eb, rng.uniform(-1.0, 1.0) + twist, &mut rng, transported);
-                let rest = if far {
-                    [
-                        rng.uniform(-20.0, 20.0),
-                        rng.uniform(-20.0, 20.0),
-                        rng.uniform(-20.0, 20.0),
-                    ]
-                } else {
-                    [0.1, -0.2, 0.05]
-                };
-                let inp = StencilInput {
-                    a,
-                    b,
-                    l,
-                    rest,
-                    material: &m,
-                };
-                let (eg, eh) = check(&inp);
-                assert!(
-                    eg < 1e-6 && eh < 1e-6,
-                    "bend {bend} twist {twist}: gradient {eg:e}, Hessian {eh:e}"
-                );
+        for measure in MEASURES {
+            for &(bend, twist, far) in cases {
+                for k in 0..4 {
+                    let l = rng.uniform(0.05, 0.3);
+                    let ea = rng.vector(1.0).normalize() * l;
+                    let axis = ea.cross(&rng.vector(1.0)).normalize();
+                    let eb = exp_map(&(axis * bend)) * ea * rng.uniform(0.8, 1.2);
+                    let transported = k % 2 == 0;
+                    let a = edge_with(ea, rng.uniform(-1.0, 1.0), &mut rng, transported);
+                    let b = edge_with(eb, rng.uniform(-1.0, 1.0) + twist, &mut rng, transported);
+                    let rest = if far {
+                        [
+                            rng.uniform(-20.0, 20.0),
+                            rng.uniform(-20.0, 20.0),
+                            rng.uniform(-20.0, 20.0),
+                        ]
+                    } else {
+                        [0.1, -0.2, 0.05]
+                    };
+                    let inp = StencilInput {
+                        a,
+                        b,
+                        l,
+                        rest,
+                        material: &m,
+                        measure,
+                    };
+                    let (eg, eh) = check(&inp);
+                    assert!(
+                        eg < 1e-6 && eh < 1e-6,
+                        "bend {bend} twist {twist}: gradient {eg:e}, Hessian {eh:e}"
+                    );
+                }
             }
         }
     }
@@ -493,43 +473,48 @@ mod tests {
     fn body_edge_derivatives_match_finite_differences() {
         let mut rng = SplitMix64(11);
         let m = material();
-        for (pinned, transported) in [(false, false), (true, false), (false, true), (true, true)] {
-            for bend in [0.0, 0.4, 2.0] {
-                let l = 0.1;
-                let b = body(&mut rng, pinned, &Vector3::z());
-                let (t, d2) = match &b {
-                    FrameData::Body { frame, .. } => (
-                        Vector3::from(frame.column(2)),
-                        Vector3::from(frame.column(1)),
-                    ),
-                    _ => unreachable!(),
-                };
-                let axis = t.cross(&rng.vector(1.0)).normalize();
-                let e = exp_map(&(axis * bend)) * t * l;
-                let ed = if transported {
-                    // the reference transported along with the body's frame
-                    FrameData::Edge {
-                        e,
-                        theta: rng.uniform(-1.0, 1.0),
-                        t_ref: e.normalize(),
-                        u_ref: frame_from(&e, &d2).column(0).into(),
-                    }
-                } else {
-                    edge(e, rng.uniform(-2.0, 2.0), &mut rng)
-                };
-                for (a, bb) in [(b.clone(), ed.clone()), (ed, b)] {
-                    let inp = StencilInput {
-                        a,
-                        b: bb,
-                        l: 0.5 * l,
-                        rest: [1.0, -3.0, 2.0],
-                        material: &m,
+        for measure in MEASURES {
+            for (pinned, transported) in
+                [(false, false), (true, false), (false, true), (true, true)]
+            {
+                for bend in [0.0, 0.4, 2.0] {
+                    let l = 0.1;
+                    let b = body(&mut rng, pinned, &Vector3::z());
+                    let (t, d2) = match &b {
+                        FrameData::Body { frame, .. } => (
+                            Vector3::from(frame.column(2)),
+                            Vector3::from(frame.column(1)),
+                        ),
+                        _ => unreachable!(),
                     };
-                    let (eg, eh) = check(&inp);
-                    assert!(
-                        eg < 1e-6 && eh < 1e-6,
-                        "pinned {pinned} bend {bend}: gradient {eg:e}, Hessian {eh:e}"
-                    );
+                    let axis = t.cross(&rng.vector(1.0)).normalize();
+                    let e = exp_map(&(axis * bend)) * t * l;
+                    let ed = if transported {
+                        // the reference transported along with the body's frame
+                        FrameData::Edge {
+                            e,
+                            theta: rng.uniform(-1.0, 1.0),
+                            t_ref: e.normalize(),
+                            u_ref: frame_from(&e, &d2).column(0).into(),
+                        }
+                    } else {
+                        edge(e, rng.uniform(-2.0, 2.0), &mut rng)
+                    };
+                    for (a, bb) in [(b.clone(), ed.clone()), (ed, b)] {
+                        let inp = StencilInput {
+                            a,
+                            b: bb,
+                            l: 0.5 * l,
+                            rest: [1.0, -3.0, 2.0],
+                            material: &m,
+                            measure,
+                        };
+                        let (eg, eh) = check(&inp);
+                        assert!(
+                            eg < 1e-6 && eh < 1e-6,
+                            "pinned {pinned} bend {bend}: gradient {eg:e}, Hessian {eh:e}"
+                        );
+                    }
                 }
             }
         }
@@ -543,41 +528,44 @@ mod tests {
             zeta: 0.2,
             b2: 50.0,
         };
-        for (m, rest, pinned) in [
-            (material(), [0.1, -0.2, 0.3], false),
-            (material(), [0.1, -0.2, 0.3], true),
-            (ribbon.clone(), [0.0; 3], false),
-            (ribbon, [0.0; 3], true),
-        ] {
-            let ea = Vector3::new(0.3, 0.05, 0.02);
-            let eb = Vector3::new(0.28, 0.09, -0.04);
-            for (b_side, transported) in [
-                (edge(eb, 0.4, &mut rng), false),
-                (edge_with(eb, 0.4, &mut rng, true), true),
-                (body(&mut rng, pinned, &eb.normalize()), false),
-                (body(&mut rng, pinned, &eb.normalize()), true),
+        for measure in MEASURES {
+            for (m, rest, pinned) in [
+                (material(), [0.1, -0.2, 0.3], false),
+                (material(), [0.1, -0.2, 0.3], true),
+                (ribbon.clone(), [0.0; 3], false),
+                (ribbon.clone(), [0.0; 3], true),
             ] {
-                let inp = StencilInput {
-                    a: edge_with(ea, -0.2, &mut rng, transported),
-                    b: b_side,
-                    l: 0.3,
-                    rest,
-                    material: &m,
-                };
-                let v = inp.values();
-                let full1 = inp.energy_of(&std::array::from_fn::<Dual1<8>, 8, _>(|k| {
-                    Dual1::var(v[k], k)
-                }));
-                let full2 = inp.energy_of(&std::array::from_fn::<Dual2<8>, 8, _>(|k| {
-                    Dual2::var(v[k], k)
-                }));
-                let (g, h) = (inp.with_gradient(), inp.with_hessian());
-                let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
-                assert!(close(g.v, full1.v) && close(h.v, full2.v));
-                for i in 0..8 {
-                    assert!(close(g.g[i], full1.g[i]) && close(h.g[i], full2.g[i]));
-                    for j in 0..8 {
-                        assert!(close(h.h[i][j], full2.h[i][j]), "{i} {j}");
+                let ea = Vector3::new(0.3, 0.05, 0.02);
+                let eb = Vector3::new(0.28, 0.09, -0.04);
+                for (b_side, transported) in [
+                    (edge(eb, 0.4, &mut rng), false),
+                    (edge_with(eb, 0.4, &mut rng, true), true),
+                    (body(&mut rng, pinned, &eb.normalize()), false),
+                    (body(&mut rng, pinned, &eb.normalize()), true),
+                ] {
+                    let inp = StencilInput {
+                        a: edge_with(ea, -0.2, &mut rng, transported),
+                        b: b_side,
+                        l: 0.3,
+                        rest,
+                        material: &m,
+                        measure,
+                    };
+                    let v = inp.values();
+                    let full1 = inp.energy_of(&std::array::from_fn::<Dual1<8>, 8, _>(|k| {
+                        Dual1::var(v[k], k)
+                    }));
+                    let full2 = inp.energy_of(&std::array::from_fn::<Dual2<8>, 8, _>(|k| {
+                        Dual2::var(v[k], k)
+                    }));
+                    let (g, h) = (inp.with_gradient(), inp.with_hessian());
+                    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+                    assert!(close(g.v, full1.v) && close(h.v, full2.v));
+                    for i in 0..8 {
+                        assert!(close(g.g[i], full1.g[i]) && close(h.g[i], full2.g[i]));
+                        for j in 0..8 {
+                            assert!(close(h.h[i][j], full2.h[i][j]), "{i} {j}");
+                        }
                     }
                 }
             }
@@ -645,20 +633,35 @@ mod tests {
         let rot = |w: Vector3<f64>| exp_map(&w) * fa;
         let as_v3 =
             |m: Matrix3<f64>| -> [V3<f64>; 3] { [0, 1, 2].map(|k| V3::cst(&m.column(k).into())) };
-        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(a, 0.0, 0.0))), l);
+        let k = strains(
+            &as_v3(fa),
+            &as_v3(rot(Vector3::new(a, 0.0, 0.0))),
+            l,
+            StrainMeasure::Rotation,
+        );
         // rotating about d1 by +a sends d2 towards +d3: d2'.d3 = a/l
         assert!(
             (k[0] - a / l).abs() < 1e-12 * a / l && k[1].abs() < 1e-12 && k[2].abs() < 1e-9,
             "{k:?}"
         );
         // about d2 by +a sends d3 towards +d1: kappa2 = d3'.d1 = a/l
-        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, a, 0.0))), l);
+        let k = strains(
+            &as_v3(fa),
+            &as_v3(rot(Vector3::new(0.0, a, 0.0))),
+            l,
+            StrainMeasure::Rotation,
+        );
         assert!(
             (k[1] - a / l).abs() < 1e-12 * a / l && k[0].abs() < 1e-12,
             "{k:?}"
         );
         // about d3 by +a sends d1 towards +d2: Omega = d1'.d2 = a/l
-        let k = strains(&as_v3(fa), &as_v3(rot(Vector3::new(0.0, 0.0, a))), l);
+        let k = strains(
+            &as_v3(fa),
+            &as_v3(rot(Vector3::new(0.0, 0.0, a))),
+            l,
+            StrainMeasure::Rotation,
+        );
         assert!((k[2] - a / l).abs() < 1e-12 && k[0].abs() < 1e-12, "{k:?}");
         // any rotation, also a large one and from a turned frame: the strains are
         // exactly its rotation vector in A's axes over l (both branches of theta/sin theta)
@@ -669,7 +672,7 @@ mod tests {
             Vector3::new(-1.5, 0.9, 1.2),
         ] {
             let fb = base * exp_map(&w);
-            let k = strains(&as_v3(base), &as_v3(fb), l);
+            let k = strains(&as_v3(base), &as_v3(fb), l, StrainMeasure::Rotation);
             for i in 0..3 {
                 assert!(
                     (k[i] - w[i] / l).abs() < 1e-12 * w.norm() / l,

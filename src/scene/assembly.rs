@@ -168,6 +168,7 @@ pub fn structure(scene: &Scene, a: &Assembly) -> Result<(Structure, State), Scen
         material,
         rest,
         remove_free_translations: !xy_fixed,
+        strain_measure: scene.mesh.strain_measure.unwrap_or_default(),
     })
     .map_err(|e| SceneError::new("assembly", e.to_string()))
 }

@@ -237,6 +237,7 @@ fn structure_unchecked(scene: &Scene) -> Result<(Structure, State), SceneError> 
         material,
         rest,
         remove_free_translations: false,
+        strain_measure: scene.mesh.strain_measure.unwrap_or_default(),
     })
     .map_err(|e| SceneError::new(at, e.to_string()))?;
     for (r, q, interval, stage) in distributed {

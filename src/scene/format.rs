@@ -2,6 +2,7 @@
 //! and `rodnet schema`. Every struct rejects unknown keys; defaults are filled
 //! in when read, and the filled-in scene is echoed in results.json.
 
+use crate::energy::measure::StrainMeasure;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -615,6 +616,13 @@ pub struct Mesh {
     /// Edges between consecutive joints (assemblies).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub edges_between_joints: Option<usize>,
+    /// The discrete strains of every cell: `rotation` (default: the rotation vector of
+    /// the relative rotation of two frames, per length) or `bergou` (the curvature
+    /// binormal 2 tan(phi/2) on the averaged directors and the parallel-transport twist of
+    /// Bergou et al., as DisMech and ElasticRods use). Both converge at second order,
+    /// with different constants (`energy::measure`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strain_measure: Option<StrainMeasure>,
 }
 
 /// The continuation: a parameter lambda goes from 0 to 1 in `steps` equal increments;

@@ -15,6 +15,7 @@ pub mod state;
 pub mod symmetry;
 pub mod twist_lock;
 
+use crate::energy::measure::StrainMeasure;
 use crate::energy::model::Material;
 use crate::energy::term::EnergyTerm;
 use nalgebra::Vector3;
@@ -244,6 +245,8 @@ pub struct Structure {
     /// 0 to `stages`, stage k ramping its moves, rotations, twists and loads while lambda
     /// goes from k to k + 1 ([`Structure::ramp`]).
     pub stages: usize,
+    /// Which discrete strains every stencil uses (`energy::measure`).
+    pub strain_measure: StrainMeasure,
 }
 
 impl Structure {

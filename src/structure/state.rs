@@ -106,6 +106,7 @@ impl State {
             l: st.length,
             rest: st.rest,
             material: s.stencil_material(i),
+            measure: s.strain_measure,
         }
     }
 

@@ -32,6 +32,7 @@ mod unknowns;
 pub use rigid::{check_rigid_modes, connected_groups};
 
 use super::{State, Structure};
+use crate::energy::measure::StrainMeasure;
 use crate::energy::model::Material;
 use crate::geometry::curves::Curve;
 use nalgebra::{Matrix3, Vector3};
@@ -234,6 +235,8 @@ pub struct Network {
     /// Remove the rigid translations along axes that no support fixes, by fixing
     /// the mean of the supported points' coordinate there (Case 3 of the paper).
     pub remove_free_translations: bool,
+    /// Which discrete strains the stencils use (`energy::measure`).
+    pub strain_measure: StrainMeasure,
 }
 
 /// A rod, its supports and loads, without joints (the common case).
@@ -252,6 +255,7 @@ pub fn build(
         material,
         rest,
         remove_free_translations: false,
+        strain_measure: StrainMeasure::default(),
     })
 }
 
@@ -324,6 +328,7 @@ pub fn build_network(net: &Network) -> Result<(Structure, State), BuildError> {
             .chain(net.rods.iter().map(|r| r.twist.1))
             .max()
             .unwrap_or(0),
+        strain_measure: net.strain_measure,
     };
     let n_st = structure.stencils.len();
     let n_c = structure.constraints.len();
