@@ -175,3 +175,38 @@ fn greenhill_critical_twist_at_order_two_in_both_measures() {
         );
     }
 }
+
+/// A welded L-frame (two unit rods along e1 and e2, clamped at the origin)
+/// under an out-of-plane dead load at its tip, P L^2/B1 = 2: bending and
+/// torsion together, no closed form. Both measures converge at order 2 to the
+/// same tip: Richardson's extrapolations from 64 and 128 edges per rod agree
+/// within 5e-7 relative (measured 1.1e-7; from 32 and 64 edges they differ by
+/// 1.1e-6, and their O(h^4) remainder falls 16x per halving).
+#[test]
+fn both_measures_converge_to_the_same_l_frame() {
+    let tip = |edges: usize, measure: &str| {
+        let r = solve(&format!(
+            r#"{{"rods": [{{"name": "A", "shape": {{"straight": {{"from": [0, 0, 0], "to": [1, 0, 0]}}}}}},
+          {{"name": "B", "shape": {{"straight": {{"from": [1, 0, 0], "to": [1, 1, 0]}}}}}}],
+ "joints": [{{"rods": ["A", "B"], "s": [1.0, 0.0], "kind": "weld"}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}}],
+ "loads": [{{"rod": "B", "end": "end", "force": [0, 0, -2.0]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 0.77, "rest": "straight"}},
+ "mesh": {{"edges": {edges}, "strain_measure": "{measure}"}}, "continuation": {{"steps": 8}}}}"#
+        ));
+        assert_eq!(r.status, "complete", "{:?}", r.failure);
+        r.final_state.rods[1].positions.last().unwrap()[2]
+    };
+    let mut extrapolated = vec![];
+    for measure in MEASURES {
+        let z: Vec<f64> = [32, 64, 128].iter().map(|&n| tip(n, measure)).collect();
+        let d = [z[0] - z[1], z[1] - z[2]];
+        let o = order(d[0].abs(), d[1].abs());
+        let ext = z[2] - d[1] / 3.0;
+        eprintln!("{measure}: L-frame tip z {z:?}, order {o:.3}, extrapolated {ext:.9}");
+        assert!((1.8..=2.2).contains(&o), "{measure}: {z:?}");
+        extrapolated.push(ext);
+    }
+    let rel = (extrapolated[0] - extrapolated[1]).abs() / extrapolated[0].abs();
+    assert!(rel < 5e-7, "{extrapolated:?}: {rel:e}");
+}
