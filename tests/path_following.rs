@@ -149,24 +149,9 @@ fn euler_columns_critical_loads_located_and_classified() {
     }
 }
 
-/// The clamped arc (radius 1, opening 1 rad, B2 = 100 B1, stress-free) under
-/// a dead load at s = 0.3 L normal to the chord towards the centre, P = 40 at
-/// lambda = 1 (past the first limit load, about 32.67), in the strain measure
-/// `measure` (`mesh.strain_measure`).
+/// The clamped arc of `scene::workloads::clamped_arc_scene`.
 fn arc(edges: usize, method: &str, measure: &str) -> String {
-    format!(
-        r#"{{"rods": [{{"name": "A", "shape": {{"arc": {{"center": [0, 0, 0], "radius": 1.0, "normal": [0, 0, 1],
-        "start": [{}, {}, 0], "angle": 1.0}}}}}}],
- "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
-              {{"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped"}}],
- "loads": [{{"rod": "A", "s": 0.3, "force": [0, -40.0, 0]}}],
- "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 100.0, "B3": 1.0, "rest": "initial"}},
- "mesh": {{"edges": {edges}, "strain_measure": "{measure}"}},
- "continuation": {{"steps": 20, "method": "{method}", "measure": {{"rod": "A", "s": 0.3, "component": "y"}}}},
- "solver": {{"on_saddle": "stay"}}}}"#,
-        0.5f64.sin(),
-        0.5f64.cos()
-    )
+    rodnet::scene::workloads::clamped_arc_scene(edges, method, measure)
 }
 
 /// The arc traced by arc length at 32, 64 and 128 edges in the strain measure

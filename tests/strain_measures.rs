@@ -14,13 +14,7 @@ const MEASURES: [&str; 2] = ["rotation", "bergou"];
 
 /// `text` with `"strain_measure": measure` added to its mesh.
 fn with_measure(text: &str, measure: &str) -> String {
-    let out = text.replacen(
-        "\"mesh\": {",
-        &format!("\"mesh\": {{\"strain_measure\": \"{measure}\", "),
-        1,
-    );
-    assert_ne!(out, text, "the scene has no mesh");
-    out
+    rodnet::scene::workloads::with_strain_measure(text, measure).expect("the scene has no mesh")
 }
 
 /// Numbers in scientific notation, for the printouts.

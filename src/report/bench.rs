@@ -12,6 +12,8 @@
 //! - Richardson extrapolation on Case 3: the estimate against the true error.
 //! - The large-deflection cantilever: edges for a 1e-4 L tip error, and the wall
 //!   time of the whole `rodnet run` process.
+//! - The two strain measures (`mesh.strain_measure`): error and time of the
+//!   clamped arc's first limit load (arc length) and of Case 3 against Eq. 49.
 //! - The cost of a point: `rodnet run` against the in-process solve (Fig. 9 Case 1,
 //!   the 40-edge cantilever), and the sweep executor's speed-up on 2 cores.
 
@@ -23,7 +25,9 @@ use crate::evaluation::Derivatives;
 use crate::evaluation::System;
 use crate::exit::{EXIT_OK, EXIT_OTHER};
 use crate::results::Results;
-use crate::scene::workloads::{case_scene, elastica_scene, helix_rod_scene};
+use crate::scene::workloads::{
+    case_scene, clamped_arc_scene, elastica_scene, helix_rod_scene, with_strain_measure,
+};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -133,6 +137,103 @@ fn cantilever_section(reps: usize) -> Result<String, String> {
         median(times)
     );
     Ok(md)
+}
+
+/// The two strain measures on the same scenes: the clamped arc's first limit
+/// load by arc length against the shooting solution (`analytic::arc_fold`),
+/// 32..256 edges, and the Case 3 assembly against Eq. 49, m = 4..32; relative
+/// errors and median seconds of `reps` runs each.
+fn strain_measures_section(reps: usize, quick: bool) -> Result<String, String> {
+    let mut md = String::from("## Strain measures (`mesh.strain_measure`): rotation vector (default) and Bergou\n\n| problem | mesh | rotation error | rotation s | bergou error | bergou s |\n|---|---|---|---|---|---|\n");
+    let p_max = crate::analytic::arc_fold::ArcFold::new(1.0, 1.0, 1.0, 0.3)
+        .limit_loads()
+        .first()
+        .copied()
+        .ok_or("the shooting solution has no limit load")?;
+    let edges: &[usize] = if quick {
+        &[32, 64]
+    } else {
+        &[32, 64, 128, 256]
+    };
+    let arc: Vec<MeasureCase> = edges
+        .iter()
+        .map(|&n| {
+            let scenes = MEASURES.map(|m| clamped_arc_scene(n, "arclength", m));
+            (format!("{n} edges"), scenes)
+        })
+        .collect();
+    let arc_orders = measure_rows(
+        &mut md,
+        "clamped arc, first limit load (arc length)",
+        &arc,
+        reps,
+        &|r| {
+            r.critical_points
+                .first()
+                .and_then(|c| c.lambda)
+                .map_or(f64::NAN, |l| (40.0 * l - p_max).abs() / p_max)
+        },
+    )?;
+    let ms: &[usize] = if quick { &[4, 8] } else { &[4, 8, 16, 32] };
+    let mut case3 = vec![];
+    for &m in ms {
+        let base = case_scene(3, m, 25);
+        let scenes = MEASURES.map(|k| with_strain_measure(&base, k));
+        let [Some(a), Some(b)] = scenes else {
+            return Err("the Case 3 scene has no mesh".into());
+        };
+        case3.push((format!("m = {m}"), [a, b]));
+    }
+    let case3_orders = measure_rows(
+        &mut md,
+        "Case 3 assembly against Eq. 49, eps 0 -> -0.5",
+        &case3,
+        reps,
+        &|r| r.max_force_error(|h| helix::stress_free_force(1.0, 0.769, 0.64, h), None),
+    )?;
+    let _ = writeln!(
+        md,
+        "\nObserved orders on the last two meshes (rotation, bergou): the arc {:.2}, {:.2}; Case 3 {:.2}, {:.2}.\n",
+        arc_orders[0], arc_orders[1], case3_orders[0], case3_orders[1]
+    );
+    Ok(md)
+}
+
+/// The strain measures of [`strain_measures_section`], in the order of its columns.
+const MEASURES: [&str; 2] = ["rotation", "bergou"];
+
+/// One mesh of a strain-measure comparison: its label and its scene in each of
+/// [`MEASURES`].
+type MeasureCase = (String, [String; 2]);
+
+/// Runs every case in both measures (median seconds of `reps` runs), writes a
+/// table row per case with `error` of each, and returns the observed order of
+/// each measure on the last two meshes.
+fn measure_rows(
+    md: &mut String,
+    name: &str,
+    cases: &[MeasureCase],
+    reps: usize,
+    error: &dyn Fn(&Results) -> f64,
+) -> Result<[f64; 2], String> {
+    let mut errors = [vec![], vec![]];
+    for (mesh, scenes) in cases {
+        let mut row = format!("| {name} | {mesh} |");
+        for (k, text) in scenes.iter().enumerate() {
+            let runs = (0..reps)
+                .map(|_| run(text))
+                .collect::<Result<Vec<_>, _>>()?;
+            let secs = median(runs.iter().map(|x| x.1).collect());
+            let err = runs.first().map_or(f64::NAN, |x| error(&x.0));
+            errors[k].push(err);
+            let _ = write!(row, " {err:.3e} | {secs:.3} |");
+        }
+        let _ = writeln!(md, "{row}");
+    }
+    Ok(errors.map(|e| match e.as_slice() {
+        [.., a, b] => (a / b).log2(),
+        _ => f64::NAN,
+    }))
 }
 
 /// The wall time of one run of this `rodnet` executable with `args` (an error unless it
@@ -442,6 +543,7 @@ fn write_bench(out: &Path, quick: bool) -> Result<String, String> {
         100.0 * worst_ratio
     );
     md.push_str(&cantilever_section(reps.max(3))?);
+    md.push_str(&strain_measures_section(reps, quick)?);
     md.push_str(&point_cost_section(reps.max(5))?);
 
     // 7. the Fig. 3 stability diagram (`rodnet stability --study fig3 --mesh 8`)

@@ -36,3 +36,36 @@ pub fn helix_rod_scene(edges: usize) -> String {
   "mesh": {{"edges": {edges}}}}}"#
     )
 }
+
+/// The clamped arc of the path-following tests: a stress-free circular arc
+/// (radius 1, opening 1 rad, B2 = 100 B1), both ends clamped, under a dead load
+/// at s = 0.3 L normal to the chord towards the centre, P = 40 at lambda = 1
+/// (past the first limit load, about 32.67; `analytic::arc_fold` has the
+/// shooting solution), `method` `natural` or `arclength`, in the strain measure
+/// `measure` (`mesh.strain_measure`).
+pub fn clamped_arc_scene(edges: usize, method: &str, measure: &str) -> String {
+    format!(
+        r#"{{"rods": [{{"name": "A", "shape": {{"arc": {{"center": [0, 0, 0], "radius": 1.0, "normal": [0, 0, 1],
+        "start": [{}, {}, 0], "angle": 1.0}}}}}}],
+ "supports": [{{"rod": "A", "end": "start", "translation": "fixed", "rotation": "clamped"}},
+              {{"rod": "A", "end": "end", "translation": "fixed", "rotation": "clamped"}}],
+ "loads": [{{"rod": "A", "s": 0.3, "force": [0, -40.0, 0]}}],
+ "model": {{"kind": "kirchhoff", "B1": 1.0, "B2": 100.0, "B3": 1.0, "rest": "initial"}},
+ "mesh": {{"edges": {edges}, "strain_measure": "{measure}"}},
+ "continuation": {{"steps": 20, "method": "{method}", "measure": {{"rod": "A", "s": 0.3, "component": "y"}}}},
+ "solver": {{"on_saddle": "stay"}}}}"#,
+        0.5f64.sin(),
+        0.5f64.cos()
+    )
+}
+
+/// `scene` (a scene text with a `"mesh": {` object) with `"strain_measure": measure`
+/// added to its mesh; None when it has no mesh.
+pub fn with_strain_measure(scene: &str, measure: &str) -> Option<String> {
+    let out = scene.replacen(
+        "\"mesh\": {",
+        &format!("\"mesh\": {{\"strain_measure\": \"{measure}\", "),
+        1,
+    );
+    (out != scene).then_some(out)
+}
