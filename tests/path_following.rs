@@ -216,7 +216,7 @@ fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
     let (p_max, p_min) = (shooting[0], shooting[1]);
     // Bergou's measure: measured 9.14e-4 at 64 edges (3.11e-3 for the second
     // limit load, which this measure approximates less well)
-    let (bergou, _) = arc_limit_loads("bergou", p_max, p_min);
+    let (bergou, bergou_solved) = arc_limit_loads("bergou", p_max, p_min);
     assert!(bergou[1][0] < 1e-3, "{bergou:?}");
     // the rotation vector (the default): measured 1.66e-3 at 64 edges (the
     // 1e-3 is reached at 128 edges: 4.1e-4), 1.83e-3 for the second load
@@ -232,6 +232,18 @@ fn arc_length_traces_the_snap_through_of_a_clamped_arc() {
             );
         }
     }
+    // the cost of locating: the 12 folds (2 per path, 3 meshes, 2 measures)
+    // took 237 factorizations in all, 14 to 29 each (311 and 20 to 35 when
+    // every trial point started from the blend of the two steps instead of
+    // the bracket's current ends)
+    let factorizations: usize = solved
+        .iter()
+        .chain(&bergou_solved)
+        .flat_map(|r| &r.critical_points)
+        .map(|c| c.factorizations.unwrap())
+        .sum();
+    println!("factorizations to locate the 12 folds: {factorizations}");
+    assert!(factorizations <= 260, "{factorizations}");
     // --richardson on the critical points: from 32 and 64 edges the first
     // limit load is within 1.6e-4 of the shooting one (measured 1.59e-4), from
     // 64 and 128 within 1e-6 (measured 7.9e-7); the error estimate of the

@@ -174,3 +174,31 @@ fn the_zero_mode_is_found_and_removed_from_a_prediction() {
         "{across}"
     );
 }
+
+/// Locating where the count changes on the twisted ring (64 edges, natural
+/// continuation to 16 rad in 40 steps): the count goes 0 -> 2 between 14.0
+/// and 14.4 rad, across Michell's 14.13. There the trial points converge,
+/// either side of lambda = 0.8828085 (to 1e-10), to two different states
+/// (nearest eigenvalues +0.015 with count 0 and -0.024 with count 2; a
+/// Kirchhoff energy has no kink, so this is not a nonsmooth point but two
+/// solutions). The point is reported unlocated, with its bracket, rather than
+/// as a nonsmooth point at the boundary between Newton's basins.
+#[test]
+fn a_jump_between_solutions_is_not_located_as_a_point() {
+    let text = ring(64, 16.0, 40, r#"{"on_saddle": "stay"}"#).replace(
+        "\"steps\": 40}",
+        "\"steps\": 40, \"critical_points\": \"locate\"}",
+    );
+    assert!(text.contains("locate"));
+    let scene = rodnet::scene::parse(text.as_bytes()).unwrap();
+    let r = rodnet::driver::solve(&scene, None, false, |_| {}).unwrap();
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    assert_eq!(r.critical_points.len(), 1, "{:?}", r.critical_points);
+    let c = &r.critical_points[0];
+    assert_eq!(
+        (c.negative_eigenvalues_before, c.negative_eigenvalues_after),
+        (0, 2)
+    );
+    assert!((c.lambda_before - 0.875).abs() < 1e-12 && (c.lambda_after - 0.9).abs() < 1e-12);
+    assert!(c.lambda.is_none() && c.kind.is_none(), "{c:?}");
+}

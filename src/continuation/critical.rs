@@ -36,6 +36,16 @@
 //! +-1e-3 min(|f_a|, |f_b|) at the point (two inertia counts), less the
 //! persistent zero modes; 0 at a nonsmooth point (no eigenvalue is zero
 //! there: the counts before and after say how many jumped).
+//!
+//! **A jump of the state is not a point of the path.** Each trial point starts
+//! from the blend of the solved states at the bracket's ends, so its start
+//! approaches the path as the bracket shrinks. Near a degenerate bifurcation
+//! (the twisted ring at Michell's twist) Newton can still land on another
+//! solution: f then jumps, as at a kink, but the two end states stay apart.
+//! A would-be nonsmooth point whose end states are further apart than
+//! [`JUMP_FRACTION`] of the step (arc-length metric) once the bracket is below
+//! 1e-3 of it is not located (None): the count changed between solutions the
+//! path does not join.
 
 use super::predictor::{blend, difference};
 use super::zero_modes::ZeroModes;
@@ -53,6 +63,10 @@ pub const FOLD_COSINE: f64 = 1e-3;
 /// |f| at the located point, relative to max(|f_lo|, |f_hi|), above which the
 /// crossing is a jump (nonsmooth).
 pub const SMOOTH_RESIDUE: f64 = 1e-4;
+
+/// The distance of the solved states at the two ends of a shrunken bracket,
+/// relative to the bracketing step's, above which the state jumps there (module doc).
+pub const JUMP_FRACTION: f64 = 0.1;
 
 /// What is done where the count of negative eigenvalues changes (scene
 /// `continuation.critical_points`).
@@ -150,21 +164,30 @@ fn sigma_end(seg: &Segment, a: &State, b: &State) -> f64 {
     }
 }
 
-/// The state at sigma on the segment: from the blend of a and b, Newton at
-/// lambda_a + sigma (natural) or the arc-length corrector on the hyperplane
-/// at sigma (arc length), with a's phase rows.
+/// The solved states at the two ends of the current bracket and their sigmas
+/// (at first the accepted steps a at 0 and b at sigma_end).
+struct BracketEnds<'s> {
+    lo: (f64, &'s State),
+    hi: (f64, &'s State),
+}
+
+/// The state at sigma on the segment: from the blend of the bracket's end
+/// states (so that the start's residual shrinks with the bracket, like a
+/// predictor's: near a bifurcation Newton's basin shrinks too), Newton at
+/// lambda_a + sigma (natural) or the arc-length corrector on a's hyperplane at
+/// sigma (arc length), with a's phase rows.
 fn point_at(
     sys: &mut System,
     seg: &Segment,
     a: &State,
-    b: &State,
+    ends: &BracketEnds,
     sigma: f64,
     newton: &NewtonOptions,
 ) -> Option<State> {
     let s = sys.s;
-    let sb = sigma_end(seg, a, b);
-    let t = sigma / sb;
-    let mut start = blend(s, a, b, t);
+    let ((s_lo, lo), (s_hi, hi)) = (ends.lo, ends.hi);
+    let t = (sigma - s_lo) / (s_hi - s_lo);
+    let mut start = blend(s, lo, hi, t);
     match seg {
         Segment::Natural => {
             start.set_lambda(s, a.lambda + sigma);
@@ -172,7 +195,7 @@ fn point_at(
             rep.converged.then_some(sol)
         }
         Segment::Arc { tangent, .. } => {
-            start.set_lambda(s, a.lambda + t * (b.lambda - a.lambda));
+            start.set_lambda(s, lo.lambda + t * (hi.lambda - lo.lambda));
             let w = arclength::weights(&*sys);
             let n0 = tangent.dot(&difference(s, a, &start), &w) - sigma;
             let (sol, rep) = arclength::correct(sys, start, n0, tangent, newton);
@@ -212,6 +235,8 @@ pub(super) fn locate(
     let sb = sigma_end(seg, a, b);
     let (mut lo, mut hi) = (0.0, sb);
     let (mut flo, mut fhi) = (fa, fb);
+    // the solved states at lo and hi
+    let (mut lo_state, mut hi_state) = (a.clone(), b.clone());
     let mut side = 0i32;
     let mut last: Option<(f64, f64)> = None;
     let mut found: Option<(State, f64, Vec<f64>)> = None;
@@ -233,11 +258,15 @@ pub(super) fn locate(
         };
         // a trial point the corrector cannot solve (near a kink the bordered
         // system can be singular there) is replaced by the bracket's midpoint
-        let (sigma, st) = match point_at(sys, seg, a, b, sigma, &newton) {
+        let ends = BracketEnds {
+            lo: (lo, &lo_state),
+            hi: (hi, &hi_state),
+        };
+        let (sigma, st) = match point_at(sys, seg, a, &ends, sigma, &newton) {
             Some(st) => (sigma, st),
             None => {
                 let mid = 0.5 * (lo + hi);
-                (mid, point_at(sys, seg, a, b, mid, &newton)?)
+                (mid, point_at(sys, seg, a, &ends, mid, &newton)?)
             }
         };
         evaluations += 1;
@@ -253,6 +282,11 @@ pub(super) fn locate(
                 && (sigma - s).abs() <= tol * sb.abs()
         }) || (hi - lo).abs() <= tol * sb.abs();
         last = Some((lambda, sigma));
+        if at_a_side {
+            lo_state = st.clone();
+        } else {
+            hi_state = st.clone();
+        }
         found = Some((st, f, phi));
         if done {
             break;
@@ -294,7 +328,12 @@ pub(super) fn locate(
         0.0
     };
     let (small, large) = ends.unwrap_or((flo.abs().min(fhi.abs()), flo.abs().max(fhi.abs())));
+    let (path_direction, step_length) = secant_direction(sys, a, b);
     let kind = if f.abs() > SMOOTH_RESIDUE * large {
+        let (_, apart) = secant_direction(sys, &lo_state, &hi_state);
+        if (hi - lo).abs() <= 1e-3 * sb.abs() && apart > JUMP_FRACTION * step_length {
+            return None;
+        }
         CriticalKind::Nonsmooth
     } else if match seg {
         Segment::Arc { tangent, next, .. } => tangent.lambda * next.lambda < 0.0,
@@ -315,7 +354,6 @@ pub(super) fn locate(
         _ => 1,
     };
     let record = super::record(sys, &st, opts, None);
-    let (path_direction, step_length) = secant_direction(sys, a, b);
     Some(Located {
         lambda: st.lambda,
         kind,
