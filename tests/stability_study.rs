@@ -16,9 +16,21 @@ fn solve(
     steps: usize,
     branches: bool,
 ) -> Results {
+    solve_at(base, name, edit, 8, steps, branches)
+}
+
+/// [`solve`] with m edges between joints.
+fn solve_at(
+    base: &str,
+    name: &str,
+    edit: impl FnOnce(&mut rodnet::Scene),
+    m: usize,
+    steps: usize,
+    branches: bool,
+) -> Results {
     let mut s = load(base).unwrap();
     edit(&mut s);
-    let s = study_scene(s, name, 8, steps, branches);
+    let s = study_scene(s, name, m, steps, branches);
     rodnet::solve(&s, None, false, |_| {}).unwrap()
 }
 
@@ -230,7 +242,7 @@ fn case1_branch_is_traced_round_its_folds() {
 /// cylinder's, and ends at the lower end, where it rejoins the cylinder: the
 /// largest potential gap is 0.003257 at m = 8 and 0.002546 at m = 16 (a
 /// difference of 7.1e-4: tolerance 1e-3 about the m = 16 value); the last
-/// steps are 0.0033 (m = 8) and 0.0016 (m = 16) from the nonsmooth point.
+/// steps are 0.0033 and 0.0019 (m = 8) from the nonsmooth point.
 #[test]
 fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
     let r = solve("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 98, true);
@@ -285,5 +297,48 @@ fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
                 );
             }
         }
+    }
+}
+
+/// At m = 16 a frayed branch crosses a kink of its own (its count 0 -> 1)
+/// about 0.002 in height above the cylinder's nonsmooth point, and past it
+/// the arc-length steps fall to about 1e-6: it would creep on to max_steps
+/// without coming within one step of the point (which one does depends on
+/// round-off in the located bifurcation). At a step where its count changes a
+/// branch ends within the longest of its last few steps of its parent's
+/// point, so both branches close there (measured: 73 and 74 steps, last
+/// states 0.0015 and 0.0019 in height from it).
+#[test]
+fn sadowsky_branches_close_at_the_kink_on_the_finer_mesh() {
+    let r = solve_at("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 16, 98, true);
+    assert_eq!(r.status, "complete", "{:?}", r.failure);
+    let e = ends(&r, |c| c.height.unwrap());
+    assert_eq!(e[0].kind, Some(CriticalKind::Nonsmooth));
+    let nonsmooth = r
+        .critical_points
+        .iter()
+        .position(|c| c.branch == 0 && c.kind == Some(CriticalKind::Nonsmooth))
+        .unwrap();
+    assert_eq!(r.branches.len(), 2);
+    for b in &r.branches {
+        let c = branch_comparison(&r, b).unwrap();
+        eprintln!(
+            "m = 16 branch {}: {} after {} steps, last height {:?}",
+            b.id,
+            b.status,
+            b.steps.len(),
+            c.end_height
+        );
+        assert_eq!(b.status, "closed", "{:?}", b.failure);
+        let end = b.failure.as_deref().unwrap_or("");
+        assert!(
+            end.contains(&format!("the parent's point {nonsmooth}")),
+            "{end}"
+        );
+        assert!(
+            (c.end_height.unwrap() - e[0].at).abs() < 0.005,
+            "{:?}",
+            c.end_height
+        );
     }
 }

@@ -21,6 +21,11 @@
 //! ([`PathStart::closes`]) also ends when it comes back to its start, within
 //! one step after more than three steps' length (a closed loop), or within
 //! one step of another critical point of its parent ([`PathStart::ends_at`]).
+//! At a step where its own count changes, "one step" is the longest of its
+//! last [`ENDS_AT_REACH`] steps: the frayed Sadowsky branch's cells pass
+//! |kappa1| = |Omega| one after another as it nears the cylinder's kink, and
+//! past a kink of its own, next to the cylinder's, its steps fall to 1e-6 and
+//! it would creep on without ever coming within one of them.
 
 use super::critical::{self, CriticalMode, CriticalPoint, Segment};
 use super::zero_modes::ZeroModes;
@@ -32,6 +37,10 @@ use crate::structure::State;
 use std::time::Instant;
 
 pub use crate::solver::arclength::LAMBDA_WEIGHT;
+
+/// How many of the last accepted steps set the reach within which a branch
+/// ends at another critical point of its parent (module doc).
+pub const ENDS_AT_REACH: usize = 5;
 
 /// The rest of an arc-length path's state at an accepted step, beyond the
 /// state itself: what the next step starts from.
@@ -229,6 +238,8 @@ pub fn trace(
     let mut count = count.unwrap_or(0);
     let mut ds = ds.clamp(arc.min_step, arc.max_step);
     let mut failures = 0usize;
+    // the lengths of the last accepted steps (the reach of `ends_at`)
+    let mut recent: std::collections::VecDeque<f64> = Default::default();
     while steps.len() < arc.max_steps {
         let t0 = Instant::now();
         let phase = zero.phase_rows().to_vec();
@@ -340,8 +351,13 @@ pub fn trace(
                 located,
             });
         }
+        let jumped = rec.negative_eigenvalues != count;
         count = rec.negative_eigenvalues;
         let taken = ds;
+        recent.push_back(taken);
+        if recent.len() > ENDS_AT_REACH {
+            recent.pop_front();
+        }
         let factor = step_factor(arc.target_iterations, rec.iterations);
         ds = (ds * factor).clamp(arc.min_step, arc.max_step);
         st = sol;
@@ -374,7 +390,14 @@ pub fn trace(
                 break;
             }
         }
-        if let Some((k, _)) = ends_at.iter().find(|(_, e)| distance(e, &st).1 <= taken) {
+        // within the last step; or, at a step whose count changed (a kink of
+        // its own next to the parent's), within the longest of the last few
+        let reach = if jumped {
+            recent.iter().fold(taken, |m, &x| m.max(x))
+        } else {
+            taken
+        };
+        if let Some((k, _)) = ends_at.iter().find(|(_, e)| distance(e, &st).1 <= reach) {
             failure = Some(Failure::Closed {
                 steps: steps.len(),
                 side: 0.0,

@@ -42,7 +42,8 @@
 //! approaches the path as the bracket shrinks. Near a degenerate bifurcation
 //! (the twisted ring at Michell's twist) Newton can still land on another
 //! solution: f then jumps, as at a kink, but the two end states stay apart.
-//! A would-be nonsmooth point whose end states are further apart than
+//! (A trial point that cannot be solved from the bracket's ends is tried
+//! from the two steps' blend, then at the bracket's midpoint.) A would-be nonsmooth point whose end states are further apart than
 //! [`JUMP_FRACTION`] of the step (arc-length metric) once the bracket is below
 //! 1e-3 of it is not located (None): the count changed between solutions the
 //! path does not join.
@@ -164,16 +165,15 @@ fn sigma_end(seg: &Segment, a: &State, b: &State) -> f64 {
     }
 }
 
-/// The solved states at the two ends of the current bracket and their sigmas
-/// (at first the accepted steps a at 0 and b at sigma_end).
+/// Two solved states and their sigmas, whose blend starts a trial point's
+/// Newton or corrector iteration: the bracket's current ends, or the two
+/// steps a at 0 and b at sigma_end.
 struct BracketEnds<'s> {
     lo: (f64, &'s State),
     hi: (f64, &'s State),
 }
 
-/// The state at sigma on the segment: from the blend of the bracket's end
-/// states (so that the start's residual shrinks with the bracket, like a
-/// predictor's: near a bifurcation Newton's basin shrinks too), Newton at
+/// The state at sigma on the segment, from the blend of `ends`: Newton at
 /// lambda_a + sigma (natural) or the arc-length corrector on a's hyperplane at
 /// sigma (arc length), with a's phase rows.
 fn point_at(
@@ -256,19 +256,24 @@ pub(super) fn locate(
         } else {
             0.5 * (lo + hi)
         };
-        // a trial point the corrector cannot solve (near a kink the bordered
+        // the trial point from the bracket's ends, else from the two steps;
+        // one that cannot be solved from either (near a kink the bordered
         // system can be singular there) is replaced by the bracket's midpoint
-        let ends = BracketEnds {
-            lo: (lo, &lo_state),
-            hi: (hi, &hi_state),
-        };
-        let (sigma, st) = match point_at(sys, seg, a, &ends, sigma, &newton) {
-            Some(st) => (sigma, st),
-            None => {
-                let mid = 0.5 * (lo + hi);
-                (mid, point_at(sys, seg, a, &ends, mid, &newton)?)
-            }
-        };
+        let starts = [
+            BracketEnds {
+                lo: (lo, &lo_state),
+                hi: (hi, &hi_state),
+            },
+            BracketEnds {
+                lo: (0.0, a),
+                hi: (sb, b),
+            },
+        ];
+        let mid = 0.5 * (lo + hi);
+        let (sigma, st) = [sigma, mid]
+            .into_iter()
+            .flat_map(|x| starts.iter().map(move |e| (x, e)))
+            .find_map(|(x, start)| point_at(sys, seg, a, start, x, &newton).map(|st| (x, st)))?;
         evaluations += 1;
         let (f, phi) = test_function(sys, &st, &phase)?;
         let at_a_side = if secant {
