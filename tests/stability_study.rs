@@ -1,4 +1,5 @@
-//! The stability studies in reduced form (m = 8; the report runs m = 8 and
+//! The stability studies in reduced form (m = 8, and the Sadowsky branches
+//! at m = 16; the report runs m = 8 and
 //! 16, README "Stability of the paper's structures"): each located number
 //! against the m = 16 value, at a tolerance the measured m = 8 to 16
 //! difference justifies.
@@ -6,6 +7,7 @@
 use rodnet::continuation::CriticalKind;
 use rodnet::report::stability::{
     at_height, branch_comparison, ends, load, strain_of, study_scene, unstable_intervals,
+    BranchComparison,
 };
 use rodnet::results::Results;
 
@@ -234,6 +236,44 @@ fn case1_branch_is_traced_round_its_folds() {
     assert!(b.steps.iter().any(|s| s.negative_eigenvalues == 0));
 }
 
+/// Asserts that every branch of the Sadowsky study `r` closes at the
+/// cylinder's nonsmooth point (its critical point on the primary path, at
+/// height `at`), its last state within 0.005 in height of it; returns each
+/// branch's comparison with the cylinder.
+fn assert_branches_close_at_the_kink(r: &Results, at: f64) -> Vec<BranchComparison> {
+    let nonsmooth = r
+        .critical_points
+        .iter()
+        .position(|c| c.branch == 0 && c.kind == Some(CriticalKind::Nonsmooth))
+        .unwrap();
+    assert_eq!(r.branches.len(), 2);
+    r.branches
+        .iter()
+        .map(|b| {
+            let c = branch_comparison(r, b).unwrap();
+            eprintln!(
+                "branch {}: {} after {} steps, last height {:?}",
+                b.id,
+                b.status,
+                b.steps.len(),
+                c.end_height
+            );
+            assert_eq!(b.status, "closed", "{:?}", b.failure);
+            let end = b.failure.as_deref().unwrap_or("");
+            assert!(
+                end.contains(&format!("the parent's point {nonsmooth}")),
+                "{end}"
+            );
+            assert!(
+                (c.end_height.unwrap() - at).abs() < 0.005,
+                "{:?}",
+                c.end_height
+            );
+            c
+        })
+        .collect()
+}
+
 /// The zeta = 0 Sadowsky assembly in Case 3: unstable for h in [0.7080,
 /// 0.8812) at m = 8; the lower end is nonsmooth (at the kink, m = 16:
 /// 0.7082), the upper a bifurcation (0.8921 at m = 16: the mesh moves it by
@@ -255,12 +295,6 @@ fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
     assert_eq!(e[1].kind, Some(CriticalKind::Bifurcation));
     assert!((e[1].at - 0.8921).abs() < 0.02, "{}", e[1].at);
     assert_eq!(e[1].counts, (1, 0));
-    let nonsmooth = r
-        .critical_points
-        .iter()
-        .position(|c| c.branch == 0 && c.kind == Some(CriticalKind::Nonsmooth))
-        .unwrap();
-    assert_eq!(r.branches.len(), 2);
     // the branches' own count changes (a tiny fold of the branch just past
     // its start: 6e-6 in height at m = 8, 9e-7 at m = 16) are located (the
     // corrector cannot solve some trial points there: midpoints replace them)
@@ -268,19 +302,8 @@ fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
         assert!(c.kind.is_some(), "{c:?}");
         assert!((c.height.unwrap() - e[1].at).abs() < 1e-5, "{c:?}");
     }
-    for b in &r.branches {
-        assert_eq!(b.status, "closed", "{:?}", b.failure);
-        let end = b.failure.as_deref().unwrap_or("");
-        assert!(
-            end.contains(&format!("the parent's point {nonsmooth}")),
-            "{end}"
-        );
-        let c = branch_comparison(&r, b).unwrap();
-        assert!(
-            (c.end_height.unwrap() - e[0].at).abs() < 0.005,
-            "{:?}",
-            c.end_height
-        );
+    let comparisons = assert_branches_close_at_the_kink(&r, e[0].at);
+    for (b, c) in r.branches.iter().zip(&comparisons) {
         assert!(c.mirror.unwrap() < 1e-5, "{:?}", c.mirror);
         assert!((c.lowest().1 + 0.002546).abs() < 1e-3, "{:?}", c.lowest());
         // below the bifurcation (away from the point and from the kink) the
@@ -314,31 +337,5 @@ fn sadowsky_branches_close_at_the_kink_on_the_finer_mesh() {
     assert_eq!(r.status, "complete", "{:?}", r.failure);
     let e = ends(&r, |c| c.height.unwrap());
     assert_eq!(e[0].kind, Some(CriticalKind::Nonsmooth));
-    let nonsmooth = r
-        .critical_points
-        .iter()
-        .position(|c| c.branch == 0 && c.kind == Some(CriticalKind::Nonsmooth))
-        .unwrap();
-    assert_eq!(r.branches.len(), 2);
-    for b in &r.branches {
-        let c = branch_comparison(&r, b).unwrap();
-        eprintln!(
-            "m = 16 branch {}: {} after {} steps, last height {:?}",
-            b.id,
-            b.status,
-            b.steps.len(),
-            c.end_height
-        );
-        assert_eq!(b.status, "closed", "{:?}", b.failure);
-        let end = b.failure.as_deref().unwrap_or("");
-        assert!(
-            end.contains(&format!("the parent's point {nonsmooth}")),
-            "{end}"
-        );
-        assert!(
-            (c.end_height.unwrap() - e[0].at).abs() < 0.005,
-            "{:?}",
-            c.end_height
-        );
-    }
+    assert_branches_close_at_the_kink(&r, e[0].at);
 }

@@ -25,9 +25,15 @@ fn sci(v: &[f64]) -> String {
         .join(", ")
 }
 
-/// The observed orders of errors on meshes that halve h.
-fn orders(errs: &[f64]) -> Vec<f64> {
-    errs.windows(2).map(|w| order(w[0], w[1])).collect()
+/// Prints `what`'s errors on meshes that halve h (named `meshes`) and their
+/// observed orders, and asserts every order in [1.8, 2.2].
+fn assert_order_two(what: &str, meshes: &str, errs: &[f64]) {
+    let o: Vec<f64> = errs.windows(2).map(|w| order(w[0], w[1])).collect();
+    eprintln!("{what}: errors at {meshes} {}, orders {o:.3?}", sci(errs));
+    assert!(
+        o.iter().all(|p| (1.8..=2.2).contains(p)),
+        "{what}: {errs:?}"
+    );
 }
 
 /// The cantilever under a tip load (scenes/cantilever-tip-load.json) against the
@@ -52,14 +58,10 @@ fn cantilever_tip_at_order_two_in_both_measures() {
                 (p[0] - xe).hypot(p[1] - ye)
             })
             .collect();
-        let o = orders(&errs);
-        eprintln!(
-            "{measure}: cantilever tip errors at 16, 32, 64 edges {}, orders {o:.3?}",
-            sci(&errs)
-        );
-        assert!(
-            o.iter().all(|p| (1.8..=2.2).contains(p)),
-            "{measure}: {errs:?}"
+        assert_order_two(
+            &format!("{measure}: cantilever tip"),
+            "16, 32, 64 edges",
+            &errs,
         );
         assert!(errs[2] <= 1e-4, "{measure}: {errs:?}");
     }
@@ -100,15 +102,7 @@ fn helices_at_order_two_and_the_zero_stiffness_design() {
                 force_error(&r, |h| stress_free_force(1.0, 0.769, 0.64, h), None)
             })
             .collect();
-        let o = orders(&errs);
-        eprintln!(
-            "{measure}: Eq. 49 errors at m = 4, 8, 16 {}, orders {o:.3?}",
-            sci(&errs)
-        );
-        assert!(
-            o.iter().all(|p| (1.8..=2.2).contains(p)),
-            "{measure}: {errs:?}"
-        );
+        assert_order_two(&format!("{measure}: Eq. 49"), "m = 4, 8, 16", &errs);
         assert!(errs[1] <= 5e-3, "{measure}: {errs:?}");
     }
     let straight = r#"{"kind": "kirchhoff", "B1": 1.0, "B2": 1.0, "B3": 1.0, "rest": "straight"}"#;
@@ -120,15 +114,10 @@ fn helices_at_order_two_and_the_zero_stiffness_design() {
     };
     let rotation: Vec<f64> = [4, 8].iter().map(|&m| plateau(m, "rotation")).collect();
     let bergou: Vec<f64> = [4, 8, 16].iter().map(|&m| plateau(m, "bergou")).collect();
-    let o = orders(&bergou);
-    eprintln!(
-        "K3 = 1: rotation force errors {}; Bergou {}, orders {o:.3?}",
-        sci(&rotation),
-        sci(&bergou)
-    );
+    eprintln!("K3 = 1: rotation force errors {}", sci(&rotation));
+    assert_order_two("K3 = 1, Bergou", "m = 4, 8, 16", &bergou);
     assert!(rotation.iter().all(|&e| e < 1e-9), "{rotation:?}");
     assert!(bergou[1] > 1e-5, "{bergou:?}");
-    assert!(o.iter().all(|p| (1.8..=2.2).contains(p)), "{bergou:?}");
 }
 
 /// Greenhill's critical twist of a clamped rod (the far end clamped in
@@ -158,15 +147,7 @@ fn greenhill_critical_twist_at_order_two_in_both_measures() {
                 (c.lambda.unwrap() * 1.5 - 1.0).abs()
             })
             .collect();
-        let o = orders(&errs);
-        eprintln!(
-            "{measure}: Greenhill errors at 32, 64, 128 edges {}, orders {o:.3?}",
-            sci(&errs)
-        );
-        assert!(
-            o.iter().all(|p| (1.8..=2.2).contains(p)),
-            "{measure}: {errs:?}"
-        );
+        assert_order_two(&format!("{measure}: Greenhill"), "32, 64, 128 edges", &errs);
     }
 }
 
