@@ -282,7 +282,7 @@ fn assert_branches_close_at_the_kink(r: &Results, at: f64) -> Vec<BranchComparis
 /// cylinder's, and ends at the lower end, where it rejoins the cylinder: the
 /// largest potential gap is 0.003257 at m = 8 and 0.002546 at m = 16 (a
 /// difference of 7.1e-4: tolerance 1e-3 about the m = 16 value); the last
-/// steps are 0.0033 and 0.0019 (m = 8) from the nonsmooth point.
+/// steps are 0.0033 (m = 8) and 0.0016 (m = 16) from the nonsmooth point.
 #[test]
 fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
     let r = solve("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 98, true);
@@ -323,17 +323,19 @@ fn sadowsky_interval_ends_classified_and_the_frayed_branch_traced() {
     }
 }
 
-/// At m = 16 a frayed branch crosses a kink of its own (its count 0 -> 1)
-/// about 0.002 in height above the cylinder's nonsmooth point, and past it
-/// the arc-length steps fall to about 1e-6: it would creep on to max_steps
-/// without coming within one step of the point (which one does depends on
-/// round-off in the located bifurcation). At a step where its count changes a
-/// branch ends within the longest of its last few steps of its parent's
-/// point, so both branches close there (measured: 73 and 74 steps, last
-/// states 0.0015 and 0.0019 in height from it).
+/// At m = 16, with the cylinder followed in 90 steps, both frayed branches
+/// cross a kink of their own (count 0 -> 1) just above the cylinder's
+/// nonsmooth point, and past it their arc-length steps fall to about 1e-6: they
+/// would creep on to max_steps without coming within one step of the point.
+/// At a step where its count changes a branch ends within the longest of its
+/// last few steps of its parent's point, so both close there (measured: 55
+/// and 54 steps, last states 0.0013 and 0.0022 in height from it). (Which branches
+/// creep depends on round-off in the located bifurcation: measured over 90,
+/// 94, 96, 97, 99 and 102 steps, the rule closes 11 of the 12 branches, and 2
+/// without it; the report's 98 steps close both either way.)
 #[test]
 fn sadowsky_branches_close_at_the_kink_on_the_finer_mesh() {
-    let r = solve_at("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 16, 98, true);
+    let r = solve_at("fig12-ribbon-zeta-0", "sadowsky", |_| {}, 16, 90, true);
     assert_eq!(r.status, "complete", "{:?}", r.failure);
     let e = ends(&r, |c| c.height.unwrap());
     assert_eq!(e[0].kind, Some(CriticalKind::Nonsmooth));

@@ -37,13 +37,21 @@
 //! persistent zero modes; 0 at a nonsmooth point (no eigenvalue is zero
 //! there: the counts before and after say how many jumped).
 //!
-//! **A jump of the state is not a point of the path.** Each trial point starts
-//! from the blend of the solved states at the bracket's ends, so its start
-//! approaches the path as the bracket shrinks. Near a degenerate bifurcation
-//! (the twisted ring at Michell's twist) Newton can still land on another
-//! solution: f then jumps, as at a kink, but the two end states stay apart.
-//! (A trial point that cannot be solved from the bracket's ends is tried
-//! from the two steps' blend, then at the bracket's midpoint.) A would-be nonsmooth point whose end states are further apart than
+//! **Where a trial point starts.** On an arc-length path each trial point
+//! starts from the blend of the solved states at the bracket's current ends,
+//! so its start closes in on the path as the bracket shrinks (the extended
+//! system is regular at a fold). On a natural path, where a count change is a
+//! bifurcation or a kink, it starts from the blend of the two steps: solved
+//! states next to a bifurcation carry round-off along the near-null vector,
+//! amplified by the inverse of the eigenvalue, which the steps' blend (on the
+//! symmetric path, far from it) does not (the Fig. 3 assemblies' points took
+//! 2 to 3 times the factorizations from the bracket's ends).
+//!
+//! **A jump of the state is not a point of the path.** Near a degenerate
+//! bifurcation (the twisted ring at Michell's twist) Newton can land on
+//! another solution: f then jumps, as at a kink, but the two end states stay apart.
+//! (A trial point that cannot be solved from one start is tried from the
+//! other, then at the bracket's midpoint.) A would-be nonsmooth point whose end states are further apart than
 //! [`JUMP_FRACTION`] of the step (arc-length metric) once the bracket is below
 //! 1e-3 of it is not located (None): the count changed between solutions the
 //! path does not join.
@@ -256,19 +264,22 @@ pub(super) fn locate(
         } else {
             0.5 * (lo + hi)
         };
-        // the trial point from the bracket's ends, else from the two steps;
-        // one that cannot be solved from either (near a kink the bordered
-        // system can be singular there) is replaced by the bracket's midpoint
-        let starts = [
-            BracketEnds {
-                lo: (lo, &lo_state),
-                hi: (hi, &hi_state),
-            },
-            BracketEnds {
-                lo: (0.0, a),
-                hi: (sb, b),
-            },
-        ];
+        // the trial point from the bracket's ends (arc length) or the two
+        // steps (natural), else from the other; one that cannot be solved
+        // from either (near a kink the bordered system can be singular there)
+        // is replaced by the bracket's midpoint
+        let ends = BracketEnds {
+            lo: (lo, &lo_state),
+            hi: (hi, &hi_state),
+        };
+        let steps = BracketEnds {
+            lo: (0.0, a),
+            hi: (sb, b),
+        };
+        let starts = match seg {
+            Segment::Arc { .. } => [ends, steps],
+            Segment::Natural => [steps, ends],
+        };
         let mid = 0.5 * (lo + hi);
         let (sigma, st) = [sigma, mid]
             .into_iter()
