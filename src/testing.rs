@@ -29,3 +29,8 @@ pub fn derivative(f: impl Fn(f64) -> f64, h: f64) -> f64 {
     let d = |h: f64| (f(h) - f(-h)) / (2.0 * h);
     (4.0 * d(0.5 * h) - d(h)) / 3.0
 }
+
+/// The columns (d1, d2, d3) of a frame matrix as the stencil's vectors.
+pub fn frame_columns(m: &nalgebra::Matrix3<f64>) -> [crate::geometry::vec3::V3<f64>; 3] {
+    [0, 1, 2].map(|k| crate::geometry::vec3::V3::cst(&m.column(k).into()))
+}

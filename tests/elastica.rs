@@ -170,31 +170,3 @@ fn lbfgs_reaches_newtons_equilibrium() {
     );
     assert_eq!(b.negative_eigenvalues, 0);
 }
-
-/// The large-deflection cantilever (clamped, dead tip load P L^2/B1 = 1) against
-/// the shooting solution of theta'' = -(P/B) cos theta: the tip position error
-/// falls at second order.
-#[test]
-fn cantilever_tip_follows_the_elastica() {
-    let (xe, ye) = rodnet::analytic::cantilever::tip(1.0);
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenes/cantilever-tip-load.json"
-    ))
-    .unwrap();
-    let errs: Vec<f64> = [16, 32, 64]
-        .iter()
-        .map(|n| {
-            let r = solve(&text.replace("\"edges\": 64", &format!("\"edges\": {n}")));
-            assert_eq!(r.status, "complete");
-            let p = r.final_state.rods[0].positions.last().unwrap();
-            (p[0] - xe).hypot(p[1] - ye)
-        })
-        .collect();
-    eprintln!("cantilever tip errors at 16, 32, 64 edges: {errs:?} (exact tip {xe:.6}, {ye:.6})");
-    for w in errs.windows(2) {
-        let p = order(w[0], w[1]);
-        assert!((1.8..=2.2).contains(&p), "order {p} from {errs:?}");
-    }
-    assert!(errs[2] <= 1e-4, "{errs:?}");
-}

@@ -36,8 +36,10 @@ fn assert_order_two(what: &str, meshes: &str, errs: &[f64]) {
     );
 }
 
-/// The cantilever under a tip load (scenes/cantilever-tip-load.json) against the
-/// elastica's tip: order 2 in both measures (rotation: 5.7e-4, 1.4e-4, 3.5e-5 at
+/// The large-deflection cantilever under a tip load
+/// (scenes/cantilever-tip-load.json) against the shooting solution of
+/// theta'' = -(P/B) cos theta (`analytic::cantilever`): the tip error falls at
+/// order 2 in both measures, below 1e-4 L at 64 edges (rotation: 5.7e-4, 1.4e-4, 3.5e-5 at
 /// 16, 32, 64 edges; Bergou: 4.1e-4, 9.9e-5, 2.4e-5).
 #[test]
 fn cantilever_tip_at_order_two_in_both_measures() {

@@ -45,13 +45,14 @@
 //! states next to a bifurcation carry round-off along the near-null vector,
 //! amplified by the inverse of the eigenvalue, which the steps' blend (on the
 //! symmetric path, far from it) does not (the Fig. 3 assemblies' points took
-//! 2 to 3 times the factorizations from the bracket's ends).
+//! 2 to 3 times the factorizations from the bracket's ends). A trial point
+//! that cannot be solved from one start is tried from the other, then at the
+//! bracket's midpoint.
 //!
 //! **A jump of the state is not a point of the path.** Near a degenerate
 //! bifurcation (the twisted ring at Michell's twist) Newton can land on
-//! another solution: f then jumps, as at a kink, but the two end states stay apart.
-//! (A trial point that cannot be solved from one start is tried from the
-//! other, then at the bracket's midpoint.) A would-be nonsmooth point whose end states are further apart than
+//! another solution: f then jumps, as at a kink, but the two end states stay
+//! apart. A would-be nonsmooth point whose end states are further apart than
 //! [`JUMP_FRACTION`] of the step (arc-length metric) once the bracket is below
 //! 1e-3 of it is not located (None): the count changed between solutions the
 //! path does not join.

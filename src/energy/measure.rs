@@ -107,42 +107,34 @@ mod tests {
     use super::*;
     use crate::energy::invariants::invariants;
     use crate::geometry::rotation::exp_map;
-    use crate::geometry::vec3::V3;
+    use crate::geometry::vec3::{transport, V3};
+    use crate::testing::frame_columns;
     use nalgebra::{Matrix3, Vector3};
-
-    fn frame(m: &Matrix3<f64>) -> [V3<f64>; 3] {
-        std::array::from_fn(|i| V3([m[(0, i)], m[(1, i)], m[(2, i)]]))
-    }
 
     /// The invariants of B = A R, R the rotation by the rotation vector `w` in A's axes.
     fn u_of(a: &Matrix3<f64>, w: Vector3<f64>) -> [f64; 4] {
         let b = a * exp_map(&w);
-        invariants(&frame(a), &frame(&b))
+        invariants(&frame_columns(a), &frame_columns(&b))
     }
 
     fn some_frame() -> Matrix3<f64> {
         exp_map(&Vector3::new(0.3, -1.1, 0.7))
     }
 
-    /// A pure bend by phi about d1: the rotation vector gives phi/l, Bergou
-    /// 2 tan(phi/2)/l; a pure twist psi about d3: both give psi/l.
+    /// Bergou's measure for a pure bend by phi about d1: 2 tan(phi/2)/l (the
+    /// rotation vector's phi/l is `stencil`'s test); for a pure twist psi
+    /// about d3: psi/l.
     #[test]
-    fn bends_and_twists_in_closed_form() {
+    fn bergou_bends_and_twists_in_closed_form() {
         let (l, a) = (0.1, some_frame());
         for phi in [1e-4, 0.3, 1.2, 2.5] {
-            let u = u_of(&a, Vector3::new(phi, 0.0, 0.0));
-            let r = StrainMeasure::Rotation.strains(u, l);
-            let b = StrainMeasure::Bergou.strains(u, l);
-            assert!((r[0] - phi / l).abs() < 1e-12 * phi / l, "{r:?}");
+            let b = StrainMeasure::Bergou.strains(u_of(&a, Vector3::new(phi, 0.0, 0.0)), l);
             let tan = 2.0 * (0.5 * phi).tan() / l;
             assert!((b[0] - tan).abs() < 1e-12 * tan, "{b:?} {tan}");
-            assert!(r[1].abs() + r[2].abs() + b[1].abs() + b[2].abs() < 1e-12);
-            let u = u_of(&a, Vector3::new(0.0, 0.0, phi));
-            for m in [StrainMeasure::Rotation, StrainMeasure::Bergou] {
-                let s = m.strains(u, l);
-                assert!((s[2] - phi / l).abs() < 1e-12 * phi / l, "{m:?} {s:?}");
-                assert!(s[0].abs() + s[1].abs() < 1e-12);
-            }
+            assert!(b[1].abs() + b[2].abs() < 1e-12, "{b:?}");
+            let s = StrainMeasure::Bergou.strains(u_of(&a, Vector3::new(0.0, 0.0, phi)), l);
+            assert!((s[2] - phi / l).abs() < 1e-12 * phi / l, "{s:?}");
+            assert!(s[0].abs() + s[1].abs() < 1e-12, "{s:?}");
         }
     }
 
@@ -166,11 +158,12 @@ mod tests {
             let kb = a3.cross(&b3) * (2.0 / (1.0 + a3.dot(&b3)));
             let k1 = kb.dot(&(a1 + b1)) * 0.5 / l;
             let k2 = kb.dot(&(a2 + b2)) * 0.5 / l;
-            // transport dA1 from dA3 to dB3: R x = c x + n x x + (n.x)/(1 + c) n
-            let (c, n) = (a3.dot(&b3), a3.cross(&b3));
-            let p1 = a1 * c + n.cross(&a1) + n * (n.dot(&a1) / (1.0 + c));
+            // dA1 transported from dA3 to dB3
+            let v = |x: &Vector3<f64>| V3::cst(x);
+            let p1: Vector3<f64> = transport(&v(&a3), &v(&b3), &v(&a1)).0.into();
             let psi = p1.cross(&b1).dot(&b3).atan2(p1.dot(&b1));
-            let s = StrainMeasure::Bergou.strains(invariants(&frame(&a), &frame(&b)), l);
+            let s = StrainMeasure::Bergou
+                .strains(invariants(&frame_columns(&a), &frame_columns(&b)), l);
             for (got, want) in s.iter().zip([k1, k2, psi / l]) {
                 assert!(
                     (got - want).abs() < 1e-12 * (1.0 + want.abs()),

@@ -297,7 +297,7 @@ mod tests {
     use super::*;
     use crate::geometry::curves::frame_from;
     use crate::geometry::rotation::exp_map;
-    use crate::testing::{derivative, SplitMix64};
+    use crate::testing::{derivative, frame_columns, SplitMix64};
 
     /// An edge frame whose reference is transported to the edge (t_ref = e/|e|, as
     /// at every evaluation of a state: closed-form jets) or comes from a nearby
@@ -631,11 +631,9 @@ mod tests {
         let a = 1e-3;
         let fa = Matrix3::identity();
         let rot = |w: Vector3<f64>| exp_map(&w) * fa;
-        let as_v3 =
-            |m: Matrix3<f64>| -> [V3<f64>; 3] { [0, 1, 2].map(|k| V3::cst(&m.column(k).into())) };
         let k = strains(
-            &as_v3(fa),
-            &as_v3(rot(Vector3::new(a, 0.0, 0.0))),
+            &frame_columns(&fa),
+            &frame_columns(&rot(Vector3::new(a, 0.0, 0.0))),
             l,
             StrainMeasure::Rotation,
         );
@@ -646,8 +644,8 @@ mod tests {
         );
         // about d2 by +a sends d3 towards +d1: kappa2 = d3'.d1 = a/l
         let k = strains(
-            &as_v3(fa),
-            &as_v3(rot(Vector3::new(0.0, a, 0.0))),
+            &frame_columns(&fa),
+            &frame_columns(&rot(Vector3::new(0.0, a, 0.0))),
             l,
             StrainMeasure::Rotation,
         );
@@ -657,8 +655,8 @@ mod tests {
         );
         // about d3 by +a sends d1 towards +d2: Omega = d1'.d2 = a/l
         let k = strains(
-            &as_v3(fa),
-            &as_v3(rot(Vector3::new(0.0, 0.0, a))),
+            &frame_columns(&fa),
+            &frame_columns(&rot(Vector3::new(0.0, 0.0, a))),
             l,
             StrainMeasure::Rotation,
         );
@@ -672,7 +670,12 @@ mod tests {
             Vector3::new(-1.5, 0.9, 1.2),
         ] {
             let fb = base * exp_map(&w);
-            let k = strains(&as_v3(base), &as_v3(fb), l, StrainMeasure::Rotation);
+            let k = strains(
+                &frame_columns(&base),
+                &frame_columns(&fb),
+                l,
+                StrainMeasure::Rotation,
+            );
             for i in 0..3 {
                 assert!(
                     (k[i] - w[i] / l).abs() < 1e-12 * w.norm() / l,
